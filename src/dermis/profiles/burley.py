@@ -1,0 +1,183 @@
+"""Burley's normalised diffusion (Christensen & Burley 2015).
+
+R(r) = A (exp(-r/d) + exp(-r/3d)) / (8 pi d r) per channel, with A the surface albedo (total
+diffuse reflectance) and d the shape distance in mm. Everything has a closed form: the CDF, its
+inverse, the transmittance and the radial density.
+
+The shape distance comes either directly (Unity HDRP's "scattering distance") or from a mean free
+path l and one of the paper's three fits s(A), d = l / s(A).
+
+References
+----------
+.. [1] Christensen, P. H., Burley, B. (2015). Approximate reflectance profiles for efficient
+   subsurface scattering. Pixar Technical Memo 15-04. Profile: eq. 2; fits s(A): eqs. 3, 5, 6;
+   CDF and transmission: section 5.
+.. [2] Golubev, E. (2018). Efficient screen-space subsurface scattering using Burley's normalized
+   diffusion in real-time. SIGGRAPH Advances in Real-Time Rendering. Inverse CDF in closed form
+   and the HDRP skin defaults.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from dermis.errors import DermisError
+from dermis.profiles.base import Profile, as_radius
+
+
+def scaling_searchlight_diffuse_mfp(albedo) -> np.ndarray:
+    """s(A) = 1.85 - A + 7 |A - 0.8|^3: searchlight configuration, l = diffuse mean free path [1]_ eq. 5."""
+    albedo = np.asarray(albedo, dtype=np.float64)
+    return 1.85 - albedo + 7.0 * np.abs(albedo - 0.8) ** 3
+
+
+def scaling_diffuse_transmission_diffuse_mfp(albedo) -> np.ndarray:
+    """s(A) = 1.9 - A + 3.5 (A - 0.8)^2: diffuse transmission, l = diffuse mean free path [1]_ eq. 3."""
+    albedo = np.asarray(albedo, dtype=np.float64)
+    return 1.9 - albedo + 3.5 * (albedo - 0.8) ** 2
+
+
+def scaling_searchlight_volume_mfp(albedo) -> np.ndarray:
+    """s(A) = 3.5 + 100 (A - 0.33)^4: searchlight, l = volume mean free path 1/sigma_t [1]_ eq. 6."""
+    albedo = np.asarray(albedo, dtype=np.float64)
+    return 3.5 + 100.0 * (albedo - 0.33) ** 4
+
+
+#: The three published fits of the shape distance's scale s(A), by name.
+SCALING_FITS = {
+    "searchlight-diffuse-mfp": scaling_searchlight_diffuse_mfp,
+    "diffuse-transmission-diffuse-mfp": scaling_diffuse_transmission_diffuse_mfp,
+    "searchlight-volume-mfp": scaling_searchlight_volume_mfp,
+}
+
+#: Unity HDRP's default skin scattering distance d (mm, RGB) [2]_.
+CONSTANT_HDRP_SKIN_SCATTERING_DISTANCE_MM = np.array([0.7569, 0.3216, 0.2])
+
+#: UE4's Burley skin defaults: SurfaceAlbedo (RGB) and MeanFreePathColor x MeanFreePathDistance.
+#: UE shows the distance in centimetres in its UI; dermis reads it as mm (see the docs).
+CONSTANT_UE4_SKIN_ALBEDO = np.array([0.91058, 0.338275, 0.2718])
+CONSTANT_UE4_SKIN_MEAN_FREE_PATH = np.array([1.0, 0.0890, 0.0721]) * 2.6748
+
+
+def _rgb(value, what: str) -> np.ndarray:
+    array = np.broadcast_to(np.asarray(value, dtype=np.float64), (3,)).copy()
+    if not np.all(np.isfinite(array)):
+        raise DermisError(f"{what} must be finite, got {array.tolist()}")
+    return array
+
+
+class Burley(Profile):
+    """Christensen & Burley's normalised diffusion profile.
+
+    Parameters
+    ----------
+    albedo : array_like, shape (3,) or scalar
+        Surface albedo A in (0, 1]: the total diffuse reflectance.
+    shape_distance : array_like, shape (3,) or scalar
+        d in mm, > 0 (Unity HDRP's "scattering distance").
+    name : str, optional
+        Label written into files.
+
+    See Also
+    --------
+    Burley.from_mean_free_path : d from a mean free path and one of the paper's fits.
+    """
+
+    kind = "burley"
+
+    def __init__(self, albedo, shape_distance, name: str = ""):
+        self.albedo = _rgb(albedo, "Burley albedo")
+        self.shape_distance = _rgb(shape_distance, "Burley shape distance")
+        if np.any(self.albedo <= 0) or np.any(self.albedo > 1):
+            raise DermisError(f"Burley albedo must lie in (0, 1], got {self.albedo.tolist()}")
+        if np.any(self.shape_distance <= 0):
+            raise DermisError(f"Burley shape distance must be > 0 mm, got {self.shape_distance.tolist()}")
+        self.name = name
+
+    @classmethod
+    def from_mean_free_path(cls, albedo, mean_free_path, fit: str = "searchlight-diffuse-mfp", name: str = ""):
+        """Burley profile with d = l / s(A).
+
+        Parameters
+        ----------
+        albedo : array_like, shape (3,)
+            Surface albedo in (0, 1].
+        mean_free_path : array_like, shape (3,)
+            l in mm: the diffuse mean free path, or the volume mean free path 1/sigma_t for the
+            ``"searchlight-volume-mfp"`` fit.
+        fit : {"searchlight-diffuse-mfp", "diffuse-transmission-diffuse-mfp", "searchlight-volume-mfp"}
+            Which of the paper's fits s(A) to use.
+        """
+        if fit not in SCALING_FITS:
+            raise DermisError(f"unknown Burley fit {fit!r}; choose one of {', '.join(SCALING_FITS)}")
+        albedo = _rgb(albedo, "Burley albedo")
+        mean_free_path = _rgb(mean_free_path, "Burley mean free path")
+        if np.any(mean_free_path <= 0):
+            raise DermisError(f"Burley mean free path must be > 0 mm, got {mean_free_path.tolist()}")
+        return cls(albedo, mean_free_path / SCALING_FITS[fit](albedo), name=name)
+
+    def reflectance(self, r) -> np.ndarray:
+        r = np.maximum(as_radius(r), 1e-300)
+        d = self.shape_distance
+        return self.albedo * (np.exp(-r / d) + np.exp(-r / (3.0 * d))) / (8.0 * np.pi * d * r)
+
+    def radial_density(self, r) -> np.ndarray:
+        """2 pi r R(r) = A (exp(-r/d) + exp(-r/3d)) / 4d: finite at r = 0, shape (..., 3)."""
+        r = as_radius(r)
+        d = self.shape_distance
+        return self.albedo * (np.exp(-r / d) + np.exp(-r / (3.0 * d))) / (4.0 * d)
+
+    def total_reflectance(self) -> np.ndarray:
+        return self.albedo.copy()
+
+    def cdf(self, r) -> np.ndarray:
+        r = np.maximum(as_radius(r), 0.0)
+        d = self.shape_distance
+        return 1.0 - 0.25 * np.exp(-r / d) - 0.75 * np.exp(-r / (3.0 * d))
+
+    def inverse_cdf(self, u) -> np.ndarray:
+        """Closed-form inverse CDF (Golubev 2018), radius in mm, shape (..., 3)."""
+        u = np.clip(np.asarray(u, dtype=np.float64), 0.0, 1.0 - 1e-15)[..., None]
+        v = 1.0 - u
+        g = 1.0 + 4.0 * v * (2.0 * v + np.sqrt(1.0 + 4.0 * v * v))
+        cube = np.cbrt(g)
+        return 3.0 * np.log((1.0 + cube + 1.0 / cube) / (4.0 * v)) * self.shape_distance
+
+    def support_radius(self, tolerance: float = 1e-9) -> np.ndarray:
+        # 1 - CDF <= exp(-r / 3d) once r > 0, so this radius leaves at most `tolerance`.
+        return 3.0 * self.shape_distance * np.log(1.0 / tolerance)
+
+    def transmittance(self, thickness) -> np.ndarray:
+        """T(t) = (A / 4)(exp(-t/d) + 3 exp(-t/3d)) [1]_, shape (..., 3)."""
+        t = np.maximum(as_radius(thickness), 0.0)
+        d = self.shape_distance
+        return 0.25 * self.albedo * (np.exp(-t / d) + 3.0 * np.exp(-t / (3.0 * d)))
+
+    def to_dict(self) -> dict:
+        return {
+            "kind": self.kind,
+            "name": self.name,
+            "albedo_rgb": self.albedo.tolist(),
+            "shape_distance_mm": self.shape_distance.tolist(),
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "Burley":
+        if "shape_distance_mm" in data:
+            return cls(data["albedo_rgb"], data["shape_distance_mm"], name=data.get("name", ""))
+        return cls.from_mean_free_path(
+            data["albedo_rgb"], data["mean_free_path_mm"], fit=data.get("fit", "searchlight-diffuse-mfp"),
+            name=data.get("name", ""),
+        )
+
+
+def profile_Burley2015_HDRP() -> Burley:
+    """Unity HDRP's default skin: A = 1, d = (0.7569, 0.3216, 0.2) mm, registered as ``"burley-hdrp"``."""
+    return Burley(1.0, CONSTANT_HDRP_SKIN_SCATTERING_DISTANCE_MM, name="burley-hdrp")
+
+
+def profile_Burley2015_UE4() -> Burley:
+    """UE4's Burley skin defaults through the searchlight diffuse-mfp fit, registered as ``"burley-ue4"``."""
+    return Burley.from_mean_free_path(
+        CONSTANT_UE4_SKIN_ALBEDO, CONSTANT_UE4_SKIN_MEAN_FREE_PATH, name="burley-ue4"
+    )

@@ -1,0 +1,98 @@
+"""OpenEXR files (half or float pixels) through the ``OpenEXR`` package's ``File`` API (>= 3.2).
+
+Channels are named R, G, B, A for 3 and 4 channels and Y for one (the OpenEXR convention for a
+single luminance-like channel). The file is a single-part scanline image with ZIP compression
+(lossless; one 16-row block per chunk), increasing-y line order, so row 0 of the array is the top
+row of the image. Bytes are built in memory: the writer embeds no time stamp, so the same array
+gives the same bytes.
+
+References
+----------
+Kainz, Bogart, Stanczyk, Hillman (2013), "Technical Introduction to OpenEXR", Industrial Light &
+Magic (channel naming, half/float pixel types, line order).
+"""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+import OpenEXR
+
+from dermis.errors import DermisError
+
+#: Pixel types this module writes, by name, with the NumPy dtype OpenEXR expects for each.
+PIXEL_TYPES = {"half": np.float16, "float": np.float32}
+
+_CHANNEL_NAMES = {1: ("Y",), 3: ("R", "G", "B"), 4: ("R", "G", "B", "A")}
+
+
+def channel_names(channels: int) -> tuple[str, ...]:
+    """OpenEXR channel names used for an image with ``channels`` channels (1, 3 or 4)."""
+    return _CHANNEL_NAMES[channels]
+
+
+def encode_exr(image: np.ndarray, pixel_type: str) -> bytes:
+    """OpenEXR file bytes of ``image``.
+
+    Parameters
+    ----------
+    image : ndarray, shape (H, W, C), float32
+        C in (1, 3, 4); finite, and within the half range when ``pixel_type`` is ``"half"``.
+    pixel_type : {"half", "float"}
+
+    Returns
+    -------
+    bytes
+    """
+    dtype = PIXEL_TYPES[pixel_type]
+    names = channel_names(image.shape[2])
+    channels = {
+        name: np.ascontiguousarray(image[:, :, index].astype(dtype)) for index, name in enumerate(names)
+    }
+    header = {
+        "compression": OpenEXR.ZIP_COMPRESSION,
+        "type": OpenEXR.scanlineimage,
+        "lineOrder": OpenEXR.INCREASING_Y,
+    }
+    stream = io.BytesIO()
+    with OpenEXR.File(header, channels) as exr_file:
+        exr_file.write(stream)
+    return stream.getvalue()
+
+
+def decode_exr(data: bytes) -> tuple[np.ndarray, dict]:
+    """Pixels of an OpenEXR file as float32, and what the file says about them.
+
+    Parameters
+    ----------
+    data : bytes
+        A single-part scanline or tiled OpenEXR file with channels Y, or R G B, or R G B A.
+
+    Returns
+    -------
+    image : ndarray, shape (H, W, C), float32
+    info : dict
+        ``{"pixel_type": "half" | "float", "channels": [names]}``.
+
+    Raises
+    ------
+    DermisError
+        If the file is not OpenEXR or its channels are not one of the sets above.
+    """
+    try:
+        with OpenEXR.File(io.BytesIO(data), separate_channels=True) as exr_file:
+            planes = {name: channel.pixels for name, channel in exr_file.channels().items()}
+    except Exception as error:  # the binding raises plain RuntimeError/OSError for bad files
+        raise DermisError(f"not a readable OpenEXR file: {error}") from None
+    for names in (_CHANNEL_NAMES[4], _CHANNEL_NAMES[3], _CHANNEL_NAMES[1]):
+        if set(names) == set(planes):
+            break
+    else:
+        raise DermisError(
+            f"OpenEXR channels {sorted(planes)} are not Y, RGB or RGBA; dermis reads only those"
+        )
+    dtypes = {planes[name].dtype for name in names}
+    pixel_type = "half" if dtypes == {np.dtype(np.float16)} else "float"
+    image = np.stack([planes[name].astype(np.float32) for name in names], axis=-1)
+    return image, {"pixel_type": pixel_type, "channels": list(names)}

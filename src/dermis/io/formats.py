@@ -1,0 +1,101 @@
+"""The file formats dermis writes: names, extensions and descriptions, for the API and the CLI.
+
+Each format has one canonical name (``"exr-half"``, ``"png16"``, ...). Short names are aliases
+that pick the default variant: ``exr`` is float (lossless for archiving), while ``ktx2`` and
+``dds`` are half float, because R32G32B32A32 float textures are not linearly filterable on many
+GPUs (Vulkan and WebGL 2 make it optional) and half is what engines sample LUTs from.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from dermis.errors import DermisError
+
+
+@dataclass(frozen=True)
+class FileFormat:
+    """One output format.
+
+    Attributes
+    ----------
+    name : str
+        Canonical name, e.g. ``"ktx2-half"``.
+    extension : str
+        File suffix including the dot, e.g. ``".ktx2"``.
+    description : str
+        One line for ``--help`` and listings.
+    kind : str
+        ``"texture"`` (written by ``write_texture``, read by ``read_texture``), ``"table"`` (JSON
+        numbers with axes) or ``"shader"`` (a GLSL or HLSL constant array).
+    """
+
+    name: str
+    extension: str
+    description: str
+    kind: str
+
+
+FORMATS: dict[str, FileFormat] = {
+    fmt.name: fmt
+    for fmt in (
+        FileFormat("exr-float", ".exr", "OpenEXR, 32-bit float, ZIP compressed (lossless)", "texture"),
+        FileFormat("exr-half", ".exr", "OpenEXR, 16-bit half float, ZIP compressed", "texture"),
+        FileFormat("png16", ".png", "PNG, 16 bits per channel, linear or sRGB, values in [0, 1]", "texture"),
+        FileFormat("png8", ".png", "PNG, 8 bits per channel (only when asked: too coarse for LUTs)", "texture"),
+        FileFormat("npy", ".npy", "NumPy array, float32, shape (H, W, C)", "texture"),
+        FileFormat("json", ".json", "JSON numbers with shape, axes and metadata", "table"),
+        FileFormat("glsl", ".glsl", "GLSL constant array (at most 4096 texels)", "shader"),
+        FileFormat("hlsl", ".hlsl", "HLSL static const array (at most 4096 texels)", "shader"),
+    )
+}
+
+#: Short names and the canonical format each stands for.
+ALIASES = {"exr": "exr-float", "png": "png16"}
+
+#: The format used for each file suffix when no format is named.
+BY_EXTENSION = {".exr": "exr-float", ".png": "png16", ".npy": "npy", ".json": "json",
+                ".glsl": "glsl", ".hlsl": "hlsl"}
+
+#: The choices of ``dermis bake --format``.
+CLI_FORMATS = ("exr", "png16", "png8", "npy", "json", "glsl", "hlsl")
+
+
+def list_formats() -> list[FileFormat]:
+    """Every format, in a stable order (as :data:`FORMATS` lists them)."""
+    return list(FORMATS.values())
+
+
+def find_format(name: str) -> FileFormat:
+    """The format called ``name`` (canonical or alias, case-insensitive).
+
+    Raises
+    ------
+    DermisError
+        For an unknown name; the message lists the known ones.
+    """
+    key = str(name).lower()
+    key = ALIASES.get(key, key)
+    if key not in FORMATS:
+        known = ", ".join([*FORMATS, *ALIASES])
+        raise DermisError(f"unknown format {name!r}; choose one of {known}")
+    return FORMATS[key]
+
+
+def format_for_path(path) -> FileFormat:
+    """The default format for the suffix of ``path``.
+
+    Raises
+    ------
+    DermisError
+        If the suffix is not one dermis writes.
+    """
+    suffix = Path(path).suffix.lower()
+    if suffix not in BY_EXTENSION:
+        known = ", ".join(BY_EXTENSION)
+        raise DermisError(
+            f"cannot tell the format of {path} from its suffix {suffix or '(none)'!r}; "
+            f"use one of {known} or name the format"
+        )
+    return FORMATS[BY_EXTENSION[suffix]]

@@ -1,0 +1,234 @@
+"""The JSON sidecar written next to every texture: what the numbers are, in which units and layout.
+
+A texture ``lut.exr`` gets ``lut.exr.json``. It records the dermis version, the file format and its
+details, the data's shape, the colour encoding, the meaning of each channel, the per-channel value
+range, how texels map to texture coordinates, and whatever the baker adds (the profile's
+``to_dict()``, the axes with units, what the texture is). Keys are sorted, floats printed as the
+shortest text that reads back as the same float32, and nothing depends on the clock, so the same
+bake gives the same bytes.
+
+Texel mapping (the same for every format dermis writes): row 0 is the first row stored in the file,
+which viewers show at the top. Uploading the rows in stored order, as ``glTexImage2D`` and D3D11
+``CreateTexture2D`` do, puts texel (row, col) at the texture coordinate of its centre
+``u = (col + 0.5) / W``, ``v = (row + 0.5) / H``. Loaders that flip images on load (a common
+option of image libraries) turn v into 1 - v.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from dermis.errors import DermisError
+from dermis.io.float_text import float32_json
+
+#: Sidecar keys that dermis fills in itself; ``metadata`` may not replace them.
+RESERVED_KEYS = frozenset(
+    {"dermis_version", "file", "format", "shape", "encoding", "value_range", "texel_mapping"}
+)
+
+TEXEL_MAPPING = (
+    "texel (row, col) has its centre at u = (col + 0.5) / width, v = (row + 0.5) / height; "
+    "row 0 is the first row stored in the file (shown at the top by viewers) and lands at v = 0 "
+    "when rows are uploaded in stored order (glTexImage2D, D3D11 CreateTexture2D)"
+)
+
+ENCODINGS = {
+    "linear": "linear: values are proportional to the quantity, no transfer function",
+    "srgb": "srgb: colour channels encoded with the IEC 61966-2-1 piecewise sRGB curve; "
+    "alpha linear; decode before use in lighting",
+}
+
+
+def sidecar_path(path) -> Path:
+    """Where the sidecar of texture ``path`` lives: the same name with ``.json`` appended."""
+    path = Path(path)
+    return path.with_name(path.name + ".json")
+
+
+def texture_axis(
+    name: str,
+    unit: str,
+    first: float,
+    last: float,
+    size: int,
+    *,
+    along: str,
+    spacing: str = "linear",
+    mapping: str | None = None,
+) -> dict:
+    """Describe one texture axis for the sidecar's ``"axes"`` list.
+
+    Parameters
+    ----------
+    name : str
+        The quantity, e.g. ``"curvature"`` or ``"cos_theta"``.
+    unit : str
+        Its unit, e.g. ``"1/mm"``, ``"mm"``, ``"1"`` for a pure number.
+    first, last : float
+        Value at the centre of the first texel (index 0) and of the last (index ``size - 1``).
+    size : int
+        Number of texels along the axis, >= 1.
+    along : {"u", "v"}
+        ``"u"`` for columns (width), ``"v"`` for rows (height).
+    spacing : str, optional
+        ``"linear"`` (default): value = first + (last - first) * i / (size - 1). Any other word
+        (``"custom"``, ``"log"``, ...) requires ``mapping``.
+    mapping : str, optional
+        The formula from texel index or texture coordinate to the value, when not linear.
+
+    Returns
+    -------
+    dict
+        JSON-ready description with keys name, unit, along, size, first_texel_centre,
+        last_texel_centre, spacing, mapping.
+    """
+    if along not in ("u", "v"):
+        raise DermisError(f"axis {name!r}: along must be 'u' (columns) or 'v' (rows), not {along!r}")
+    if not isinstance(size, (int, np.integer)) or size < 1:
+        raise DermisError(f"axis {name!r}: size must be a positive integer, not {size!r}")
+    if not (math.isfinite(first) and math.isfinite(last)):
+        raise DermisError(f"axis {name!r}: first and last must be finite numbers")
+    if spacing != "linear" and not mapping:
+        raise DermisError(f"axis {name!r}: spacing {spacing!r} needs a mapping formula")
+    coordinate = "u = (i + 0.5) / width" if along == "u" else "v = (i + 0.5) / height"
+    if mapping is None:
+        mapping = (
+            f"{name} = first + (last - first) * i / (size - 1) at texel index i, "
+            f"whose centre is at {coordinate}"
+        )
+    return {
+        "name": name,
+        "unit": unit,
+        "along": along,
+        "size": int(size),
+        "first_texel_centre": float32_json(first),
+        "last_texel_centre": float32_json(last),
+        "spacing": spacing,
+        "mapping": mapping,
+    }
+
+
+def _json_ready(value, where: str):
+    """``value`` with NumPy arrays and scalars, tuples and profiles turned into JSON types."""
+    if hasattr(value, "to_dict") and callable(value.to_dict):
+        return _json_ready(value.to_dict(), where)
+    if isinstance(value, np.ndarray):
+        return _json_ready(value.tolist(), where)
+    if isinstance(value, np.generic):
+        return _json_ready(value.item(), where)
+    if isinstance(value, dict):
+        for key in value:
+            if not isinstance(key, str):
+                raise DermisError(f"metadata {where}: keys must be strings, not {key!r}")
+        return {key: _json_ready(item, f"{where}.{key}") for key, item in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_ready(item, f"{where}[{index}]") for index, item in enumerate(value)]
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            raise DermisError(f"metadata {where} is {value}; sidecars hold finite numbers only")
+        return value
+    if value is None or isinstance(value, (str, bool, int)):
+        return value
+    if isinstance(value, Path):
+        return value.as_posix()
+    raise DermisError(
+        f"metadata {where} has type {type(value).__name__}, which JSON cannot hold; "
+        "pass numbers, strings, lists, dicts or arrays"
+    )
+
+
+def build_sidecar(
+    file_name: str,
+    image: np.ndarray,
+    *,
+    format_details: dict,
+    encoding: str,
+    channels: list[str],
+    metadata: dict | None,
+) -> dict:
+    """The sidecar dictionary of one texture.
+
+    Parameters
+    ----------
+    file_name : str
+        The texture's file name (no folder: the sidecar sits beside it).
+    image : ndarray, shape (H, W, C), float32
+        The data as the caller gave it (before any channel expansion a format needs).
+    format_details : dict
+        What the format writer reports (name, container, pixel type, channels in the file, ...).
+    encoding : {"linear", "srgb"}
+    channels : list of str
+        Default meaning of each channel (``["R", "G", "B"]``); ``metadata["channels"]`` replaces
+        it when given.
+    metadata : dict or None
+        Added at the top level; a ``Profile`` anywhere inside is replaced by its ``to_dict()``.
+
+    Returns
+    -------
+    dict
+    """
+    from dermis import __version__
+
+    metadata = {} if metadata is None else metadata
+    if not isinstance(metadata, dict):
+        raise DermisError(f"metadata must be a dict, not {type(metadata).__name__}")
+    clashes = sorted(RESERVED_KEYS & set(metadata))
+    if clashes:
+        raise DermisError(f"metadata keys {clashes} are filled in by dermis; rename them")
+    extra = _json_ready(metadata, "metadata")
+    height, width, count = image.shape
+    meaning = extra.pop("channels", channels)
+    if not (
+        isinstance(meaning, list) and len(meaning) == count and all(isinstance(m, str) for m in meaning)
+    ):
+        raise DermisError(f"metadata 'channels' must be a list of {count} strings, one per channel")
+    flat = image.reshape(-1, count)
+    sidecar = {
+        "dermis_version": __version__,
+        "file": file_name,
+        "format": format_details,
+        "shape": {"height": height, "width": width, "channels": count},
+        "encoding": encoding,
+        "encoding_description": ENCODINGS[encoding],
+        "channels": meaning,
+        "value_range": {
+            "min": [float32_json(v) for v in flat.min(axis=0)],
+            "max": [float32_json(v) for v in flat.max(axis=0)],
+        },
+        "texel_mapping": TEXEL_MAPPING,
+    }
+    sidecar.update(extra)
+    return sidecar
+
+
+def sidecar_text(sidecar: dict) -> str:
+    """Deterministic JSON text of a sidecar: sorted keys, two-space indent, final newline."""
+    return json.dumps(sidecar, indent=2, sort_keys=True, allow_nan=False, ensure_ascii=False) + "\n"
+
+
+def read_sidecar(path) -> dict | None:
+    """The sidecar of texture ``path`` as a dict, or ``None`` when there is none.
+
+    Raises
+    ------
+    DermisError
+        If the sidecar exists but is not a JSON object.
+    """
+    location = sidecar_path(path)
+    try:
+        text = location.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        return None
+    except (OSError, UnicodeDecodeError) as error:
+        raise DermisError(f"cannot read sidecar {location}: {error}") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as error:
+        raise DermisError(f"malformed sidecar {location}: {error}") from None
+    if not isinstance(data, dict):
+        raise DermisError(f"malformed sidecar {location}: not a JSON object")
+    return data

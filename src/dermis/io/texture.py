@@ -1,0 +1,305 @@
+"""Writing and reading dermis textures: validation, format dispatch, sidecars, atomic writes.
+
+Array layout. A texture is float data of shape (H, W, C) with C in (1, 3, 4), channel last, row 0
+first in the file. Two shorter shapes are accepted for 1-D LUTs and written as images of height 1:
+(n, C) and (n,) (one channel). A single-channel 2-D image must therefore be passed as (H, W, 1).
+
+Colour encoding. Values are linear. ``encoding="srgb"`` is accepted only by the PNG formats, which
+then store the IEC 61966-2-1 encoded values and tag the file as sRGB; reading such a PNG decodes it
+back to linear. Other formats hold linear values only (OpenEXR, KTX2 and DDS float formats have no
+sRGB variant, and .npy is raw data).
+
+Every write builds the file's bytes in memory and hands them to
+:func:`dermis.io.atomic.atomic_write_bytes`; the sidecar is built (and so validated) before the
+texture is written and written after it.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from dermis.errors import DermisError
+from dermis.io.atomic import atomic_write_bytes, atomic_write_text
+from dermis.io.exr import channel_names, decode_exr, encode_exr
+from dermis.io.formats import FileFormat, find_format, format_for_path
+from dermis.io.npy import decode_npy, encode_npy
+from dermis.io.pngfile import decode_png, encode_png, png_encoding_tag
+from dermis.io.sidecar import build_sidecar, read_sidecar, sidecar_path, sidecar_text
+
+#: Largest finite half-float value (IEEE 754 binary16): 65504.
+CONSTANT_HALF_MAX = 65504.0
+
+_CHANNEL_MEANING = {1: ["value"], 3: ["R", "G", "B"], 4: ["R", "G", "B", "A"]}
+
+
+def as_image(array) -> np.ndarray:
+    """Validate texture data and return it as float32 of shape (H, W, C).
+
+    Parameters
+    ----------
+    array : array_like, shape (H, W, C), (n, C) or (n,)
+        Finite real numbers, C in (1, 3, 4). (n, C) and (n,) are 1-D LUTs, returned as (1, n, C).
+
+    Returns
+    -------
+    ndarray, shape (H, W, C), float32
+
+    Raises
+    ------
+    DermisError
+        For other shapes, empty arrays, non-numeric data, NaN, infinities or values too large for
+        float32.
+    """
+    try:
+        data = np.asarray(array)
+    except (TypeError, ValueError) as error:
+        raise DermisError(f"texture data is not an array of numbers: {error}") from None
+    if data.dtype.kind not in "fiu":
+        raise DermisError(f"texture data must be real numbers, not dtype {data.dtype}")
+    if data.ndim == 1:
+        data = data[None, :, None]
+    elif data.ndim == 2:
+        if data.shape[1] not in (1, 3, 4):
+            raise DermisError(
+                f"a 2-D array is a 1-D LUT of shape (n, C) with C in 1, 3, 4, but got {data.shape}; "
+                "pass a single-channel image as (H, W, 1)"
+            )
+        data = data[None, :, :]
+    elif data.ndim != 3:
+        raise DermisError(f"texture data must have shape (H, W, C), (n, C) or (n,), not {data.shape}")
+    height, width, channels = data.shape
+    if channels not in (1, 3, 4):
+        raise DermisError(f"textures have 1, 3 or 4 channels, not {channels} (shape {data.shape})")
+    if height == 0 or width == 0:
+        raise DermisError(f"texture data is empty (shape {data.shape})")
+    wide = data.astype(np.float64)
+    bad = ~np.isfinite(wide)
+    if bad.any():
+        where = tuple(int(i) for i in np.argwhere(bad)[0])
+        raise DermisError(
+            f"texture data has {int(bad.sum())} NaN or infinite values (first at index {where}); "
+            "fix the bake before writing"
+        )
+    single = wide.astype(np.float32)
+    if not np.isfinite(single).all():
+        raise DermisError("texture data has values beyond the float32 range (|v| > 3.4e38)")
+    return single
+
+
+def _require_linear(fmt: FileFormat, encoding: str) -> None:
+    if encoding != "linear":
+        raise DermisError(
+            f"format {fmt.name} holds linear values only; encoding='srgb' is for png16 and png8"
+        )
+
+
+def _require_half_range(fmt: FileFormat, image: np.ndarray) -> None:
+    peak = float(np.max(np.abs(image)))
+    if peak > CONSTANT_HALF_MAX:
+        raise DermisError(
+            f"format {fmt.name} stores half floats (largest 65504) but the data reaches {peak:g}; "
+            "use the float variant of the format"
+        )
+
+
+def _require_unit_range(fmt: FileFormat, image: np.ndarray) -> None:
+    low, high = float(image.min()), float(image.max())
+    if low < 0.0 or high > 1.0:
+        raise DermisError(
+            f"format {fmt.name} stores values in [0, 1] but the data spans [{low:g}, {high:g}]; "
+            "rescale it or use exr"
+        )
+
+
+def encode_texture(image: np.ndarray, fmt: FileFormat, encoding: str) -> tuple[bytes, dict]:
+    """File bytes of a validated image in format ``fmt``, and the format details for the sidecar.
+
+    Parameters
+    ----------
+    image : ndarray, shape (H, W, C), float32
+        As returned by :func:`as_image`.
+    fmt : FileFormat
+        A format of kind ``"texture"``.
+    encoding : {"linear", "srgb"}
+
+    Returns
+    -------
+    data : bytes
+    details : dict
+    """
+    channels = image.shape[2]
+    if fmt.name in ("exr-half", "exr-float"):
+        _require_linear(fmt, encoding)
+        pixel_type = fmt.name.removeprefix("exr-")
+        if pixel_type == "half":
+            _require_half_range(fmt, image)
+        details = {
+            "container": "OpenEXR",
+            "pixel_type": pixel_type,
+            "compression": "zip",
+            "channels_in_file": list(channel_names(channels)),
+        }
+        return encode_exr(image, pixel_type), details
+    if fmt.name in ("png16", "png8"):
+        _require_unit_range(fmt, image)
+        bitdepth = 16 if fmt.name == "png16" else 8
+        details = {
+            "container": "PNG",
+            "bit_depth": bitdepth,
+            "quantisation": f"round(v * {(1 << bitdepth) - 1}) of the encoded value",
+            "colour_type": {1: "greyscale", 3: "RGB", 4: "RGBA"}[channels],
+        }
+        return encode_png(image, bitdepth, encoding), details
+    if fmt.name == "npy":
+        _require_linear(fmt, encoding)
+        details = {"container": "NumPy .npy 1.0", "dtype": "<f4", "layout": "(H, W, C) C order"}
+        return encode_npy(image), details
+    raise DermisError(f"format {fmt.name} is not a texture format; use write_output")
+
+
+def _target_path(path, fmt: FileFormat) -> Path:
+    path = Path(path)
+    if path.suffix == "":
+        return path.with_name(path.name + fmt.extension)
+    if path.suffix.lower() != fmt.extension:
+        raise DermisError(
+            f"format {fmt.name} writes {fmt.extension} files but the path is {path}; "
+            f"rename it to {path.with_suffix(fmt.extension).name}"
+        )
+    return path
+
+
+def _resolve(path, format) -> FileFormat:
+    return format_for_path(path) if format is None else find_format(format)
+
+
+def _check_encoding(encoding: str) -> None:
+    if encoding not in ("linear", "srgb"):
+        raise DermisError(f"encoding must be 'linear' or 'srgb', not {encoding!r}")
+
+
+def write_texture(
+    path,
+    array,
+    *,
+    format: str | None = None,
+    encoding: str = "linear",
+    metadata: dict | None = None,
+    sidecar: bool = True,
+) -> Path:
+    """Write texture data to ``path`` (atomically) with a JSON sidecar ``<path>.json``.
+
+    Parameters
+    ----------
+    path : str or Path
+        Target file. Its suffix must match the format; a path without a suffix gets the format's.
+    array : array_like, shape (H, W, C), (n, C) or (n,)
+        Linear values, C in (1, 3, 4); 1-D LUTs become images of height 1.
+    format : str, optional
+        A name from :func:`dermis.io.list_formats` (``"exr-half"``, ``"png16"``, ...) or an
+        alias (``"exr"``, ``"png"``); by default inferred from the suffix.
+    encoding : {"linear", "srgb"}
+        ``"srgb"`` (PNG only) stores IEC 61966-2-1 encoded values in an sRGB-tagged file.
+    metadata : dict, optional
+        Extra sidecar entries: ``"profile"`` (a Profile or its dict), ``"texture"`` (what it is),
+        ``"axes"`` (see :func:`dermis.io.texture_axis`), ``"channels"`` (one name per channel).
+    sidecar : bool
+        Write ``<path>.json`` (default True).
+
+    Returns
+    -------
+    Path
+        The texture file written.
+
+    Raises
+    ------
+    DermisError
+        Bad data, unknown format, a suffix that does not match, values the format cannot hold,
+        metadata JSON cannot hold, or a folder that is missing or not writable.
+    """
+    fmt = _resolve(path, format)
+    if fmt.kind != "texture":
+        raise DermisError(f"format {fmt.name} is not a texture format; use write_output")
+    _check_encoding(encoding)
+    target = _target_path(path, fmt)
+    image = as_image(array)
+    data, details = encode_texture(image, fmt, encoding)
+    text = None
+    if sidecar:
+        record = build_sidecar(
+            target.name,
+            image,
+            format_details={"name": fmt.name, **details},
+            encoding=encoding,
+            channels=_CHANNEL_MEANING[image.shape[2]],
+            metadata=metadata,
+        )
+        text = sidecar_text(record)
+    atomic_write_bytes(target, data)
+    if text is not None:
+        atomic_write_text(sidecar_path(target), text)
+    return target
+
+
+def _read_bytes(path: Path) -> bytes:
+    try:
+        return path.read_bytes()
+    except FileNotFoundError:
+        raise DermisError(f"texture file not found: {path}") from None
+    except IsADirectoryError:
+        raise DermisError(f"{path} is a folder, not a texture file") from None
+    except OSError as error:
+        raise DermisError(f"cannot read {path}: {error.strerror}") from None
+
+
+def _png_encoding(data: bytes, sidecar: dict | None, path: Path) -> str:
+    tag = png_encoding_tag(data)
+    described = None if sidecar is None else sidecar.get("encoding")
+    if tag is not None and described is not None and tag != described:
+        raise DermisError(
+            f"{path} is tagged {tag} but its sidecar says {described}; one of them is stale"
+        )
+    return tag or described or "srgb"
+
+
+def read_texture(path) -> np.ndarray:
+    """Read a texture written by :func:`write_texture` as linear float32 data.
+
+    Parameters
+    ----------
+    path : str or Path
+        A .exr, .png, .npy file (its format from the suffix).
+
+    Returns
+    -------
+    ndarray, shape (H, W, C), float32
+        1-D LUTs come back with H = 1. PNGs tagged (or, if untagged, described by their sidecar)
+        as sRGB are decoded to linear; an untagged PNG without sidecar is taken as sRGB.
+
+    Raises
+    ------
+    DermisError
+        Missing or unreadable file, unknown suffix, or a sidecar that contradicts the file.
+    """
+    path = Path(path)
+    fmt = format_for_path(path)
+    if fmt.kind != "texture":
+        raise DermisError(f"{path}: read_texture reads textures, not {fmt.name} files")
+    data = _read_bytes(path)
+    sidecar = read_sidecar(path)
+    if fmt.extension == ".exr":
+        image, _ = decode_exr(data)
+    elif fmt.extension == ".png":
+        image, _ = decode_png(data, _png_encoding(data, sidecar, path))
+    else:
+        image, _ = decode_npy(data)
+    if sidecar is not None and isinstance(sidecar.get("shape"), dict):
+        shape = sidecar["shape"]
+        if (shape.get("height"), shape.get("width")) != image.shape[:2]:
+            raise DermisError(
+                f"{path} is {image.shape[1]}x{image.shape[0]} but its sidecar describes "
+                f"{shape.get('width')}x{shape.get('height')}; the sidecar is stale"
+            )
+    return image

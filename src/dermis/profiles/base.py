@@ -7,18 +7,44 @@ from a unit-power point of light entering a flat semi-infinite slab. Its integra
 Subclasses must implement :meth:`Profile.reflectance`, :meth:`Profile.total_reflectance`,
 :meth:`Profile.support_radius` and the JSON round trip (:meth:`to_dict`, ``from_dict``). Every other
 quantity has a numerical default here that subclasses replace with a closed form where one exists.
+
+Notes
+-----
+The numerical defaults are composite Gauss-Legendre rules, accurate to about 1e-12 relative for
+profiles that are smooth between their :meth:`Profile.breakpoints`:
+
+* radial integrals (:meth:`cdf`) use geometric panels (ratio 1.25) from 1e-9 of the support radius
+  up to it, so a lobe of any width between those scales is resolved;
+* the line integral substitutes y = c sinh(u) and splits u into panels no wider than 0.5, which
+  follow the profile's exponential or Gaussian fall-off on a logarithmic scale in r;
+* the inverse CDF is a safeguarded Newton iteration inside the panel that brackets the root.
 """
 
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from functools import cached_property
+
 import numpy as np
 
-#: Gauss-Legendre order used by the numerical defaults (nodes per integration panel).
-_GAUSS_ORDER = 64
+#: Gauss-Legendre nodes per integration panel of the numerical defaults.
+_PANEL_ORDER = 20
+
+#: Ratio between consecutive radial panel edges, and the smallest edge relative to the support.
+_RADIAL_RATIO = 1.25
+_RADIAL_START = 1e-9
+
+#: Widest panel (in u, where y = c sinh u) of the numerical line integral.
+_LINE_PANEL_WIDTH = 0.5
+
+#: Fraction of the total reflectance that the numerical defaults may leave beyond their range.
+_TAIL_TOLERANCE = 1e-15
+
+#: Points evaluated per vectorised block (bounds the memory of the defaults to a few tens of MB).
+_BLOCK = 256
 
 
-def _gauss_legendre(order: int = _GAUSS_ORDER) -> tuple[np.ndarray, np.ndarray]:
+def _gauss_legendre(order: int = _PANEL_ORDER) -> tuple[np.ndarray, np.ndarray]:
     """Gauss-Legendre nodes and weights on [0, 1]."""
     nodes, weights = np.polynomial.legendre.leggauss(order)
     return 0.5 * (nodes + 1.0), 0.5 * weights
@@ -37,6 +63,12 @@ def as_radius(r) -> np.ndarray:
     ndarray, shape (..., 1)
     """
     return np.asarray(r, dtype=np.float64)[..., None]
+
+
+def _blocks(size: int, block: int = _BLOCK):
+    """Slices that cover ``range(size)`` in blocks of ``block``."""
+    for start in range(0, size, block):
+        yield slice(start, min(start + block, size))
 
 
 class Profile(ABC):
@@ -78,6 +110,14 @@ class Profile(ABC):
         """
         return None
 
+    def breakpoints(self) -> np.ndarray:
+        """Radii (mm, shape (k,)) where R(r) is not smooth; the numerical defaults split there.
+
+        Analytic families have none; :class:`~dermis.profiles.tabulated.Tabulated` returns its
+        table's radii.
+        """
+        return np.empty(0)
+
     # ----------------------------------------------------------------------------- defaults
     def radial_density(self, r) -> np.ndarray:
         """2 pi r R(r): density of exit distance, per mm, shape (..., 3)."""
@@ -88,60 +128,84 @@ class Profile(ABC):
         """Int R(sqrt(c^2 + y^2)) dy over the whole line: what a ring or cylinder sees (1/mm).
 
         The default substitutes y = c sinh(u), which turns the integrand into the smooth
-        ``c cosh(u) R(c cosh(u))`` and removes the 1/r singularity some profiles have at r = 0.
+        ``c cosh(u) R(c cosh(u))`` and removes the 1/r singularity some profiles have at r = 0,
+        then integrates u from 0 to acosh((c + r_s) / c), r_s the support radius for 1e-15, on
+        panels no wider than 0.5 that also split at the profile's breakpoints.
 
         Parameters
         ----------
         c : array_like, shape (...)
-            Distance of the line from the point of entry, mm, > 0.
+            Distance of the line from the point of entry, mm, > 0 (values below 1e-12 mm are
+            raised to it).
 
         Returns
         -------
         ndarray, shape (..., 3)
         """
         c = np.maximum(np.asarray(c, dtype=np.float64), 1e-12)
-        r_max = float(np.max(self.support_radius(1e-12)))
+        flat = c.reshape(-1)
+        reach = float(np.max(self.support_radius(_TAIL_TOLERANCE)))
+        breaks = self.breakpoints()
         nodes, weights = _gauss_legendre()
-        u_max = np.arccosh(np.maximum(r_max / c, 1.0 + 1e-12))  # (...)
-        u = u_max[..., None] * nodes  # (..., q)
-        radius = c[..., None] * np.cosh(u)
-        values = radius[..., None] * self.reflectance(radius)  # (..., q, 3)
-        return 2.0 * u_max[..., None] * np.einsum("...qc,q->...c", values, weights)
+        out = np.empty((flat.size, 3))
+        for part in _blocks(flat.size):
+            distance = flat[part, None]  # (m, 1)
+            u_max = np.arccosh((distance + reach) / distance)  # (m, 1)
+            panels = int(np.ceil(float(np.max(u_max)) / _LINE_PANEL_WIDTH))
+            uniform = u_max * np.linspace(0.0, 1.0, panels + 1)  # (m, p + 1)
+            # Breakpoints inside the line's reach become panel edges; the rest collapse to empty
+            # panels at u = 0 or u = u_max.
+            split = np.arccosh(np.maximum(breaks[None, :] / distance, 1.0))
+            edges = np.sort(np.concatenate([uniform, np.minimum(split, u_max)], axis=1), axis=1)
+            lo, width = edges[:, :-1], np.diff(edges, axis=1)  # (m, panels)
+            u = lo[..., None] + width[..., None] * nodes  # (m, panels, q)
+            radius = distance[..., None] * np.cosh(u)
+            values = radius[..., None] * self.reflectance(radius)  # (m, panels, q, 3)
+            out[part] = 2.0 * np.einsum("mpqc,q,mp->mc", values, weights, width)
+        return out.reshape(c.shape + (3,))
 
     def cdf(self, r) -> np.ndarray:
         """Fraction of the total reflectance that exits within distance ``r`` mm, shape (..., 3)."""
         r = np.maximum(np.asarray(r, dtype=np.float64), 0.0)
-        nodes, weights = _gauss_legendre()
-        # Integrate on a geometric panel set so that sharp profiles near 0 are resolved.
         flat = r.reshape(-1)
-        edges = flat[:, None] * np.geomspace(1e-6, 1.0, 25)[None, :]
-        edges = np.concatenate([np.zeros((flat.size, 1)), edges], axis=1)
-        lo, hi = edges[:, :-1], edges[:, 1:]
-        points = lo[..., None] + (hi - lo)[..., None] * nodes  # (m, panels, q)
-        density = self.radial_density(points)  # (m, panels, q, 3)
-        mass = np.einsum("mpqc,q,mp->mc", density, weights, hi - lo)
+        edges, cumulative = self._radial_table
+        panel = np.clip(np.searchsorted(edges, flat, side="right") - 1, 0, edges.size - 1)
+        start = edges[panel]
+        mass = cumulative[panel] + self._panel_mass(start, flat)
         return (mass / self.total_reflectance()).reshape(r.shape + (3,))
 
     def inverse_cdf(self, u) -> np.ndarray:
         """Radius (mm) at which :meth:`cdf` reaches ``u`` in [0, 1), per channel, shape (..., 3).
 
-        The default brackets and bisects the monotone CDF to 1e-10 relative.
+        The default finds the panel of the radial table that brackets the root, then runs a
+        Newton iteration on :meth:`cdf` safeguarded by bisection, to 1e-13 relative.
         """
         u = np.clip(np.asarray(u, dtype=np.float64), 0.0, 1.0 - 1e-15)
-        hi = np.broadcast_to(self.support_radius(1e-12), u.shape + (3,)).copy()
-        lo = np.zeros_like(hi)
-        target = np.broadcast_to(u[..., None], hi.shape)
-        for _ in range(60):
-            mid = 0.5 * (lo + hi)
-            below = self._channel_cdf(mid) < target
-            lo = np.where(below, mid, lo)
-            hi = np.where(below, hi, mid)
-        return 0.5 * (lo + hi)
-
-    def _channel_cdf(self, radius: np.ndarray) -> np.ndarray:
-        """CDF at a per-channel radius array (..., 3): channel c of the result uses radius[..., c]."""
-        full = self.cdf(radius)  # (..., 3, 3): [..., i, c] = CDF_c(radius[..., i])
-        return np.diagonal(full, axis1=-2, axis2=-1)
+        flat = u.reshape(-1)
+        edges, _ = self._radial_table
+        total = self.total_reflectance()
+        table = self.cdf(edges)  # (k + 1, 3), through any closed form the subclass has
+        channels = np.arange(3)
+        panel = np.stack(
+            [np.searchsorted(table[:, ch], flat, side="right") - 1 for ch in channels], axis=1
+        )
+        panel = np.clip(panel, 0, edges.size - 2)  # (m, 3)
+        lo, hi = edges[panel], edges[panel + 1]
+        radius = np.where(flat[:, None] > 0.0, 0.5 * (lo + hi), 0.0)
+        for _ in range(100):
+            excess = self._channel_cdf(radius) - flat[:, None]
+            lo = np.where(excess < 0.0, radius, lo)
+            hi = np.where(excess > 0.0, radius, hi)
+            slope = self._channel_density(radius) / total
+            with np.errstate(divide="ignore", invalid="ignore"):
+                newton = radius - excess / slope
+            inside = np.isfinite(newton) & (newton > lo) & (newton < hi)
+            updated = np.where(inside, newton, 0.5 * (lo + hi))
+            settled = np.abs(updated - radius) <= 1e-13 * np.maximum(updated, 1e-300)
+            radius = updated
+            if np.all(settled | (excess == 0.0)):
+                break
+        return radius.reshape(u.shape + (3,))
 
     def transmittance(self, thickness) -> np.ndarray:
         """Light transmitted through a slab of ``thickness`` mm, per channel, shape (..., 3).
@@ -152,7 +216,41 @@ class Profile(ABC):
         """
         return self.total_reflectance() * (1.0 - self.cdf(thickness))
 
+    # ----------------------------------------------------------------------------- helpers
+    def _channel_cdf(self, radius: np.ndarray) -> np.ndarray:
+        """CDF at a per-channel radius array (..., 3): channel c of the result uses radius[..., c]."""
+        full = self.cdf(radius)  # (..., 3, 3): [..., i, c] = CDF_c(radius[..., i])
+        return np.diagonal(full, axis1=-2, axis2=-1)
+
+    def _channel_density(self, radius: np.ndarray) -> np.ndarray:
+        """Radial density at a per-channel radius array (..., 3), channel c at radius[..., c]."""
+        return np.diagonal(self.radial_density(radius), axis1=-2, axis2=-1)
+
+    def _panel_mass(self, start: np.ndarray, stop: np.ndarray) -> np.ndarray:
+        """Int_start^stop 2 pi r R(r) dr on one Gauss-Legendre panel; (m,) -> (m, 3)."""
+        nodes, weights = _gauss_legendre()
+        out = np.empty((start.size, 3))
+        for part in _blocks(start.size, 16 * _BLOCK):
+            lo, width = start[part], stop[part] - start[part]
+            density = self.radial_density(lo[:, None] + width[:, None] * nodes)  # (m, q, 3)
+            out[part] = width[:, None] * np.einsum("mqc,q->mc", density, weights)
+        return out
+
+    @cached_property
+    def _radial_table(self) -> tuple[np.ndarray, np.ndarray]:
+        """Panel edges (k + 1,) in mm from 0 to the support radius and the mass (k + 1, 3) within.
+
+        Profiles are immutable once built, so the table is computed once per instance.
+        """
+        reach = float(np.max(self.support_radius(_TAIL_TOLERANCE)))
+        count = int(np.ceil(np.log(1.0 / _RADIAL_START) / np.log(_RADIAL_RATIO))) + 1
+        geometric = reach * np.geomspace(_RADIAL_START, 1.0, count)
+        breaks = self.breakpoints()
+        edges = np.unique(np.concatenate([[0.0], geometric, breaks[(breaks > 0) & (breaks < reach)]]))
+        mass = self._panel_mass(edges[:-1], edges[1:])
+        cumulative = np.concatenate([np.zeros((1, 3)), np.cumsum(mass, axis=0)])
+        return edges, cumulative
+
     def __repr__(self) -> str:
         label = f" {self.name!r}" if self.name else ""
         return f"<{type(self).__name__}{label} A={np.round(self.total_reflectance(), 4).tolist()}>"
-

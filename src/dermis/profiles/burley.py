@@ -20,6 +20,7 @@ References
 from __future__ import annotations
 
 import numpy as np
+from scipy.special import k0e
 
 from dermis.errors import DermisError
 from dermis.profiles.base import Profile, as_radius
@@ -126,6 +127,19 @@ class Burley(Profile):
         r = as_radius(r)
         d = self.shape_distance
         return self.albedo * (np.exp(-r / d) + np.exp(-r / (3.0 * d))) / (4.0 * d)
+
+    def line_integrated(self, c) -> np.ndarray:
+        """A (K0(c/d) + K0(c/3d)) / (4 pi d), K0 the modified Bessel function, shape (..., 3).
+
+        Each exponential of the profile integrates along the line in closed form,
+        Int exp(-sqrt(c^2 + y^2)/s) / sqrt(c^2 + y^2) dy = 2 K0(c/s). Diverges logarithmically at
+        c = 0; ``c`` below 1e-12 mm is raised to it.
+        """
+        c = np.maximum(as_radius(c), 1e-12)
+        d = self.shape_distance
+        near, far = c / d, c / (3.0 * d)
+        bessel = k0e(near) * np.exp(-near) + k0e(far) * np.exp(-far)
+        return self.albedo * bessel / (4.0 * np.pi * d)
 
     def total_reflectance(self) -> np.ndarray:
         return self.albedo.copy()

@@ -1,7 +1,19 @@
 """Named profiles and the JSON files users keep their own in.
 
 A profile file is a JSON object with a ``"kind"`` (the family) and that family's parameters, as
-written by :func:`save_profile`; ``"format": "dermis-profile"`` and a ``"version"`` mark it.
+written by :func:`save_profile`; ``"format": "dermis-profile"`` and a ``"version"`` mark it:
+
+=================  ==========================================================================
+kind               parameters (lists are RGB unless said otherwise)
+=================  ==========================================================================
+``gaussian_sum``   ``variances_mm2`` (n,), ``weights_rgb`` (n, 3)
+``burley``         ``albedo_rgb`` and ``shape_distance_mm``, or ``mean_free_path_mm`` and ``fit``
+``dipole``         ``sigma_a_per_mm``, ``sigma_s_prime_per_mm``, ``eta`` (scalar or RGB)
+``tabulated``      ``radius_mm`` (n,), ``reflectance_rgb_per_mm2`` (n, 3)
+=================  ==========================================================================
+
+A ``.csv`` path (``radius_mm,r,g,b``) is read as a tabulated profile, see
+:mod:`dermis.profiles.tabulated`.
 """
 
 from __future__ import annotations
@@ -13,19 +25,25 @@ from typing import Callable
 from dermis.errors import DermisError
 from dermis.profiles.base import Profile
 from dermis.profiles.burley import Burley, profile_Burley2015_HDRP, profile_Burley2015_UE4
+from dermis.profiles.dipole import Dipole, profile_Jensen2001_skin1, profile_Jensen2001_skin2
 from dermis.profiles.gaussian_sum import GaussianSum, profile_dEon2007
+from dermis.profiles.tabulated import Tabulated
 
 #: Registered profiles by name: each value builds a fresh profile.
 REGISTRY: dict[str, Callable[[], Profile]] = {
     "dEon2007": profile_dEon2007,
     "burley-hdrp": profile_Burley2015_HDRP,
     "burley-ue4": profile_Burley2015_UE4,
+    "jensen-skin1": profile_Jensen2001_skin1,
+    "jensen-skin2": profile_Jensen2001_skin2,
 }
 
 #: Families by the ``"kind"`` written in profile files.
 FAMILIES: dict[str, type[Profile]] = {
     GaussianSum.kind: GaussianSum,
     Burley.kind: Burley,
+    Dipole.kind: Dipole,
+    Tabulated.kind: Tabulated,
 }
 
 FILE_FORMAT = "dermis-profile"
@@ -36,14 +54,21 @@ def from_dict(data: dict) -> Profile:
     """Build a profile from the dictionary that :meth:`Profile.to_dict` writes."""
     if not isinstance(data, dict):
         raise DermisError("a profile must be a JSON object")
+    if data.get("format", FILE_FORMAT) != FILE_FORMAT:
+        raise DermisError(f"not a dermis profile: format is {data.get('format')!r}, expected {FILE_FORMAT!r}")
+    version = data.get("version", FILE_VERSION)
+    if not isinstance(version, int) or version > FILE_VERSION:
+        raise DermisError(f"profile file version {version!r} is newer than this dermis reads ({FILE_VERSION})")
     kind = data.get("kind")
     if kind not in FAMILIES:
         raise DermisError(f"unknown profile kind {kind!r}; expected one of {', '.join(FAMILIES)}")
     try:
         return FAMILIES[kind].from_dict(data)
-    except (KeyError, TypeError, ValueError) as error:
-        if isinstance(error, DermisError):
-            raise
+    except DermisError:
+        raise
+    except KeyError as error:
+        raise DermisError(f"malformed {kind} profile: missing field {error}") from None
+    except (TypeError, ValueError) as error:
         raise DermisError(f"malformed {kind} profile: {error}") from None
 
 
@@ -75,8 +100,8 @@ def profile(name_or_path) -> Profile:
     Parameters
     ----------
     name_or_path : str, Path or Profile
-        A key of :data:`REGISTRY` (e.g. ``"dEon2007"``), a path to a profile file, or a profile
-        (returned as is).
+        A key of :data:`REGISTRY` (e.g. ``"dEon2007"``), a path to a profile ``.json`` file or a
+        ``radius_mm,r,g,b`` ``.csv`` table, or a profile (returned as is).
     """
     if isinstance(name_or_path, Profile):
         return name_or_path
@@ -84,6 +109,10 @@ def profile(name_or_path) -> Profile:
     if key in REGISTRY:
         return REGISTRY[key]()
     path = Path(key)
-    if path.suffix.lower() == ".json" or path.exists():
+    if path.suffix.lower() == ".csv":
+        return Tabulated.from_csv(path)
+    if path.suffix.lower() == ".json" or path.is_file():
         return load_profile(path)
-    raise DermisError(f"unknown profile {key!r}: use one of {', '.join(REGISTRY)} or a profile .json file")
+    raise DermisError(
+        f"unknown profile {key!r}: use one of {', '.join(REGISTRY)}, a profile .json file or a .csv table"
+    )

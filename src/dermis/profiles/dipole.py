@@ -1,0 +1,248 @@
+"""The classical dipole diffusion profile (Jensen et al. 2001).
+
+A point of light entering a semi-infinite medium is replaced by a real source at depth z_r below
+the surface and a negative, mirrored source at height z_v above it, which together satisfy the
+boundary condition of a surface with relative index of refraction eta. Per channel, with
+coefficients in 1/mm:
+
+    sigma_t' = sigma_a + sigma_s'            reduced extinction
+    alpha'   = sigma_s' / sigma_t'           reduced albedo
+    sigma_tr = sqrt(3 sigma_a sigma_t')      effective transport coefficient
+    F_dr     = -1.440/eta^2 + 0.710/eta + 0.668 + 0.0636 eta
+    A        = (1 + F_dr) / (1 - F_dr)
+    z_r      = 1 / sigma_t',   z_v = z_r (1 + 4A/3)
+    d_r      = sqrt(r^2 + z_r^2),   d_v = sqrt(r^2 + z_v^2)
+
+    R_d(r) = alpha' / (4 pi) [ z_r (sigma_tr d_r + 1) e^{-sigma_tr d_r} / d_r^3
+                             + z_v (sigma_tr d_v + 1) e^{-sigma_tr d_v} / d_v^3 ]
+
+Because d/dd (e^{-s d} / d) = -(s d + 1) e^{-s d} / d^2 and r dr = d dd, every quantity dermis
+needs has a closed form: the mass within radius r is
+alpha'/2 sum_{z in (z_r, z_v)} (e^{-sigma_tr z} - (z / d) e^{-sigma_tr d}), the total is
+alpha'/2 (e^{-sigma_tr z_r} + e^{-sigma_tr z_v}) (the total diffuse reflectance that Jensen et al.
+2001 give), and the line integral uses the modified Bessel function K1.
+
+References
+----------
+.. [1] Jensen, H. W., Marschner, S. R., Levoy, M., Hanrahan, P. (2001). A practical model for
+   subsurface light transport. SIGGRAPH 2001. The dipole diffuse reflectance R_d(r), the total
+   diffuse reflectance R_d, and the measured skin coefficients (figure 5, table of materials).
+.. [2] Groenhuis, R. A. J., Ferwerda, H. A., Ten Bosch, J. J. (1983). Scattering and absorption of
+   turbid materials determined from reflection measurements. Applied Optics 22(16). The fit of
+   F_dr (valid for eta >= 1) that [1]_ uses.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.special import k1e
+
+from dermis.errors import DermisError
+from dermis.profiles.base import Profile, as_radius
+
+#: Jensen et al. (2001, figure 5) measured skin, "Skin1": reduced scattering sigma_s' (1/mm, RGB).
+DATA_JENSEN2001_SKIN1_SIGMA_S_PRIME = np.array([0.74, 0.88, 1.01])
+#: Jensen et al. (2001, figure 5) measured skin, "Skin1": absorption sigma_a (1/mm, RGB).
+DATA_JENSEN2001_SKIN1_SIGMA_A = np.array([0.032, 0.17, 0.48])
+#: Jensen et al. (2001, figure 5) measured skin, "Skin2": reduced scattering sigma_s' (1/mm, RGB).
+DATA_JENSEN2001_SKIN2_SIGMA_S_PRIME = np.array([1.09, 1.59, 1.79])
+#: Jensen et al. (2001, figure 5) measured skin, "Skin2": absorption sigma_a (1/mm, RGB).
+DATA_JENSEN2001_SKIN2_SIGMA_A = np.array([0.013, 0.070, 0.145])
+
+#: Relative index of refraction dermis uses with the measured skin presets: 1.3, the value Jensen
+#: et al. (2001) assumed for their measured materials (skin is usually quoted as 1.3 to 1.4).
+CONSTANT_JENSEN2001_SKIN_ETA = 1.3
+
+#: Range of eta over which the polynomial fit of F_dr [2]_ is meaningful.
+ETA_RANGE = (1.0, 3.0)
+
+
+def diffuse_fresnel_reflectance(eta) -> np.ndarray:
+    """F_dr = -1.440/eta^2 + 0.710/eta + 0.668 + 0.0636 eta [2]_, for eta >= 1.
+
+    Parameters
+    ----------
+    eta : array_like, shape (...)
+        Relative index of refraction (medium over outside).
+
+    Returns
+    -------
+    ndarray, shape (...)
+        Average diffuse Fresnel reflectance at the boundary.
+    """
+    eta = np.asarray(eta, dtype=np.float64)
+    return -1.440 / eta**2 + 0.710 / eta + 0.668 + 0.0636 * eta
+
+
+def _rgb(value, what: str) -> np.ndarray:
+    try:
+        array = np.broadcast_to(np.asarray(value, dtype=np.float64), (3,)).copy()
+    except (TypeError, ValueError):
+        raise DermisError(f"{what} must be a number or three numbers (RGB), got {value!r}") from None
+    if not np.all(np.isfinite(array)):
+        raise DermisError(f"{what} must be finite, got {array.tolist()}")
+    return array
+
+
+class Dipole(Profile):
+    """Jensen et al.'s (2001) dipole diffusion profile for a semi-infinite medium.
+
+    Parameters
+    ----------
+    sigma_a : array_like, shape (3,) or scalar
+        Absorption coefficient per RGB channel, 1/mm, > 0.
+    sigma_s_prime : array_like, shape (3,) or scalar
+        Reduced scattering coefficient sigma_s (1 - g) per channel, 1/mm, > 0.
+    eta : array_like, shape (3,) or scalar
+        Relative index of refraction, in [1, 3] (the range of the F_dr fit).
+    name : str, optional
+        Label written into files.
+
+    Notes
+    -----
+    Transmittance uses the default A (1 - CDF(t)): the dipole describes a semi-infinite medium and
+    has no slab transmission of its own (that needs the multipole of Donner & Jensen 2005).
+    """
+
+    kind = "dipole"
+
+    def __init__(self, sigma_a, sigma_s_prime, eta=CONSTANT_JENSEN2001_SKIN_ETA, name: str = ""):
+        self.sigma_a = _rgb(sigma_a, "dipole sigma_a")
+        self.sigma_s_prime = _rgb(sigma_s_prime, "dipole sigma_s'")
+        self.eta = _rgb(eta, "dipole eta")
+        if np.any(self.sigma_a <= 0):
+            raise DermisError(f"dipole sigma_a must be > 0 per mm, got {self.sigma_a.tolist()}")
+        if np.any(self.sigma_s_prime <= 0):
+            raise DermisError(f"dipole sigma_s' must be > 0 per mm, got {self.sigma_s_prime.tolist()}")
+        if np.any(self.eta <= 0):
+            raise DermisError(f"dipole eta must be > 0, got {self.eta.tolist()}")
+        if np.any(self.eta < ETA_RANGE[0]) or np.any(self.eta > ETA_RANGE[1]):
+            raise DermisError(
+                f"dipole eta must lie in [{ETA_RANGE[0]}, {ETA_RANGE[1]}] (the range of the F_dr fit), "
+                f"got {self.eta.tolist()}"
+            )
+        self.name = name
+
+    # ----------------------------------------------------------------------------- derived
+    @property
+    def reduced_extinction(self) -> np.ndarray:
+        """sigma_t' = sigma_a + sigma_s', 1/mm, shape (3,)."""
+        return self.sigma_a + self.sigma_s_prime
+
+    @property
+    def reduced_albedo(self) -> np.ndarray:
+        """alpha' = sigma_s' / sigma_t', shape (3,)."""
+        return self.sigma_s_prime / self.reduced_extinction
+
+    @property
+    def effective_transport(self) -> np.ndarray:
+        """sigma_tr = sqrt(3 sigma_a sigma_t'), 1/mm, shape (3,)."""
+        return np.sqrt(3.0 * self.sigma_a * self.reduced_extinction)
+
+    @property
+    def source_depths(self) -> tuple[np.ndarray, np.ndarray]:
+        """(z_r, z_v) in mm, each shape (3,): depth of the real source, height of the virtual one."""
+        fresnel = diffuse_fresnel_reflectance(self.eta)
+        boundary = (1.0 + fresnel) / (1.0 - fresnel)
+        z_r = 1.0 / self.reduced_extinction
+        return z_r, z_r * (1.0 + 4.0 * boundary / 3.0)
+
+    # ----------------------------------------------------------------------------- profile
+    def reflectance(self, r) -> np.ndarray:
+        r = as_radius(r)
+        sigma = self.effective_transport
+        total = 0.0
+        for z in self.source_depths:
+            d = np.sqrt(r * r + z * z)
+            total = total + z * (sigma * d + 1.0) * np.exp(-sigma * d) / d**3
+        return self.reduced_albedo / (4.0 * np.pi) * total
+
+    def total_reflectance(self) -> np.ndarray:
+        """alpha'/2 (1 + e^{-4/3 A sqrt(3(1 - alpha'))}) e^{-sqrt(3(1 - alpha'))} [1]_, shape (3,)."""
+        sigma = self.effective_transport
+        z_r, z_v = self.source_depths
+        return 0.5 * self.reduced_albedo * (np.exp(-sigma * z_r) + np.exp(-sigma * z_v))
+
+    def _tail(self, r) -> np.ndarray:
+        """Reflected light beyond radius r, alpha'/2 sum_z (z/d) e^{-sigma_tr d}, shape (..., 3)."""
+        r = as_radius(r)
+        sigma = self.effective_transport
+        out = 0.0
+        for z in self.source_depths:
+            d = np.sqrt(r * r + z * z)
+            out = out + z / d * np.exp(-sigma * d)
+        return 0.5 * self.reduced_albedo * out
+
+    def cdf(self, r) -> np.ndarray:
+        """Closed form; each source's share e^{-s z} - (z/d) e^{-s d} is taken without cancellation."""
+        r = np.maximum(as_radius(r), 0.0)
+        sigma = self.effective_transport
+        mass = 0.0
+        for z in self.source_depths:
+            # (z/d) e^{-s (d - z)} = exp(-log1p(r^2/z^2)/2 - s r^2 / (d + z)), so the share is
+            # -expm1 of that exponent times e^{-s z}.
+            d = np.sqrt(r * r + z * z)
+            exponent = -0.5 * np.log1p((r / z) ** 2) - sigma * r * r / (d + z)
+            mass = mass - np.exp(-sigma * z) * np.expm1(exponent)
+        return 0.5 * self.reduced_albedo * mass / self.total_reflectance()
+
+    def line_integrated(self, c) -> np.ndarray:
+        """Closed form alpha'/(2 pi) sum_z z sigma_tr K1(sigma_tr rho) / rho, rho = sqrt(c^2 + z^2).
+
+        From Int (s d + 1) e^{-s d} / d^3 dy = 2 s K1(s rho) / rho along a line at distance rho
+        from the source, K1 the modified Bessel function of the second kind; finite at c = 0.
+        """
+        c = as_radius(c)
+        sigma = self.effective_transport
+        total = 0.0
+        for z in self.source_depths:
+            rho = np.sqrt(c * c + z * z)
+            total = total + z * sigma * k1e(sigma * rho) * np.exp(-sigma * rho) / rho
+        return self.reduced_albedo / (2.0 * np.pi) * total
+
+    def support_radius(self, tolerance: float = 1e-9) -> np.ndarray:
+        """Bisection of the closed-form tail; the start uses tail <= 2 e^{-sigma_tr r} / sum."""
+        sigma = self.effective_transport
+        z_r, z_v = self.source_depths
+        weight = np.exp(-sigma * z_r) + np.exp(-sigma * z_v)
+        hi = np.log(2.0 / (tolerance * weight)) / sigma
+        lo = np.zeros(3)
+        target = tolerance * self.total_reflectance()
+        for _ in range(100):
+            mid = 0.5 * (lo + hi)
+            beyond = np.diagonal(self._tail(mid)) > target
+            lo = np.where(beyond, mid, lo)
+            hi = np.where(beyond, hi, mid)
+        return hi
+
+    def to_dict(self) -> dict:
+        return {
+            "kind": self.kind,
+            "name": self.name,
+            "sigma_a_per_mm": self.sigma_a.tolist(),
+            "sigma_s_prime_per_mm": self.sigma_s_prime.tolist(),
+            "eta": self.eta.tolist(),
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "Dipole":
+        return cls(
+            data["sigma_a_per_mm"], data["sigma_s_prime_per_mm"],
+            data.get("eta", CONSTANT_JENSEN2001_SKIN_ETA), name=data.get("name", ""),
+        )
+
+
+def profile_Jensen2001_skin1() -> Dipole:
+    """Jensen et al.'s (2001) measured "Skin1", eta = 1.3, registered as ``"jensen-skin1"``."""
+    return Dipole(
+        DATA_JENSEN2001_SKIN1_SIGMA_A, DATA_JENSEN2001_SKIN1_SIGMA_S_PRIME,
+        CONSTANT_JENSEN2001_SKIN_ETA, name="jensen-skin1",
+    )
+
+
+def profile_Jensen2001_skin2() -> Dipole:
+    """Jensen et al.'s (2001) measured "Skin2", eta = 1.3, registered as ``"jensen-skin2"``."""
+    return Dipole(
+        DATA_JENSEN2001_SKIN2_SIGMA_A, DATA_JENSEN2001_SKIN2_SIGMA_S_PRIME,
+        CONSTANT_JENSEN2001_SKIN_ETA, name="jensen-skin2",
+    )

@@ -1,0 +1,245 @@
+"""Measured diffusion profiles: R(r) per channel given at a table of radii.
+
+Interpolation is log-linear in R (each segment an exponential R_i exp(k (r - r_i)), the shape of
+a diffusion tail), or linear where one end of a segment is zero; the profile holds R(r_0) between
+r = 0 and the first radius r_0 and is zero beyond the last radius. Both choices keep R
+non-negative and continuous, and make every integral exact: the mass of an exponential segment is
+Int (r_i + s) e^{k s} ds in closed form, so the CDF, the total reflectance and the transmittance
+have no quadrature error. The line integral uses the generic numerics of
+:class:`~dermis.profiles.base.Profile`, split at the table's radii.
+
+CSV format (:meth:`Tabulated.from_csv`)
+---------------------------------------
+UTF-8 text; the first non-comment line is the header ``radius_mm,r,g,b``; every other line holds
+four numbers: the radius in mm and R(r) for red, green and blue in 1/mm^2 (exitance per unit area
+for a unit-power input, linear). Lines starting with ``#`` and blank lines are ignored. Radii must
+increase strictly and start at >= 0, values must be finite and >= 0, each channel needs a positive
+value, at least :data:`MIN_ROWS` rows, and the total reflectance of each channel must not exceed 1
+(scale relative measurements first).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from pathlib import Path
+
+import numpy as np
+
+from dermis.errors import DermisError
+from dermis.profiles.base import Profile, as_radius
+
+#: Fewest rows a table may have.
+MIN_ROWS = 4
+
+#: Header a profile CSV must start with.
+CSV_HEADER = ("radius_mm", "r", "g", "b")
+
+#: Largest total reflectance accepted, allowing for rounding in the file.
+_MAX_TOTAL = 1.0 + 1e-6
+
+
+def _exp_moment0(x: np.ndarray) -> np.ndarray:
+    """Int_0^1 e^{x t} dt = expm1(x) / x, stable at x = 0."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out = np.expm1(x) / x
+    return np.where(np.abs(x) < 1e-8, 1.0 + 0.5 * x, out)
+
+
+def _exp_moment1(x: np.ndarray) -> np.ndarray:
+    """Int_0^1 t e^{x t} dt = (e^x (x - 1) + 1) / x^2, by its Taylor series where |x| < 0.1."""
+    series = np.zeros_like(x)
+    term = np.ones_like(x)
+    for n in range(12):  # sum x^n / (n! (n + 2)); 12 terms reach 1e-17 at |x| = 0.1
+        series = series + term / (n + 2)
+        term = term * x / (n + 1)
+    small = np.abs(x) < 0.1
+    safe = np.where(small, 1.0, x)
+    closed = (np.exp(safe) * (safe - 1.0) + 1.0) / (safe * safe)
+    return np.where(small, series, closed)
+
+
+class Tabulated(Profile):
+    """A profile interpolated from a table, for measured data.
+
+    Parameters
+    ----------
+    radius : array_like, shape (n,)
+        Radii in mm, strictly increasing, >= 0, n >= :data:`MIN_ROWS`.
+    values : array_like, shape (n, 3)
+        R(r) per RGB channel in 1/mm^2, finite and >= 0.
+    name : str, optional
+        Label written into files.
+    """
+
+    kind = "tabulated"
+
+    def __init__(self, radius, values, name: str = ""):
+        try:
+            radius = np.asarray(radius, dtype=np.float64)
+            values = np.asarray(values, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise DermisError("a tabulated profile needs numbers for its radii and values") from None
+        if radius.ndim != 1 or values.shape != (radius.size, 3):
+            raise DermisError(
+                f"a tabulated profile needs radii of shape (n,) and values of shape (n, 3), got "
+                f"{radius.shape} and {values.shape}"
+            )
+        if radius.size < MIN_ROWS:
+            raise DermisError(f"a tabulated profile needs at least {MIN_ROWS} rows, got {radius.size}")
+        if not np.all(np.isfinite(radius)) or radius[0] < 0:
+            raise DermisError("tabulated radii must be finite and >= 0 mm")
+        if np.any(np.diff(radius) <= 0):
+            row = int(np.argmax(np.diff(radius) <= 0)) + 1
+            raise DermisError(
+                f"tabulated radii must increase strictly: row {row + 1} ({radius[row]} mm) does not "
+                f"exceed row {row} ({radius[row - 1]} mm)"
+            )
+        if not np.all(np.isfinite(values)) or np.any(values < 0):
+            raise DermisError("tabulated values must be finite and >= 0")
+        if np.any(values.max(axis=0) <= 0):
+            raise DermisError("every channel of a tabulated profile needs at least one positive value")
+        self.radius = radius
+        self.values = values
+        self.name = name
+        start, stop = values[:-1], values[1:]
+        self._exponential = (start > 0) & (stop > 0)  # (n - 1, 3)
+        width = np.diff(radius)[:, None]
+        with np.errstate(divide="ignore"):
+            self._rate = np.where(self._exponential, np.log(np.where(self._exponential, stop / start, 1.0)) / width, 0.0)
+        self._slope = (stop - start) / width
+        self._segment_mass = self._mass_from_start(np.arange(radius.size - 1)[:, None], width)
+        self._cumulative = np.concatenate(
+            [[np.pi * values[0] * radius[0] ** 2], np.pi * values[0] * radius[0] ** 2 + np.cumsum(self._segment_mass, axis=0)]
+        )  # (n, 3): mass within radius[i]
+        total = self._cumulative[-1]
+        if np.any(total > _MAX_TOTAL):
+            raise DermisError(
+                f"the table's total reflectance {np.round(total, 4).tolist()} exceeds 1; scale the "
+                f"values (R is per unit input power, so 2 pi Int r R dr must be <= 1 per channel)"
+            )
+
+    # ----------------------------------------------------------------------------- files
+    @classmethod
+    def from_csv(cls, path, name: str | None = None) -> "Tabulated":
+        """Read a ``radius_mm,r,g,b`` CSV (see the module docstring); ``name`` defaults to the stem."""
+        path = Path(path)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except FileNotFoundError:
+            raise DermisError(f"profile CSV not found: {path}") from None
+        except (OSError, UnicodeDecodeError) as error:
+            raise DermisError(f"cannot read profile CSV {path}: {error}") from None
+        radius, values = parse_csv(text, source=str(path))
+        return cls(radius, values, name=path.stem if name is None else name)
+
+    def to_csv(self) -> str:
+        """The table as CSV text in the format :meth:`from_csv` reads."""
+        lines = [",".join(CSV_HEADER)]
+        lines += [f"{r!r},{v[0]!r},{v[1]!r},{v[2]!r}" for r, v in zip(self.radius.tolist(), self.values.tolist())]
+        return "\n".join(lines) + "\n"
+
+    def to_dict(self) -> dict:
+        return {
+            "kind": self.kind,
+            "name": self.name,
+            "radius_mm": self.radius.tolist(),
+            "reflectance_rgb_per_mm2": self.values.tolist(),
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "Tabulated":
+        return cls(data["radius_mm"], data["reflectance_rgb_per_mm2"], name=data.get("name", ""))
+
+    # ----------------------------------------------------------------------------- profile
+    def breakpoints(self) -> np.ndarray:
+        return self.radius.copy()
+
+    def _segment(self, r: np.ndarray) -> np.ndarray:
+        """Index of the segment holding each radius (clipped to the table), shape like ``r``."""
+        return np.clip(np.searchsorted(self.radius, r, side="right") - 1, 0, self.radius.size - 2)
+
+    def reflectance(self, r) -> np.ndarray:
+        r = np.asarray(r, dtype=np.float64)
+        index = self._segment(r)[..., None]  # (..., 1)
+        channels = np.arange(3)
+        offset = np.clip(r[..., None] - self.radius[index], 0.0, None)  # 0 before the first radius
+        start = self.values[index, channels]
+        exponential = start * np.exp(self._rate[index, channels] * offset)
+        linear = start + self._slope[index, channels] * offset
+        inside = np.where(self._exponential[index, channels], exponential, linear)
+        return np.where(r[..., None] <= self.radius[-1], inside, 0.0)
+
+    def _mass_from_start(self, index: np.ndarray, span: np.ndarray) -> np.ndarray:
+        """Int_{r_i}^{r_i + s} 2 pi r R(r) dr inside segment i, exact; index, span shape (..., 3)."""
+        channels = np.arange(3)
+        r0 = self.radius[index]
+        start = self.values[index, channels]
+        x = self._rate[index, channels] * span
+        exponential = start * span * (r0 * _exp_moment0(x) + span * _exp_moment1(x))
+        slope = self._slope[index, channels]
+        linear = r0 * start * span + (start + r0 * slope) * span**2 / 2.0 + slope * span**3 / 3.0
+        return 2.0 * np.pi * np.where(self._exponential[index, channels], exponential, linear)
+
+    def _mass_within(self, r: np.ndarray) -> np.ndarray:
+        """Exact mass within radius r, shape (..., 3) from r of shape (..., 3) (per channel)."""
+        r = np.clip(r, 0.0, self.radius[-1])
+        index = self._segment(r)
+        span = np.clip(r - self.radius[index], 0.0, None)
+        core = np.pi * self.values[0] * np.minimum(r, self.radius[0]) ** 2
+        before = np.where(r > self.radius[0], self._cumulative[index, np.arange(3)] - self._cumulative[0], 0.0)
+        return core + before + np.where(r > self.radius[0], self._mass_from_start(index, span), 0.0)
+
+    def total_reflectance(self) -> np.ndarray:
+        return self._cumulative[-1].copy()
+
+    def _channel_cdf(self, radius: np.ndarray) -> np.ndarray:
+        return self._mass_within(radius) / self.total_reflectance()
+
+    def cdf(self, r) -> np.ndarray:
+        r = np.broadcast_to(np.maximum(as_radius(r), 0.0), np.shape(r) + (3,))
+        return self._mass_within(r) / self.total_reflectance()
+
+    def support_radius(self, tolerance: float = 1e-9) -> np.ndarray:
+        """The smallest table radius beyond which at most ``tolerance`` of A remains, shape (3,)."""
+        remaining = 1.0 - self._cumulative / self._cumulative[-1]  # (n, 3)
+        first = np.argmax(remaining <= tolerance, axis=0)
+        return self.radius[first]
+
+
+def parse_csv(text: str, source: str = "profile CSV") -> tuple[np.ndarray, np.ndarray]:
+    """Parse ``radius_mm,r,g,b`` CSV text into radii (n,) in mm and values (n, 3) in 1/mm^2.
+
+    Raises
+    ------
+    DermisError
+        Naming the line that is wrong: missing or different header, a row without four numbers.
+    """
+    rows: list[list[float]] = []
+    header_seen = False
+    for number, fields in enumerate(csv.reader(io.StringIO(text)), start=1):
+        cells = [cell.strip() for cell in fields]
+        if not cells or all(cell == "" for cell in cells) or cells[0].startswith("#"):
+            continue
+        if not header_seen:
+            if tuple(cell.lower() for cell in cells) != CSV_HEADER:
+                raise DermisError(
+                    f"{source}: line {number} must be the header {','.join(CSV_HEADER)}, got {','.join(cells)!r}"
+                )
+            header_seen = True
+            continue
+        if len(cells) != 4:
+            raise DermisError(f"{source}: line {number} needs 4 numbers (radius_mm,r,g,b), got {len(cells)} fields")
+        try:
+            rows.append([float(cell) for cell in cells])
+        except ValueError:
+            raise DermisError(f"{source}: line {number} is not four numbers: {','.join(cells)!r}") from None
+    if not header_seen:
+        raise DermisError(f"{source}: empty; expected the header {','.join(CSV_HEADER)} and rows")
+    if len(rows) < MIN_ROWS:
+        raise DermisError(f"{source}: needs at least {MIN_ROWS} rows of data, got {len(rows)}")
+    table = np.array(rows)
+    bad = ~np.all(np.isfinite(table), axis=1) | np.any(table[:, 1:] < 0, axis=1)
+    if np.any(bad):
+        raise DermisError(f"{source}: data row {int(np.argmax(bad)) + 1} has a value that is not finite or is negative")
+    return table[:, 0], table[:, 1:]

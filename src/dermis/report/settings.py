@@ -1,0 +1,73 @@
+"""The settings of one demo run: every size and sample count in one place, written into the report.
+
+``DemoSettings.full()`` is what ``dermis demo`` uses (sized to finish within a few minutes on two
+cores with no GPU); ``DemoSettings.quick()`` is the same report at sizes small enough for tests.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+
+@dataclass(frozen=True)
+class DemoSettings:
+    """Sizes, sample counts and the comparison grid of a demo run.
+
+    Attributes
+    ----------
+    profile : str
+        Registered profile name or profile file baked into the kit and used for every comparison.
+    lut_size : int
+        Width and height of the pre-integrated LUTs shown and used by the error models (texels).
+    kappa_max : float
+        Largest curvature of the LUTs, 1/mm.
+    zh_width : int
+        Curvature samples of the ZH LUT.
+    render_size : int
+        Width and height of each rendered frame (pixels).
+    reference_size : int
+        Width and height of the ground-truth sphere images (pixels).
+    radii_mm : tuple of float
+        Sphere radii of the error tables, mm.
+    light_angles_deg : tuple of float
+        Angles between the view direction and the light, degrees.
+    random_walk_photons : int
+        Photons of the volumetric Monte Carlo reference per configuration.
+    """
+
+    profile: str = "dEon2007"
+    lut_size: int = 256
+    kappa_max: float = 0.5
+    zh_width: int = 256
+    render_size: int = 256
+    reference_size: int = 96
+    radii_mm: tuple[float, ...] = (2.0, 5.0, 10.0, 25.0, 80.0)
+    light_angles_deg: tuple[float, ...] = (0.0, 45.0, 90.0, 135.0)
+    random_walk_photons: int = 400_000
+    compare_modes: tuple[str, ...] = field(
+        default=("lambert", "ue4_preintegrated", "preintegrated", "preintegrated_normal_blur", "ssss")
+    )
+
+    @classmethod
+    def full(cls, profile: str = "dEon2007") -> "DemoSettings":
+        """The settings ``dermis demo`` runs with."""
+        return cls(profile=profile)
+
+    @classmethod
+    def quick(cls, profile: str = "dEon2007") -> "DemoSettings":
+        """Small sizes for tests: the same report, built in seconds."""
+        return cls(
+            profile=profile,
+            lut_size=32,
+            zh_width=32,
+            render_size=64,
+            reference_size=24,
+            radii_mm=(2.0, 10.0, 80.0),
+            light_angles_deg=(0.0, 90.0),
+            random_walk_photons=20_000,
+        )
+
+    def as_rows(self) -> list[list]:
+        """(name, value) rows for the report's settings table."""
+        return [[name, ", ".join(map(str, value)) if isinstance(value, tuple) else value]
+                for name, value in asdict(self).items()]

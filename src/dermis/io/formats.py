@@ -44,6 +44,10 @@ FORMATS: dict[str, FileFormat] = {
         FileFormat("exr-half", ".exr", "OpenEXR, 16-bit half float, ZIP compressed", "texture"),
         FileFormat("png16", ".png", "PNG, 16 bits per channel, linear or sRGB, values in [0, 1]", "texture"),
         FileFormat("png8", ".png", "PNG, 8 bits per channel (only when asked: too coarse for LUTs)", "texture"),
+        FileFormat("ktx2-half", ".ktx2", "KTX 2.0, VK_FORMAT_R16G16B16A16_SFLOAT (RGBA half)", "texture"),
+        FileFormat("ktx2-float", ".ktx2", "KTX 2.0, VK_FORMAT_R32G32B32A32_SFLOAT (RGBA float)", "texture"),
+        FileFormat("dds-half", ".dds", "DDS with DX10 header, DXGI_FORMAT_R16G16B16A16_FLOAT", "texture"),
+        FileFormat("dds-float", ".dds", "DDS with DX10 header, DXGI_FORMAT_R32G32B32A32_FLOAT", "texture"),
         FileFormat("npy", ".npy", "NumPy array, float32, shape (H, W, C)", "texture"),
         FileFormat("json", ".json", "JSON numbers with shape, axes and metadata", "table"),
         FileFormat("glsl", ".glsl", "GLSL constant array (at most 4096 texels)", "shader"),
@@ -52,14 +56,22 @@ FORMATS: dict[str, FileFormat] = {
 }
 
 #: Short names and the canonical format each stands for.
-ALIASES = {"exr": "exr-float", "png": "png16"}
+ALIASES = {"exr": "exr-float", "png": "png16", "ktx2": "ktx2-half", "dds": "dds-half"}
 
 #: The format used for each file suffix when no format is named.
-BY_EXTENSION = {".exr": "exr-float", ".png": "png16", ".npy": "npy", ".json": "json",
-                ".glsl": "glsl", ".hlsl": "hlsl"}
+BY_EXTENSION = {
+    ".exr": "exr-float",
+    ".png": "png16",
+    ".ktx2": "ktx2-half",
+    ".dds": "dds-half",
+    ".npy": "npy",
+    ".json": "json",
+    ".glsl": "glsl",
+    ".hlsl": "hlsl",
+}
 
 #: The choices of ``dermis bake --format``.
-CLI_FORMATS = ("exr", "png16", "png8", "npy", "json", "glsl", "hlsl")
+CLI_FORMATS = ("exr", "png16", "png8", "ktx2", "dds", "npy", "json", "glsl", "hlsl")
 
 
 def list_formats() -> list[FileFormat]:

@@ -22,8 +22,12 @@ import numpy as np
 
 from dermis.errors import DermisError
 from dermis.io.atomic import atomic_write_bytes, atomic_write_text
+from dermis.io.dds import PIXEL_TYPES as DDS_PIXEL_TYPES
+from dermis.io.dds import decode_dds, encode_dds
 from dermis.io.exr import channel_names, decode_exr, encode_exr
 from dermis.io.formats import FileFormat, find_format, format_for_path
+from dermis.io.ktx2 import PIXEL_TYPES as KTX2_PIXEL_TYPES
+from dermis.io.ktx2 import decode_ktx2, encode_ktx2
 from dermis.io.npy import decode_npy, encode_npy
 from dermis.io.pngfile import decode_png, encode_png, png_encoding_tag
 from dermis.io.sidecar import build_sidecar, read_sidecar, sidecar_path, sidecar_text
@@ -32,6 +36,36 @@ from dermis.io.sidecar import build_sidecar, read_sidecar, sidecar_path, sidecar
 CONSTANT_HALF_MAX = 65504.0
 
 _CHANNEL_MEANING = {1: ["value"], 3: ["R", "G", "B"], 4: ["R", "G", "B", "A"]}
+
+# What RGBA-only formats (KTX2, DDS) do with data of fewer channels, as the sidecar says it.
+_EXPANSION = {
+    1: "the one channel is copied to R, G and B; A = 1",
+    3: "A = 1 added",
+    4: None,
+}
+_VK_FORMAT_NAMES = {97: "VK_FORMAT_R16G16B16A16_SFLOAT", 109: "VK_FORMAT_R32G32B32A32_SFLOAT"}
+_DXGI_FORMAT_NAMES = {10: "DXGI_FORMAT_R16G16B16A16_FLOAT", 2: "DXGI_FORMAT_R32G32B32A32_FLOAT"}
+
+
+def expand_to_rgba(image: np.ndarray) -> np.ndarray:
+    """RGBA version of an image for RGBA-only formats.
+
+    Parameters
+    ----------
+    image : ndarray, shape (H, W, C), float32, C in (1, 3, 4)
+
+    Returns
+    -------
+    ndarray, shape (H, W, 4), float32
+        One channel is replicated to R, G, B (so the texture reads as grey, and ``.r`` is the
+        value); A = 1 when the data has no fourth channel.
+    """
+    channels = image.shape[2]
+    if channels == 4:
+        return image
+    colour = np.repeat(image, 3, axis=2) if channels == 1 else image
+    alpha = np.ones(image.shape[:2] + (1,), dtype=np.float32)
+    return np.concatenate([colour, alpha], axis=2)
 
 
 def as_image(array) -> np.ndarray:
@@ -152,6 +186,36 @@ def encode_texture(image: np.ndarray, fmt: FileFormat, encoding: str) -> tuple[b
             "colour_type": {1: "greyscale", 3: "RGB", 4: "RGBA"}[channels],
         }
         return encode_png(image, bitdepth, encoding), details
+    if fmt.name in ("ktx2-half", "ktx2-float", "dds-half", "dds-float"):
+        _require_linear(fmt, encoding)
+        container, pixel_type = fmt.name.split("-")
+        if pixel_type == "half":
+            _require_half_range(fmt, image)
+        rgba = expand_to_rgba(image)
+        details = {
+            "pixel_type": pixel_type,
+            "channels_in_file": ["R", "G", "B", "A"],
+            "expanded_to_rgba": _EXPANSION[channels],
+        }
+        if container == "ktx2":
+            from dermis import __version__
+
+            vk_format = KTX2_PIXEL_TYPES[pixel_type][0]
+            details |= {
+                "container": "KTX 2.0",
+                "vk_format": vk_format,
+                "vk_format_name": _VK_FORMAT_NAMES[vk_format],
+                "key_value": {"KTXorientation": "rd", "KTXwriter": f"dermis {__version__}"},
+            }
+            return encode_ktx2(rgba, pixel_type, details["key_value"]["KTXwriter"]), details
+        dxgi_format = DDS_PIXEL_TYPES[pixel_type][0]
+        details |= {
+            "container": "DDS (DX10 header)",
+            "dxgi_format": dxgi_format,
+            "dxgi_format_name": _DXGI_FORMAT_NAMES[dxgi_format],
+            "alpha_mode": "opaque" if channels != 4 else "custom",
+        }
+        return encode_dds(rgba, pixel_type, alpha_is_opaque=channels != 4), details
     if fmt.name == "npy":
         _require_linear(fmt, encoding)
         details = {"container": "NumPy .npy 1.0", "dtype": "<f4", "layout": "(H, W, C) C order"}
@@ -264,18 +328,29 @@ def _png_encoding(data: bytes, sidecar: dict | None, path: Path) -> str:
     return tag or described or "srgb"
 
 
+def _undo_expansion(rgba: np.ndarray, sidecar: dict | None) -> np.ndarray:
+    """The channels the data had before :func:`expand_to_rgba`, when the sidecar says so."""
+    if sidecar is None:
+        return rgba
+    channels = sidecar.get("shape", {}).get("channels")
+    if channels in (1, 3) and sidecar.get("format", {}).get("expanded_to_rgba"):
+        return rgba[:, :, :channels]
+    return rgba
+
+
 def read_texture(path) -> np.ndarray:
     """Read a texture written by :func:`write_texture` as linear float32 data.
 
     Parameters
     ----------
     path : str or Path
-        A .exr, .png, .npy file (its format from the suffix).
+        A .exr, .png, .ktx2, .dds or .npy file (its format from the suffix).
 
     Returns
     -------
     ndarray, shape (H, W, C), float32
-        1-D LUTs come back with H = 1. PNGs tagged (or, if untagged, described by their sidecar)
+        1-D LUTs come back with H = 1. KTX2 and DDS files hold RGBA; when the sidecar says that
+        dermis expanded 1 or 3 channels to RGBA, those channels are returned. PNGs tagged (or, if untagged, described by their sidecar)
         as sRGB are decoded to linear; an untagged PNG without sidecar is taken as sRGB.
 
     Raises
@@ -293,6 +368,12 @@ def read_texture(path) -> np.ndarray:
         image, _ = decode_exr(data)
     elif fmt.extension == ".png":
         image, _ = decode_png(data, _png_encoding(data, sidecar, path))
+    elif fmt.extension == ".ktx2":
+        image, _ = decode_ktx2(data)
+        image = _undo_expansion(image, sidecar)
+    elif fmt.extension == ".dds":
+        image, _ = decode_dds(data)
+        image = _undo_expansion(image, sidecar)
     else:
         image, _ = decode_npy(data)
     if sidecar is not None and isinstance(sidecar.get("shape"), dict):

@@ -20,6 +20,7 @@ __version__ = "0.1.0"
 # fast and a missing optional GL stack never breaks the numerical core.
 _LAZY_ATTRIBUTES = {
     "bake_preintegrated": "dermis.bake.preintegrated",
+    "evaluate_preintegrated": "dermis.bake.preintegrated",
     "bake_penumbra": "dermis.bake.penumbra",
     "bake_transmittance": "dermis.bake.transmittance",
     "bake_kernel": "dermis.bake.kernel",

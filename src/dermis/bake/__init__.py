@@ -1,0 +1,8 @@
+"""Lookup-texture bakers: pre-integrated skin, penumbra, transmittance (and, from their own modules,
+the separable kernel and zonal harmonics).
+
+Every baker returns float32 arrays in linear colour, RGB last, with its axes documented in its
+module; integrals run in float64.
+"""
+
+from dermis.bake.preintegrated import bake_preintegrated, evaluate_preintegrated

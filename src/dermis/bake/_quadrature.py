@@ -1,0 +1,140 @@
+"""Quadrature building blocks shared by the bakers: composite Gauss-Legendre rules and indefinite
+integrals on graded panels.
+
+Two tools cover every integral the bakers need for profiles without a closed form:
+
+* :func:`composite_rule` turns per-item sorted breakpoints into nodes and weights, optionally with
+  the substitution x = lo + (hi - lo)(1 - cos(pi s)) / 2 on each panel, which makes integrands
+  with (x - x0)^(k/2) behaviour at a panel end smooth (the sphere's azimuthal closed form has a
+  3/2-power kink where the lit cap starts to be cut by the terminator).
+* :class:`ChebyshevCumulative` tabulates y -> Int_{x0}^{y} g(x) dx for a function sampled once,
+  so that integrals over intervals whose ends vary per texel cost a short Chebyshev series each
+  instead of new samples of g (the ring's lit interval moves with N.L; its kernel does not).
+
+References
+----------
+.. [1] Trefethen, L. N. (2013). Approximation Theory and Approximation Practice. SIAM. Chebyshev
+   interpolation in the points of the first kind (ch. 3) and its convergence for functions
+   analytic in a Bernstein ellipse (ch. 8): graded panels keep log and 1/r singularities at 0
+   outside every panel's ellipse.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+
+
+@lru_cache(maxsize=None)
+def gauss_legendre_unit(order: int, cosine_substitution: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre nodes and weights on [0, 1], shape (order,) each.
+
+    With ``cosine_substitution`` the rule integrates over x = (1 - cos(pi s)) / 2 with s
+    Gauss-Legendre on [0, 1]: weights include dx/ds = (pi / 2) sin(pi s).
+    """
+    nodes, weights = np.polynomial.legendre.leggauss(order)
+    s, w = 0.5 * (nodes + 1.0), 0.5 * weights
+    if cosine_substitution:
+        x = 0.5 * (1.0 - np.cos(np.pi * s))
+        w = w * 0.5 * np.pi * np.sin(np.pi * s)
+        s = x
+    s.setflags(write=False)
+    w.setflags(write=False)
+    return s, w
+
+
+def composite_rule(breaks: np.ndarray, order: int, cosine_substitution: bool = False):
+    """Nodes and weights of a composite rule over sorted breakpoints.
+
+    Parameters
+    ----------
+    breaks : ndarray, shape (..., B)
+        Breakpoints sorted along the last axis; equal neighbours make empty panels (zero weight).
+    order : int
+        Nodes per panel.
+    cosine_substitution : bool
+        Cluster nodes at both ends of every panel (see the module notes).
+
+    Returns
+    -------
+    nodes, weights : ndarray, shape (..., (B - 1) * order)
+    """
+    unit_nodes, unit_weights = gauss_legendre_unit(order, cosine_substitution)
+    lo = breaks[..., :-1, None]
+    width = np.diff(breaks, axis=-1)[..., None]
+    nodes = lo + width * unit_nodes
+    weights = width * unit_weights
+    shape = breaks.shape[:-1] + (-1,)
+    return nodes.reshape(shape), weights.reshape(shape)
+
+
+@lru_cache(maxsize=None)
+def _chebyshev_matrices(order: int) -> tuple[np.ndarray, np.ndarray]:
+    """(points (n,), matrix (n + 1, n)) mapping samples at Chebyshev points of the first kind to the
+    Chebyshev coefficients of the antiderivative that vanishes at t = -1."""
+    angles = np.pi * (np.arange(order) + 0.5) / order
+    points = np.cos(angles)
+    to_coefficients = (2.0 / order) * np.cos(np.outer(np.arange(order), angles))
+    to_coefficients[0] *= 0.5
+    integrate = np.zeros((order + 1, order))
+    for m in range(order):
+        unit = np.zeros(order)
+        unit[m] = 1.0
+        integrate[:, m] = np.polynomial.chebyshev.chebint(unit, lbnd=-1.0)
+    matrix = integrate @ to_coefficients
+    points.setflags(write=False)
+    matrix.setflags(write=False)
+    return points, matrix
+
+
+class ChebyshevCumulative:
+    """y -> Int_{breaks[0]}^{y} g(x) dx for a vector-valued g, from one sampling of g.
+
+    On every panel g is interpolated in ``order`` Chebyshev points of the first kind and the
+    interpolant is integrated exactly; panel totals are summed in order, so the result is
+    continuous and monotone wherever g >= 0 is well resolved.
+
+    Parameters
+    ----------
+    func : callable
+        ``func(x)`` with x of shape (P, n) returns shape (P, n, F).
+    breaks : ndarray, shape (P + 1,)
+        Increasing panel ends.
+    order : int
+        Chebyshev points per panel.
+    """
+
+    def __init__(self, func, breaks: np.ndarray, order: int = 16):
+        breaks = np.asarray(breaks, dtype=np.float64)
+        points, matrix = _chebyshev_matrices(order)
+        self.breaks = breaks
+        self.middle = 0.5 * (breaks[1:] + breaks[:-1])
+        self.half = 0.5 * np.diff(breaks)
+        samples = func(self.middle[:, None] + self.half[:, None] * points)  # (P, n, F)
+        self.coefficients = np.einsum("in,pnf->pif", matrix, samples) * self.half[:, None, None]
+        totals = self.coefficients.sum(axis=1)  # T_i(1) = 1
+        self.offsets = np.concatenate([np.zeros((1, totals.shape[1])), np.cumsum(totals, axis=0)])
+        self.order = order
+
+    @property
+    def total(self) -> np.ndarray:
+        """Integral over all panels, shape (F,)."""
+        return self.offsets[-1]
+
+    def __call__(self, y) -> np.ndarray:
+        """Cumulative integral at ``y`` (clamped to the panels' range), shape (..., F)."""
+        y = np.clip(np.asarray(y, dtype=np.float64), self.breaks[0], self.breaks[-1])
+        panel = np.clip(np.searchsorted(self.breaks, y, side="right") - 1, 0, self.half.size - 1)
+        t = np.clip((y - self.middle[panel]) / self.half[panel], -1.0, 1.0)
+        basis = np.cos(np.arccos(t)[..., None] * np.arange(self.order + 1))
+        return self.offsets[panel] + np.einsum("...i,...if->...f", basis, self.coefficients[panel])
+
+
+def graded_breaks(extent: float, smallest: float = 1e-12, ratio: float = 1.35) -> np.ndarray:
+    """Panel ends 0, extent * smallest, ..., extent growing geometrically by about ``ratio``.
+
+    Resolves kernels that are sharp (or log-singular) at 0 and wide at once, whatever their scale.
+    """
+    count = int(np.ceil(np.log(1.0 / smallest) / np.log(ratio)))
+    return np.concatenate([[0.0], extent * np.geomspace(smallest, 1.0, count + 1)])

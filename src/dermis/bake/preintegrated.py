@@ -1,0 +1,204 @@
+"""Penner's pre-integrated skin lookup texture D(N.L, curvature).
+
+Layout of every baked texture, shape (height, width, channels), float32, linear:
+
+* texel [j, i] holds D at N.L = 2 (i + 0.5) / width - 1 (texel centres; u = N.L * 0.5 + 0.5);
+* curvature kappa = kappa_max (j + 0.5) / height in 1/mm, radius r = 1 / kappa; row j = 0 is the
+  lowest curvature and the first row stored in image files (top of the image, v = 0 in D3D/GL);
+* every geometry is normalised by its kernel's own integral, so D -> saturate(N.L) as kappa -> 0.
+
+Geometries
+----------
+``"ring"``
+    Penner & Borshukov's (2011) ring over the full circle -pi..pi with the line-integrated profile
+    K(2 r sin(x/2)): the exact answer for a cylinder of radius r.
+``"sphere"``
+    The exact integral over a sphere of radius r with the 2-D profile R(chord); energy conserving:
+    Int_{-1}^{1} D dmu = 1/2 for every curvature.
+``"penner-book"``
+    The ring as printed in GPU Pro 2: x over -pi/2..pi/2 only and every Gaussian variance scaled by
+    1.414. For any profile this is the kernel K(c / sqrt(1.414)) (for a Gaussian sum exactly the
+    printed variances x 1.414; the 1/sqrt(1.414) change of normalisation cancels in D).
+``"ue4"``
+    One grey channel for UE4's Preintegrated Skin shading model, which shades default-lit Lambert
+    saturate(N.L) and adds LUT(saturate(N.L * 0.5 + 0.5), 1 - Opacity) * SubsurfaceColor. The texel
+    holds the Rec.709 luminance of the ring LUT minus Lambert,
+    ``0.2126 D_r + 0.7152 D_g + 0.0722 D_b - saturate(N.L)``, so that Lambert + LUT equals the
+    pre-integrated luminance exactly. It is positive on the shadowed side (the light that wraps
+    round the terminator) and negative where curvature darkens the lit side; an unsigned texture
+    format clamps the negative part to 0 (then lit skin keeps Lambert's brightness). Row j = 0 is
+    kappa -> 0, i.e. v = 1 - Opacity = 0 at Opacity = 1.
+
+Gaussian sums (``profile.gaussians`` not None) take closed-form fast paths for ``ring`` and
+``sphere`` (:mod:`dermis.bake._ring`, :mod:`dermis.bake._sphere`); other profiles are integrated by
+composite quadrature on graded panels. Both are accurate to about 1e-9.
+
+References
+----------
+.. [1] Penner, E., Borshukov, G. (2011). Pre-integrated skin shading. GPU Pro 2, 41-55. The ring
+   integral (eq. 1), the lookup by N.L and 1/r, and the printed appendix (-pi/2..pi/2, v x 1.414).
+.. [2] Penner, E. (2011). Pre-integrated skin rendering. SIGGRAPH Advances in Real-Time Rendering.
+.. [3] ITU-R BT.709-6 (2015). Luminance weights 0.2126, 0.7152, 0.0722.
+.. [4] Epic Games (2014-2021). Unreal Engine 4, ShadingModels.ush, PreintegratedSkinBxDF.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from dermis.bake._ring import ring_general
+from dermis.bake._sphere import sphere_general
+from dermis.errors import DermisError
+from dermis.profiles import Profile, profile as _lookup_profile
+
+#: Geometries :func:`bake_preintegrated` understands.
+GEOMETRIES = ("ring", "sphere", "penner-book", "ue4")
+
+#: Penner & Borshukov's (2011) printed variance scale for the ring (GPU Pro 2 appendix code).
+CONSTANT_PENNER_BOOK_VARIANCE_SCALE = 1.414
+
+#: Rec.709 luminance weights (ITU-R BT.709-6), RGB.
+CONSTANT_REC709_LUMINANCE = np.array([0.2126, 0.7152, 0.0722])
+
+#: Largest width or height accepted, texels.
+MAXIMUM_SIZE = 8192
+
+#: Kernel tail (fraction of the total reflectance) that the integrators may ignore.
+_SUPPORT_TOLERANCE = 1e-13
+
+
+def _as_profile(profile_) -> Profile:
+    return _lookup_profile(profile_)
+
+
+def _check_geometry(geometry) -> str:
+    if geometry not in GEOMETRIES:
+        raise DermisError(f"unknown geometry {geometry!r}; choose one of {', '.join(GEOMETRIES)}")
+    return geometry
+
+
+def _check_size(value, what: str) -> int:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise DermisError(f"{what} must be an integer number of texels, got {value!r}")
+    if not 1 <= int(value) <= MAXIMUM_SIZE:
+        raise DermisError(f"{what} must be between 1 and {MAXIMUM_SIZE} texels, got {value}")
+    return int(value)
+
+
+def _check_kappa_max(kappa_max) -> float:
+    try:
+        value = float(kappa_max)
+    except (TypeError, ValueError):
+        raise DermisError(f"kappa_max must be a number in 1/mm, got {kappa_max!r}") from None
+    if not np.isfinite(value) or value <= 0.0:
+        raise DermisError(f"kappa_max must be a finite curvature > 0 (1/mm), got {kappa_max!r}")
+    return value
+
+
+def _ring_kernel(profile_: Profile, scale: float = 1.0):
+    if scale == 1.0:
+        return profile_.line_integrated
+    return lambda chord: profile_.line_integrated(np.asarray(chord) * scale)
+
+
+def _rgb_rows(profile_: Profile, geometry: str, mu: np.ndarray, curvature: np.ndarray) -> np.ndarray:
+    """D for every curvature (h,) at every mu (w,): shape (h, w, 3), float64.
+
+    A zero curvature gives Lambert's saturate(mu) exactly (the kappa -> 0 limit).
+    """
+    theta = np.arccos(np.clip(mu, -1.0, 1.0))
+    out = np.empty((curvature.size, mu.size, 3))
+    support = float(np.max(profile_.support_radius(_SUPPORT_TOLERANCE)))
+    if geometry == "penner-book":
+        scale = 1.0 / np.sqrt(CONSTANT_PENNER_BOOK_VARIANCE_SCALE)
+        kernel, support, half_range = _ring_kernel(profile_, scale), support / scale, 0.5 * np.pi
+    else:
+        kernel, half_range = _ring_kernel(profile_), np.pi
+    for row, kappa in enumerate(curvature):
+        if kappa == 0.0:
+            out[row] = np.maximum(mu, 0.0)[:, None]
+        elif geometry == "sphere":
+            out[row] = sphere_general(profile_.reflectance, support, 1.0 / kappa, theta)
+        else:
+            out[row] = ring_general(kernel, support, 1.0 / kappa, theta, half_range)
+    return out
+
+
+def evaluate_preintegrated(profile, n_dot_l, curvature, geometry: str = "ring") -> np.ndarray:
+    """D at arbitrary (N.L, curvature) points, without a texture's discretisation.
+
+    Parameters
+    ----------
+    profile : Profile or str
+        Diffusion profile or a name for :func:`dermis.profile`.
+    n_dot_l : array_like, shape (...)
+        Cosine between the normal and the light direction, in [-1, 1].
+    curvature : array_like, shape (...)
+        Curvature kappa = 1 / r in 1/mm, >= 0 (0 gives Lambert); broadcast against ``n_dot_l``.
+    geometry : {"ring", "sphere", "penner-book", "ue4"}
+        As in :func:`bake_preintegrated`.
+
+    Returns
+    -------
+    ndarray, shape (..., 3) (shape (..., 1) for ``"ue4"``), float64
+    """
+    geometry = _check_geometry(geometry)
+    profile_ = _as_profile(profile)
+    try:
+        mu, kappa = np.broadcast_arrays(np.asarray(n_dot_l, dtype=np.float64), np.asarray(curvature, dtype=np.float64))
+    except ValueError as error:
+        raise DermisError(f"n_dot_l and curvature must broadcast together: {error}") from None
+    if not np.all(np.isfinite(mu)) or np.any(np.abs(mu) > 1.0):
+        raise DermisError("n_dot_l must be finite and within [-1, 1]")
+    if not np.all(np.isfinite(kappa)) or np.any(kappa < 0.0):
+        raise DermisError("curvature must be finite and >= 0 (1/mm)")
+    flat_mu, flat_kappa = mu.reshape(-1), kappa.reshape(-1)
+    base = "ring" if geometry == "ue4" else geometry
+    result = np.empty((flat_mu.size, 3))
+    unique, inverse = np.unique(flat_kappa, return_inverse=True)
+    for index, value in enumerate(unique):
+        members = np.flatnonzero(inverse == index)
+        result[members] = _rgb_rows(profile_, base, flat_mu[members], np.array([value]))[0]
+    if geometry == "ue4":
+        result = (result @ CONSTANT_REC709_LUMINANCE - np.maximum(flat_mu, 0.0))[:, None]
+    return result.reshape(mu.shape + (result.shape[-1],))
+
+
+def bake_preintegrated(profile, width: int, height: int, geometry: str = "ring", kappa_max: float = 0.5) -> np.ndarray:
+    """Bake Penner's pre-integrated skin LUT.
+
+    Parameters
+    ----------
+    profile : Profile or str
+        Diffusion profile or a name for :func:`dermis.profile` (``"dEon2007"``, ...).
+    width, height : int
+        Texture size in texels, 1..8192: width along N.L, height along curvature.
+    geometry : {"ring", "sphere", "penner-book", "ue4"}
+        Which integral to bake (see the module notes).
+    kappa_max : float
+        Curvature at the top edge of the last row, 1/mm (> 0): row j holds
+        kappa = kappa_max (j + 0.5) / height. The default 0.5/mm means r >= 2 mm.
+
+    Returns
+    -------
+    ndarray, shape (height, width, 3), float32
+        Linear D per RGB channel; shape (height, width, 1) for ``"ue4"``.
+
+    Examples
+    --------
+    >>> lut = bake_preintegrated("dEon2007", 64, 32)
+    >>> lut.shape, lut.dtype
+    ((32, 64, 3), dtype('float32'))
+    """
+    geometry = _check_geometry(geometry)
+    width = _check_size(width, "width")
+    height = _check_size(height, "height")
+    kappa_max = _check_kappa_max(kappa_max)
+    profile_ = _as_profile(profile)
+    mu = 2.0 * (np.arange(width) + 0.5) / width - 1.0
+    curvature = kappa_max * (np.arange(height) + 0.5) / height
+    base = "ring" if geometry == "ue4" else geometry
+    table = _rgb_rows(profile_, base, mu, curvature)
+    if geometry == "ue4":
+        table = (table @ CONSTANT_REC709_LUMINANCE - np.maximum(mu, 0.0))[..., None]
+    return np.ascontiguousarray(table, dtype=np.float32)

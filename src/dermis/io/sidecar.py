@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from dermis import __version__
 from dermis.errors import DermisError
 from dermis.io.float_text import float32_json
 
@@ -171,8 +172,6 @@ def build_sidecar(
     -------
     dict
     """
-    from dermis import __version__
-
     metadata = {} if metadata is None else metadata
     if not isinstance(metadata, dict):
         raise DermisError(f"metadata must be a dict, not {type(metadata).__name__}")

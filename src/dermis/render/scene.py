@@ -1,0 +1,349 @@
+"""Scenes: camera, lights, objects, probe and render settings, from a small TOML file.
+
+Units are millimetres for every length and degrees for every angle. A scene file (TOML, read with
+:mod:`tomllib`) looks like::
+
+    [camera]
+    position = [0.0, 0.0, 60.0]     # mm
+    target = [0.0, 0.0, 0.0]
+    up = [0.0, 1.0, 0.0]
+    fov_y = 20.0                    # degrees, vertical
+    near = 1.0                      # mm
+    far = 1000.0
+
+    [[lights]]
+    type = "directional"            # "directional", "spot" or "point"
+    direction = [-1.0, 0.0, -0.3]   # where the light points (directional, spot)
+    position = [0.0, 0.0, 0.0]      # mm (spot, point)
+    color = [1.0, 1.0, 1.0]         # linear
+    intensity = 1.0                 # directional: scale; spot/point: at 1 mm, falls off as 1/d^2
+    shadows = false
+    cone = [20.0, 30.0]             # spot inner and outer half-angles, degrees
+
+    [[objects]]
+    mesh = "sphere"                 # built-in "sphere", "slab", "plane", or a .gltf/.glb/.obj path
+    radius = 5.0                    # shape parameters (see dermis.render.meshes)
+    position = [0.0, 0.0, 0.0]      # mm, translation
+    albedo = [0.8, 0.52, 0.42]      # linear; an emitter's radiance
+    kind = "skin"                   # "skin" (SSS), "emitter" or "opaque"
+
+    [material]                      # skin material, see dermis.render.material
+    roughness = 0.3
+
+    [probe]                         # one SH light probe (order 2) lit by emissive spheres
+    position = [0.0, 0.0, 0.0]
+
+    [render]
+    exposure = 0.0                  # EV
+    background = [0.0, 0.0, 0.0]    # linear radiance
+    curvature = "vertex"            # or "derivatives"
+    sss_taps = 17                   # 11, 17 or 25
+    sss_width = 1.0                 # kernel offset scale, 1 = the profile's own mm
+    follow_surface = 1.0            # 1/mm
+    translucency_scale = 1.0
+    shadow_map_size = 1024
+
+Built-in scenes (:data:`BUILTIN_SCENES`) ship as ``dermis/render/scenes/<name>.toml``.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field, replace
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from dermis.errors import DermisError
+
+#: Scenes shipped with dermis (``dermis render sphere``).
+BUILTIN_SCENES = ("sphere", "ear", "probe-sphere")
+
+LIGHT_TYPES = ("directional", "spot", "point")
+OBJECT_KINDS = ("skin", "emitter", "opaque")
+CURVATURE_SOURCES = ("vertex", "derivatives")
+SSS_TAPS = (11, 17, 25)
+
+
+@dataclass(frozen=True)
+class Camera:
+    position: tuple = (0.0, 0.0, 60.0)
+    target: tuple = (0.0, 0.0, 0.0)
+    up: tuple = (0.0, 1.0, 0.0)
+    fov_y: float = 20.0
+    near: float = 1.0
+    far: float = 1000.0
+
+
+@dataclass(frozen=True)
+class Light:
+    type: str = "directional"
+    direction: tuple = (0.0, 0.0, -1.0)
+    position: tuple = (0.0, 0.0, 0.0)
+    color: tuple = (1.0, 1.0, 1.0)
+    intensity: float = 1.0
+    shadows: bool = False
+    cone: tuple = (20.0, 30.0)
+
+
+@dataclass(frozen=True)
+class SceneObject:
+    mesh: str = "sphere"
+    position: tuple = (0.0, 0.0, 0.0)
+    albedo: tuple = (0.8, 0.52, 0.42)
+    kind: str = "skin"
+    shape: dict = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Emitter:
+    """An emissive sphere seen by the probe: centre (mm), radius (mm), radiance (linear)."""
+
+    position: tuple
+    radius: float
+    radiance: tuple
+
+
+@dataclass(frozen=True)
+class Probe:
+    position: tuple = (0.0, 0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class RenderSettings:
+    exposure: float = 0.0
+    background: tuple = (0.0, 0.0, 0.0)
+    curvature: str = "vertex"
+    sss_taps: int = 17
+    sss_width: float = 1.0
+    follow_surface: float = 1.0
+    translucency_scale: float = 1.0
+    shadow_map_size: int = 1024
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Everything a render needs besides the mode options; see the module docstring."""
+
+    name: str
+    camera: Camera
+    lights: tuple[Light, ...]
+    objects: tuple[SceneObject, ...]
+    material: dict
+    probe: Probe | None
+    settings: RenderSettings
+    folder: Path | None = None
+
+    def with_settings(self, **changes) -> "Scene":
+        """A copy with some render settings replaced (validated)."""
+        data = {**self.settings.__dict__, **changes}
+        return replace(self, settings=_settings(data, self.name))
+
+    @property
+    def emitters(self) -> tuple[Emitter, ...]:
+        """The emitter objects as spheres for the probe's SH projection."""
+        result = []
+        for item in self.objects:
+            if item.kind == "emitter":
+                if item.mesh != "sphere":
+                    raise DermisError(f"scene {self.name}: emitters must be spheres (mesh = \"sphere\")")
+                result.append(Emitter(item.position, float(item.shape.get("radius", 5.0)), item.albedo))
+        return tuple(result)
+
+
+def _vector(value, what: str, size: int = 3) -> tuple:
+    try:
+        array = np.asarray(value, dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        raise DermisError(f"{what} must be {size} numbers, got {value!r}") from None
+    if array.size != size or not np.all(np.isfinite(array)):
+        raise DermisError(f"{what} must be {size} finite numbers, got {value!r}")
+    return tuple(float(v) for v in array)
+
+
+def _number(value, what: str, minimum: float | None = None, strict: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise DermisError(f"{what} must be a finite number, got {value!r}")
+    if minimum is not None and (value <= minimum if strict else value < minimum):
+        raise DermisError(f"{what} must be {'>' if strict else '>='} {minimum:g}, got {value}")
+    return float(value)
+
+
+def _check_keys(table: dict, allowed, what: str) -> None:
+    unknown = sorted(set(table) - set(allowed))
+    if unknown:
+        raise DermisError(f"{what}: unknown key(s) {', '.join(unknown)}; allowed: {', '.join(sorted(allowed))}")
+
+
+def _camera(data: dict, where: str) -> Camera:
+    _check_keys(data, Camera.__dataclass_fields__, f"{where} [camera]")
+    camera = Camera(
+        position=_vector(data.get("position", Camera.position), f"{where} camera.position"),
+        target=_vector(data.get("target", Camera.target), f"{where} camera.target"),
+        up=_vector(data.get("up", Camera.up), f"{where} camera.up"),
+        fov_y=_number(data.get("fov_y", Camera.fov_y), f"{where} camera.fov_y", 0.0, strict=True),
+        near=_number(data.get("near", Camera.near), f"{where} camera.near", 0.0, strict=True),
+        far=_number(data.get("far", Camera.far), f"{where} camera.far", 0.0, strict=True),
+    )
+    if camera.fov_y >= 180.0 or camera.far <= camera.near:
+        raise DermisError(f"{where}: camera needs 0 < fov_y < 180 degrees and far > near")
+    if np.linalg.norm(np.subtract(camera.target, camera.position)) == 0:
+        raise DermisError(f"{where}: camera.position and camera.target must differ")
+    return camera
+
+
+def _light(data: dict, where: str) -> Light:
+    _check_keys(data, Light.__dataclass_fields__, f"{where} [[lights]]")
+    kind = data.get("type", "directional")
+    if kind not in LIGHT_TYPES:
+        raise DermisError(f"{where}: light type {kind!r} is not one of {', '.join(LIGHT_TYPES)}")
+    direction = _vector(data.get("direction", Light.direction), f"{where} light.direction")
+    if np.linalg.norm(direction) == 0:
+        raise DermisError(f"{where}: light.direction must not be zero")
+    cone = _vector(data.get("cone", Light.cone), f"{where} light.cone", 2)
+    if not 0 <= cone[0] < cone[1] < 90:
+        raise DermisError(f"{where}: spot cone must be [inner, outer] half-angles with 0 <= inner < outer < 90 degrees")
+    shadows = data.get("shadows", False)
+    if not isinstance(shadows, bool):
+        raise DermisError(f"{where}: light.shadows must be true or false")
+    return Light(
+        type=kind,
+        direction=tuple(np.asarray(direction) / np.linalg.norm(direction)),
+        position=_vector(data.get("position", Light.position), f"{where} light.position"),
+        color=_vector(data.get("color", Light.color), f"{where} light.color"),
+        intensity=_number(data.get("intensity", Light.intensity), f"{where} light.intensity", 0.0),
+        shadows=shadows,
+        cone=cone,
+    )
+
+
+def _object(data: dict, where: str) -> SceneObject:
+    common = {"mesh", "position", "albedo", "kind"}
+    kind = data.get("kind", "skin")
+    if kind not in OBJECT_KINDS:
+        raise DermisError(f"{where}: object kind {kind!r} is not one of {', '.join(OBJECT_KINDS)}")
+    mesh = data.get("mesh", "sphere")
+    if not isinstance(mesh, str):
+        raise DermisError(f"{where}: object mesh must be a name or a file path")
+    shape = {key: value for key, value in data.items() if key not in common}
+    allowed_shape = {
+        "sphere": {"radius", "segments", "rings"},
+        "plane": {"width", "height", "divisions"},
+        "slab": {"width", "height", "thickness", "bend_radius", "divisions"},
+    }.get(mesh, {"scale"})
+    _check_keys(shape, allowed_shape, f"{where} object {mesh!r}")
+    albedo = _vector(data.get("albedo", SceneObject.albedo), f"{where} object.albedo")
+    if min(albedo) < 0:
+        raise DermisError(f"{where}: object.albedo must be >= 0")
+    return SceneObject(mesh, _vector(data.get("position", (0.0, 0.0, 0.0)), f"{where} object.position"), albedo, kind, shape)
+
+
+def _settings(data: dict, where: str) -> RenderSettings:
+    _check_keys(data, RenderSettings.__dataclass_fields__, f"{where} [render]")
+    defaults = RenderSettings()
+    curvature = data.get("curvature", defaults.curvature)
+    if curvature not in CURVATURE_SOURCES:
+        raise DermisError(f"{where}: render.curvature must be one of {', '.join(CURVATURE_SOURCES)}")
+    taps = data.get("sss_taps", defaults.sss_taps)
+    if taps not in SSS_TAPS:
+        raise DermisError(f"{where}: render.sss_taps must be one of {', '.join(map(str, SSS_TAPS))}")
+    shadow_size = data.get("shadow_map_size", defaults.shadow_map_size)
+    if not isinstance(shadow_size, int) or not 16 <= shadow_size <= 8192:
+        raise DermisError(f"{where}: render.shadow_map_size must be an integer in 16..8192")
+    return RenderSettings(
+        exposure=_number(data.get("exposure", defaults.exposure), f"{where} render.exposure"),
+        background=_vector(data.get("background", defaults.background), f"{where} render.background"),
+        curvature=curvature,
+        sss_taps=taps,
+        sss_width=_number(data.get("sss_width", defaults.sss_width), f"{where} render.sss_width", 0.0),
+        follow_surface=_number(data.get("follow_surface", defaults.follow_surface), f"{where} render.follow_surface", 0.0),
+        translucency_scale=_number(
+            data.get("translucency_scale", defaults.translucency_scale), f"{where} render.translucency_scale", 0.0
+        ),
+        shadow_map_size=shadow_size,
+    )
+
+
+def scene_from_dict(data: dict, name: str = "scene", folder: Path | None = None) -> Scene:
+    """Build a :class:`Scene` from the parsed TOML tables (see the module docstring)."""
+    from dermis.render.material import material_values
+
+    if not isinstance(data, dict):
+        raise DermisError(f"{name}: a scene must be a table")
+    _check_keys(data, {"camera", "lights", "objects", "material", "probe", "render"}, name)
+    lights = data.get("lights", [])
+    objects = data.get("objects", [])
+    if not isinstance(lights, list) or not isinstance(objects, list) or not objects:
+        raise DermisError(f"{name}: a scene needs [[objects]] (at least one) and [[lights]] as arrays of tables")
+    probe = data.get("probe")
+    if probe is not None:
+        _check_keys(probe, {"position"}, f"{name} [probe]")
+        probe = Probe(_vector(probe.get("position", (0.0, 0.0, 0.0)), f"{name} probe.position"))
+    return Scene(
+        name=name,
+        camera=_camera(data.get("camera", {}), name),
+        lights=tuple(_light(item, name) for item in lights),
+        objects=tuple(_object(item, name) for item in objects),
+        material=material_values(data.get("material", {})),
+        probe=probe,
+        settings=_settings(data.get("render", {}), name),
+        folder=folder,
+    )
+
+
+def _framing_scene(path: Path) -> Scene:
+    """A scene around a bare mesh file: camera on +z fitted to its bounds, one key light."""
+    from dermis.render.meshes import load_mesh_file
+    from dermis.render.material import material_values
+
+    meshes = load_mesh_file(path)
+    low = np.min([m.bounds[0] for m in meshes], axis=0)
+    high = np.max([m.bounds[1] for m in meshes], axis=0)
+    centre = 0.5 * (low + high)
+    radius = 0.5 * float(np.linalg.norm(high - low))
+    fov = 20.0
+    distance = radius / math.sin(math.radians(fov / 2)) * 1.05
+    camera = Camera(tuple(centre + [0.0, 0.0, distance]), tuple(centre), (0.0, 1.0, 0.0), fov, distance * 0.05, distance * 4)
+    key = Light("directional", tuple(np.array([-0.5, -0.3, -1.0]) / np.linalg.norm([-0.5, -0.3, -1.0])), color=(1.0, 0.96, 0.9), intensity=1.0, shadows=True)
+    item = SceneObject(str(path.resolve()), (0.0, 0.0, 0.0), (0.8, 0.52, 0.42), "skin", {})
+    return Scene(path.stem, camera, (key,), (item,), material_values(), None, RenderSettings(), path.parent)
+
+
+def load_scene(scene) -> Scene:
+    """A scene by built-in name, TOML file, or mesh file (.gltf/.glb/.obj, framed automatically).
+
+    Parameters
+    ----------
+    scene : str, Path or Scene
+        One of :data:`BUILTIN_SCENES`, a ``.toml`` scene file, a mesh file, or a Scene (returned).
+
+    Raises
+    ------
+    DermisError
+        For an unknown name, a missing or malformed file, or invalid values.
+    """
+    if isinstance(scene, Scene):
+        return scene
+    key = str(scene)
+    if key in BUILTIN_SCENES:
+        text = resources.files("dermis.render").joinpath("scenes", f"{key}.toml").read_text(encoding="utf-8")
+        return scene_from_dict(tomllib.loads(text), key, None)
+    path = Path(key)
+    suffix = path.suffix.lower()
+    if suffix in (".gltf", ".glb", ".obj"):
+        return _framing_scene(path)
+    if suffix != ".toml":
+        raise DermisError(
+            f"unknown scene {key!r}: use one of {', '.join(BUILTIN_SCENES)}, a .toml scene file or a .gltf/.glb/.obj mesh"
+        )
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise DermisError(f"scene file not found: {path}") from None
+    except (OSError, UnicodeDecodeError) as error:
+        raise DermisError(f"cannot read scene file {path}: {error}") from None
+    except tomllib.TOMLDecodeError as error:
+        raise DermisError(f"malformed scene file {path}: {error}") from None
+    return scene_from_dict(data, path.stem, path.parent)

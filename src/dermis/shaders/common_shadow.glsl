@@ -1,0 +1,88 @@
+// common_shadow.glsl: shadow maps that store linear light distance, for visibility and thickness.
+//
+// Provides: float light_distance(vec3 p), float shadow_map_distance(vec3 p),
+//           float shadow_visibility(vec3 p, float bias).
+// The shadow pass (shadow.frag) writes, per texel, the linear distance from the light to the
+// nearest surface, in mm: the distance along the light's axis for a directional light
+// (orthographic map), the Euclidean distance |P - light| for spot lights (perspective map) and
+// point lights. A point light's cube shadow map is stored as six square faces side by side
+// (+X, -X, +Y, -Y, +Z, -Z, OpenGL cube-map order) in one 2-D texture, which keeps one sampler type
+// for every light and works the same in WebGL 2. Linear distances make the translucency
+// thickness |d_receiver - d_map| a length in mm for every light type (Jimenez et al. 2010).
+// Visibility: 3x3 percentage-closer filtering (Reeves et al. 1987), kept inside a cube face.
+
+#ifndef DERMIS_COMMON_SHADOW
+#define DERMIS_COMMON_SHADOW
+
+#define LIGHT_DIRECTIONAL 0
+#define LIGHT_SPOT 1
+#define LIGHT_POINT 2
+
+uniform int u_light_type;
+uniform vec3 u_light_position;     // mm (spot, point); a point on the map's near plane (directional)
+uniform vec3 u_light_axis;         // unit vector the light points along (directional, spot)
+uniform mat4 u_light_matrix[6];    // world -> clip of the map; six cube faces for a point light
+uniform sampler2D u_shadow_map;    // R = linear light distance, mm; nearest filtering
+uniform vec2 u_shadow_texel;       // 1 / texture size in texels
+
+float light_distance(vec3 p) {
+    if (u_light_type == LIGHT_DIRECTIONAL) {
+        return dot(p - u_light_position, u_light_axis);
+    }
+    return length(p - u_light_position);
+}
+
+int cube_face(vec3 d) {
+    vec3 a = abs(d);
+    if (a.x >= a.y && a.x >= a.z) {
+        return d.x > 0.0 ? 0 : 1;
+    }
+    if (a.y >= a.z) {
+        return d.y > 0.0 ? 2 : 3;
+    }
+    return d.z > 0.0 ? 4 : 5;
+}
+
+// Shadow-map coordinates of p: xy in [0, 1] of the whole texture, z = face (0 for 2-D maps),
+// w = 0 when p projects outside the map.
+vec4 shadow_coordinates(vec3 p) {
+    int face = u_light_type == LIGHT_POINT ? cube_face(p - u_light_position) : 0;
+    vec4 clip = u_light_matrix[face] * vec4(p, 1.0);
+    vec2 uv = clip.xy / clip.w * 0.5 + 0.5;
+    float inside = (clip.w > 0.0 && all(greaterThanEqual(uv, vec2(0.0))) && all(lessThanEqual(uv, vec2(1.0)))) ? 1.0 : 0.0;
+    return vec4(uv, float(face), inside);
+}
+
+vec2 shadow_texture_uv(vec2 face_uv, float face) {
+    if (u_light_type == LIGHT_POINT) {
+        return vec2((face + face_uv.x) / 6.0, face_uv.y);
+    }
+    return face_uv;
+}
+
+float shadow_map_distance(vec3 p) {
+    vec4 c = shadow_coordinates(p);
+    if (c.w == 0.0) {
+        return light_distance(p);
+    }
+    return texture(u_shadow_map, shadow_texture_uv(c.xy, c.z)).r;
+}
+
+float shadow_visibility(vec3 p, float bias) {
+    vec4 c = shadow_coordinates(p);
+    if (c.w == 0.0) {
+        return 1.0;
+    }
+    float receiver = light_distance(p) - bias;
+    vec2 face_texel = u_light_type == LIGHT_POINT ? u_shadow_texel * vec2(6.0, 1.0) : u_shadow_texel;
+    float lit = 0.0;
+    for (int y = -1; y <= 1; ++y) {
+        for (int x = -1; x <= 1; ++x) {
+            vec2 face_uv = clamp(c.xy + vec2(float(x), float(y)) * face_texel, 0.5 * face_texel, 1.0 - 0.5 * face_texel);
+            lit += receiver <= texture(u_shadow_map, shadow_texture_uv(face_uv, c.z)).r ? 1.0 : 0.0;
+        }
+    }
+    return lit / 9.0;
+}
+
+#endif

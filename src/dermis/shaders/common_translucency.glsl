@@ -1,0 +1,41 @@
+// common_translucency.glsl: light transmitted through thin skin (ears, nostrils), from the
+// shadow map.
+//
+// Provides: vec3 skin_transmittance(float thickness_mm),
+//           vec3 skin_translucency(SkinSurface s, SkinLight l).
+// Recipe (Jimenez, Whelan, Sundstedt & Gutierrez 2010, "Real-time realistic skin translucency",
+// IEEE CG&A 30(4), and SSSSTransmittance in SeparableSSS.h):
+//   1. shrink the position along the geometric normal (u_translucency_shrink mm) so the surface
+//      does not read its own depth;
+//   2. thickness d = u_translucency_scale * max(|P' - light| - shadow_map_distance(P'), 0), mm
+//      (linear distances, see common_shadow.glsl; scale 1 = physical thickness);
+//   3. T(d) from the profile's transmittance, baked by Python into u_transmittance_lut
+//      (RGB, linear, sample i at d = u_transmittance_max * i / (width - 1));
+//   4. result = T(d) * saturate(0.3 + dot(L, -N)) * radiance; added to the diffuse light and not
+//      multiplied by the shadow term (the light arrives from behind, through the occluder).
+// The caller multiplies by albedo, like every other diffuse term.
+
+#ifndef DERMIS_COMMON_TRANSLUCENCY
+#define DERMIS_COMMON_TRANSLUCENCY
+
+#include "common_surface.glsl"
+#include "common_shadow.glsl"
+
+uniform sampler2D u_transmittance_lut;   // width x 1, RGB = T(d), linear filtering
+uniform float u_transmittance_max;       // mm, distance of the last texel
+uniform float u_translucency_scale;      // dimensionless, 1 = physical thickness
+uniform float u_translucency_shrink;     // mm
+
+vec3 skin_transmittance(float thickness_mm) {
+    float width = float(textureSize(u_transmittance_lut, 0).x);
+    float x = clamp(thickness_mm / u_transmittance_max, 0.0, 1.0);
+    return texture(u_transmittance_lut, vec2((x * (width - 1.0) + 0.5) / width, 0.5)).rgb;
+}
+
+vec3 skin_translucency(SkinSurface s, SkinLight l) {
+    vec3 shrunk = s.position - s.normal_blurred * u_translucency_shrink;
+    float thickness = u_translucency_scale * max(light_distance(shrunk) - shadow_map_distance(shrunk), 0.0);
+    return skin_transmittance(thickness) * saturate(0.3 + dot(l.direction, -s.normal_blurred)) * l.radiance;
+}
+
+#endif

@@ -1,0 +1,82 @@
+// lighting.frag: one light's contribution, added (blend ONE, ONE) into separate diffuse and
+// specular HDR targets so that the SSS blur only ever touches diffuse light.
+//
+// Inputs: the G-buffer (gbuffer.frag), the light's uniforms (common_shadow.glsl and below), the
+// skin material (generated MATERIAL_UNIFORMS). Slot SKIN_SURFACE selects the shading model: a
+// surface_*.glsl file providing vec3 skin_diffuse(SkinSurface, SkinLight).
+// Outputs (linear radiance, before exposure and tone mapping):
+//   0 diffuse  = albedo * (skin_diffuse + translucency), a = 1 on skin
+//   1 specular = skin_specular (common_specular.glsl)
+// Options: TRANSLUCENCY 1 adds common_translucency.glsl's transmitted light.
+// Attenuation: spot and point lights fall off as 1 / d^2 (d in mm); spot lights also by
+// smoothstep(cos_outer, cos_inner, cos angle).
+
+#ifndef TRANSLUCENCY
+#define TRANSLUCENCY 0
+#endif
+
+#include SKIN_SURFACE
+#include "common_specular.glsl"
+#include "common_shadow.glsl"
+#include "common_translucency.glsl"
+
+uniform sampler2D u_gbuffer_albedo;
+uniform sampler2D u_gbuffer_normal;
+uniform sampler2D u_gbuffer_position;
+uniform sampler2D u_gbuffer_blurred;
+uniform vec3 u_camera_position;
+uniform vec3 u_light_radiance;     // colour * intensity (directional: at any distance; else at 1 mm)
+uniform vec2 u_spot_cos;           // (cos outer half-angle, cos inner half-angle)
+uniform int u_casts_shadow;
+uniform float u_shadow_bias;       // mm
+
+in vec2 v_uv;
+layout(location = 0) out vec4 o_diffuse;
+layout(location = 1) out vec4 o_specular;
+
+void main() {
+    vec4 albedo = texture(u_gbuffer_albedo, v_uv);
+    int material_class = int(albedo.a + 0.5);
+    if (material_class != 1 && material_class != 3) {
+        o_diffuse = vec4(0.0);
+        o_specular = vec4(0.0);
+        return;
+    }
+    vec4 normal = texture(u_gbuffer_normal, v_uv);
+    vec4 position = texture(u_gbuffer_position, v_uv);
+
+    SkinSurface s;
+    s.position = position.xyz;
+    s.normal = normalize(normal.xyz);
+    s.normal_blurred = normalize(texture(u_gbuffer_blurred, v_uv).xyz);
+    s.view = normalize(u_camera_position - position.xyz);
+    s.albedo = albedo.rgb;
+    s.curvature = normal.w;
+    s.roughness = u_roughness;
+    s.specular = u_specular;
+
+    SkinLight l;
+    vec3 radiance = u_light_radiance;
+    if (u_light_type == LIGHT_DIRECTIONAL) {
+        l.direction = -u_light_axis;
+    } else {
+        vec3 to_light = u_light_position - s.position;
+        float d2 = dot(to_light, to_light);
+        l.direction = to_light * inversesqrt(d2);
+        radiance /= d2;
+        if (u_light_type == LIGHT_SPOT) {
+            radiance *= smoothstep(u_spot_cos.x, u_spot_cos.y, dot(-l.direction, u_light_axis));
+        }
+    }
+    l.radiance = radiance;
+    l.shadow = u_casts_shadow != 0 ? shadow_visibility(s.position + s.normal_blurred * u_shadow_bias, u_shadow_bias) : 1.0;
+
+    vec3 diffuse = skin_diffuse(s, l);
+#if TRANSLUCENCY
+    if (u_casts_shadow != 0) {
+        diffuse += skin_translucency(s, l);
+    }
+#endif
+    o_diffuse = vec4(s.albedo * diffuse, material_class == 1 ? 1.0 : 0.0);
+    o_specular = vec4(skin_specular(s, l), 0.0);
+}

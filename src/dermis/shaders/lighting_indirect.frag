@@ -1,0 +1,50 @@
+// lighting_indirect.frag: light that does not come from the scene's lights, added (blend ONE, ONE)
+// into the diffuse and specular targets after lighting.frag.
+//
+// - Emitters (material class 2): their radiance (stored as albedo) goes to the specular target,
+//   so the SSS blur leaves it alone.
+// - Skin and opaque surfaces, with PROBE_MODE 1: albedo * Lambert irradiance of the probe's
+//   order-2 SH (Ramamoorthi & Hanrahan 2001); PROBE_MODE 2: albedo * the skin diffusion transfer
+//   as zonal harmonics indexed by curvature (Ready at Dawn, Neubelt & Pettineo 2013), both from
+//   common_sh.glsl, divided by pi so that the probe term follows the same convention as the lights
+//   (see common_surface.glsl: a white Lambertian surface reflects E / pi).
+// PROBE_MODE 0: no probe.
+
+#ifndef PROBE_MODE
+#define PROBE_MODE 0
+#endif
+
+#include "common_surface.glsl"
+// Slot PROBE_SH: "common_sh.glsl" when PROBE_MODE != 0, empty otherwise.
+#include PROBE_SH
+
+uniform sampler2D u_gbuffer_albedo;
+uniform sampler2D u_gbuffer_normal;
+uniform sampler2D u_gbuffer_position;
+uniform sampler2D u_gbuffer_blurred;
+
+in vec2 v_uv;
+layout(location = 0) out vec4 o_diffuse;
+layout(location = 1) out vec4 o_specular;
+
+void main() {
+    vec4 albedo = texture(u_gbuffer_albedo, v_uv);
+    int material_class = int(albedo.a + 0.5);
+    o_diffuse = vec4(0.0);
+    o_specular = vec4(0.0);
+    if (material_class == 2) {
+        o_specular = vec4(albedo.rgb, 0.0);
+    }
+#if PROBE_MODE != 0
+    if (material_class == 1 || material_class == 3) {
+        vec4 normal = texture(u_gbuffer_normal, v_uv);
+        vec3 n = normalize(normal.xyz);
+#if PROBE_MODE == 1
+        vec3 irradiance = PROBE_IRRADIANCE_LAMBERT(n);
+#else
+        vec3 irradiance = PROBE_IRRADIANCE_SKIN(n, normal.w);
+#endif
+        o_diffuse = vec4(albedo.rgb * irradiance / PI, 0.0);
+    }
+#endif
+}

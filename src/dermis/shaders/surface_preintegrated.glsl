@@ -1,0 +1,15 @@
+// surface_preintegrated.glsl: Penner's pre-integrated skin diffuse, per channel.
+//
+// Provides: vec3 skin_diffuse(SkinSurface s, SkinLight l) = D(N.L, curvature) * radiance * shadow.
+// D comes from a per-channel (RGB) LUT that covers both the lit and the shadowed side of the
+// terminator (N.L in [-1, 1]), so light wraps past N.L = 0 by the profile's scattering.
+// Inputs: linear radiance; curvature in 1/mm (screen-space derivatives or per-vertex mesh
+// curvature, chosen by the renderer).
+// Source: Penner & Borshukov (2011), GPU Pro 2, "Pre-Integrated Skin Shading", section 2.
+
+#include "common_surface.glsl"
+#include "common_preintegrated_lut.glsl"
+
+vec3 skin_diffuse(SkinSurface s, SkinLight l) {
+    return preintegrated_lookup(dot(s.normal, l.direction), s.curvature) * l.radiance * l.shadow;
+}

@@ -1,0 +1,128 @@
+"""``dermis profile``: list, inspect, fit and plot diffusion profiles.
+
+Every subcommand takes a profile as a registered name (``dermis profile list``), a profile
+``.json`` file (as ``fit`` writes) or a ``radius_mm,r,g,b`` ``.csv`` table. Distances are in mm,
+R(r) in 1/mm^2, r R(r) in 1/mm.
+"""
+
+from __future__ import annotations
+
+import click
+import numpy as np
+from rich.console import Console
+from rich.table import Table
+
+from dermis.errors import DermisError
+from dermis.profiles import REGISTRY, profile as load
+from dermis.profiles.fit import MAX_GAUSSIANS, fit_gaussians
+from dermis.profiles.plot import plot_profile
+from dermis.profiles.registry import save_profile
+
+#: Radii (mm) at which ``show`` prints R(r).
+SHOW_RADII_MM = (0.0, 0.1, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0)
+
+
+def _rgb(values) -> str:
+    return "  ".join(f"{v:.6g}" for v in np.asarray(values, dtype=np.float64))
+
+
+def _console() -> Console:
+    return Console(highlight=False, soft_wrap=True)
+
+
+@click.group(name="profile")
+def command() -> None:
+    """Diffusion profiles: list, show, fit Gaussians, plot (distances in mm)."""
+
+
+@command.command(name="list")
+def list_profiles() -> None:
+    """Registered profiles with their family and total reflectance (RGB)."""
+    table = Table(title="registered diffusion profiles")
+    table.add_column("name")
+    table.add_column("family")
+    table.add_column("total reflectance R G B", justify="right")
+    for name, build in REGISTRY.items():
+        item = build()
+        table.add_row(name, item.kind, _rgb(item.total_reflectance()))
+    _console().print(table)
+
+
+@command.command(name="show")
+@click.argument("source")
+def show(source: str) -> None:
+    """Parameters, total reflectance, support radius and a few values of SOURCE."""
+    item = load(source)
+    console = _console()
+    parameters = Table(title=f"{item.name or source} ({item.kind})")
+    parameters.add_column("parameter")
+    parameters.add_column("value")
+    for key, value in item.to_dict().items():
+        if key in ("kind", "name"):
+            continue
+        array = np.asarray(value, dtype=np.float64)
+        text = np.array2string(array, precision=6, separator=", ", max_line_width=10**6) if array.ndim else f"{float(array):.6g}"
+        parameters.add_row(key, text)
+    parameters.add_row("total reflectance (RGB)", _rgb(item.total_reflectance()))
+    parameters.add_row("support radius, 1e-3 left (mm, RGB)", _rgb(item.support_radius(1e-3)))
+    parameters.add_row("support radius, 1e-9 left (mm, RGB)", _rgb(item.support_radius(1e-9)))
+    parameters.add_row("median exit distance (mm, RGB)", _rgb(item.inverse_cdf(0.5)))
+    console.print(parameters)
+
+    values = Table(title="R(r) in 1/mm^2")
+    for label in ("r (mm)", "R", "G", "B"):
+        values.add_column(label, justify="right")
+    radii = np.array(SHOW_RADII_MM)
+    for r, row in zip(radii, item.reflectance(radii)):
+        values.add_row(f"{r:g}", *(f"{v:.6g}" for v in row))
+    console.print(values)
+
+
+@command.command(name="fit")
+@click.argument("source")
+@click.option("--gaussians", "-n", "count", type=click.IntRange(1, MAX_GAUSSIANS), default=6,
+              show_default=True, help="Number of Gaussians (shared variances across channels).")
+@click.option("--r-max", type=click.FloatRange(min=0.0, min_open=True), default=None,
+              help="Fit range [0, R_MAX] in mm; default: where all but 1e-3 of the light is inside.")
+@click.option("--output", "-o", type=click.Path(dir_okay=False), required=True,
+              help="Profile JSON file to write (load it back by its path).")
+def fit(source: str, count: int, r_max: float | None, output: str) -> None:
+    """Fit a non-negative sum of Gaussians to SOURCE and write it as a profile JSON."""
+    item = load(source)
+    fitted, report = fit_gaussians(item, count, r_max=r_max)
+    console = _console()
+    table = Table(title=f"{fitted.name}: {fitted.variances.size} Gaussians over [0, {report.r_max:.4g}] mm")
+    for label in ("variance (mm^2)", "w R", "w G", "w B"):
+        table.add_column(label, justify="right")
+    for variance, weights in zip(fitted.variances, fitted.weights):
+        table.add_row(f"{variance:.6g}", *(f"{w:.6g}" for w in weights))
+    console.print(table)
+    errors = Table(title="fit error per channel (relative, see dermis.profiles.fit)")
+    for label in ("measure", "R", "G", "B"):
+        errors.add_column(label, justify="right")
+    errors.add_row("L1 of r R(r) (misplaced light)", *(f"{e:.3%}" for e in report.relative_l1))
+    errors.add_row("L2 of r R(r)", *(f"{e:.3%}" for e in report.relative_l2))
+    errors.add_row("max of r R(r) / peak", *(f"{e:.3%}" for e in report.relative_max))
+    errors.add_row("total reflectance", *(f"{e:+.3%}" for e in report.total_error))
+    console.print(errors)
+    path = save_profile(fitted, output)
+    console.print(f"wrote {path}")
+
+
+@command.command(name="plot")
+@click.argument("source")
+@click.option("--output", "-o", type=click.Path(dir_okay=False), required=True, help="PNG file to write.")
+@click.option("--fit", "fit_count", type=click.IntRange(1, MAX_GAUSSIANS), default=None,
+              help="Also fit this many Gaussians and draw them dashed.")
+@click.option("--r-max", type=click.FloatRange(min=0.0, min_open=True), default=None,
+              help="Right end of the distance axis, mm; default: 99% of the light inside.")
+def plot(source: str, output: str, fit_count: int | None, r_max: float | None) -> None:
+    """Plot r R(r) of SOURCE per channel to a PNG (fitted Gaussians dashed with --fit N)."""
+    from dermis.io.atomic import atomic_write_bytes
+
+    if not output.lower().endswith(".png"):
+        raise DermisError(f"plot writes PNG: give an output file ending in .png, got {output!r}")
+    item = load(source)
+    fitted = fit_gaussians(item, fit_count)[0] if fit_count is not None else None
+    path = atomic_write_bytes(output, plot_profile(item, fitted, r_max))
+    _console().print(f"wrote {path}")

@@ -82,7 +82,7 @@ def decode_exr(data: bytes) -> tuple[np.ndarray, dict]:
     """
     try:
         with OpenEXR.File(io.BytesIO(data), separate_channels=True) as exr_file:
-            planes = {name: channel.pixels for name, channel in exr_file.channels().items()}
+            planes = {name: channel.pixels.copy() for name, channel in exr_file.channels().items()}
     except Exception as error:  # the binding raises plain RuntimeError/OSError for bad files
         raise DermisError(f"not a readable OpenEXR file: {error}") from None
     for names in (_CHANNEL_NAMES[4], _CHANNEL_NAMES[3], _CHANNEL_NAMES[1]):

@@ -119,10 +119,9 @@ def as_image(array) -> np.ndarray:
             f"texture data has {int(bad.sum())} NaN or infinite values (first at index {where}); "
             "fix the bake before writing"
         )
-    single = wide.astype(np.float32)
-    if not np.isfinite(single).all():
+    if np.abs(wide).max() > np.finfo(np.float32).max:
         raise DermisError("texture data has values beyond the float32 range (|v| > 3.4e38)")
-    return single
+    return wide.astype(np.float32)
 
 
 def _require_linear(fmt: FileFormat, encoding: str) -> None:

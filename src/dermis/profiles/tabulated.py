@@ -105,8 +105,8 @@ class Tabulated(Profile):
         start, stop = values[:-1], values[1:]
         self._exponential = (start > 0) & (stop > 0)  # (n - 1, 3)
         width = np.diff(radius)[:, None]
-        with np.errstate(divide="ignore"):
-            self._rate = np.where(self._exponential, np.log(np.where(self._exponential, stop / start, 1.0)) / width, 0.0)
+        ratio = np.divide(stop, start, out=np.ones_like(start), where=self._exponential)
+        self._rate = np.log(ratio) / width  # 0 on the linear segments, where the ratio is 1
         self._slope = (stop - start) / width
         self._segment_mass = self._mass_from_start(np.arange(radius.size - 1)[:, None], width)
         self._cumulative = np.concatenate(

@@ -1,0 +1,117 @@
+"""Tabulated (measured) profiles: CSV parsing, interpolation, exact integrals."""
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+import dermis
+from dermis.profiles import Tabulated
+from dermis.profiles.tabulated import parse_csv
+
+
+def _write(tmp_path, text, name="measured.csv"):
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+GOOD = """# measured by hand
+radius_mm,r,g,b
+0.0,0.30,0.50,0.70
+0.5,0.10,0.08,0.05
+1.0,0.03,0.01,0.0
+2.0,0.005,0.0,0.0
+
+3.0,0.001,0.0,0.0
+"""
+
+
+def test_csv_reads_rows_and_name(tmp_path):
+    item = Tabulated.from_csv(_write(tmp_path, GOOD))
+    assert item.name == "measured"
+    np.testing.assert_array_equal(item.radius, [0.0, 0.5, 1.0, 2.0, 3.0])
+    np.testing.assert_array_equal(item.values[:, 0], [0.30, 0.10, 0.03, 0.005, 0.001])
+    # The table's values are reproduced at its radii; zero beyond the last radius.
+    np.testing.assert_allclose(item.reflectance(item.radius), item.values, rtol=1e-14)
+    np.testing.assert_array_equal(item.reflectance([3.0001, 10.0]), 0.0)
+
+
+def test_dermis_profile_accepts_a_csv_path(tmp_path):
+    item = dermis.profile(str(_write(tmp_path, GOOD)))
+    assert isinstance(item, Tabulated)
+
+
+def test_log_linear_interpolation_reproduces_exponentials():
+    d = np.array([0.8, 0.4, 0.2])
+    radius = np.array([0.2, 1.0, 2.5, 4.0, 7.0])
+    item = Tabulated(radius, 0.05 * np.exp(-radius[:, None] / d))
+    r = np.linspace(0.2, 7.0, 97)
+    np.testing.assert_allclose(item.reflectance(r), 0.05 * np.exp(-r[:, None] / d), rtol=1e-12)
+    # Held constant between 0 and the first radius.
+    np.testing.assert_allclose(item.reflectance(0.05), item.values[0])
+
+
+def test_linear_where_a_value_is_zero():
+    table = 0.01 * np.array([[1, 1, 1], [0.5, 0.5, 0.5], [0.0, 0.2, 0.2], [0, 0.1, 0.1]])
+    item = Tabulated([0.0, 1.0, 2.0, 3.0], table)
+    assert item.reflectance(1.5)[0] == pytest.approx(0.0025)
+    assert item.reflectance(2.5)[0] == 0.0
+
+
+def test_integrals_are_exact(tmp_path):
+    item = Tabulated.from_csv(_write(tmp_path, GOOD))
+    for ch in range(3):
+        pieces = [
+            quad(lambda r: 2 * np.pi * r * item.reflectance(r)[ch], a, b, epsabs=0, epsrel=1e-13)[0]
+            for a, b in zip(item.radius[:-1], item.radius[1:])
+        ]
+        assert item.total_reflectance()[ch] == pytest.approx(sum(pieces), rel=1e-12)
+        inside = quad(lambda r: 2 * np.pi * r * item.reflectance(r)[ch], 0.0, 0.7, epsabs=0, epsrel=1e-13, points=[0.5])[0]
+        assert item.cdf(0.7)[ch] == pytest.approx(inside / sum(pieces), rel=1e-12)
+    np.testing.assert_allclose(item.cdf(50.0), 1.0, rtol=1e-15)
+    np.testing.assert_allclose(item.transmittance(50.0), 0.0, atol=1e-17)
+
+
+def test_csv_round_trip(tmp_path):
+    item = Tabulated.from_csv(_write(tmp_path, GOOD))
+    again = Tabulated.from_csv(_write(tmp_path, item.to_csv(), name="again.csv"))
+    np.testing.assert_array_equal(again.radius, item.radius)
+    np.testing.assert_array_equal(again.values, item.values)
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("", "empty"),
+        ("radius,r,g,b\n0,1,1,1\n", "header"),
+        ("r,g,b\n", "header"),
+        ("radius_mm,r,g,b\n0,0.1,0.1,0.1\n1,0.1,0.1,0.1\n", "at least"),
+        ("radius_mm,r,g,b\n0,0.1,0.1\n1,0.1,0.1,0.1\n2,0.1,0.1,0.1\n3,0.1,0.1,0.1\n", "line 2"),
+        ("radius_mm,r,g,b\n0,0.1,0.1,x\n1,0.1,0.1,0.1\n2,0.1,0.1,0.1\n3,0.1,0.1,0.1\n", "line 2"),
+        ("radius_mm,r,g,b\n0,0.1,0.1,0.1\n1,-0.1,0.1,0.1\n2,0.1,0.1,0.1\n3,0.1,0.1,0.1\n", "negative"),
+        ("radius_mm,r,g,b\n0,0.1,0.1,0.1\n1,nan,0.1,0.1\n2,0.1,0.1,0.1\n3,0.1,0.1,0.1\n", "finite"),
+        ("radius_mm,r,g,b\n0,0.1,0.1,0.1\n1,inf,0.1,0.1\n2,0.1,0.1,0.1\n3,0.1,0.1,0.1\n", "finite"),
+        ("radius_mm,r,g,b\n0,0.1,0.1,0.1\n2,0.1,0.1,0.1\n1,0.1,0.1,0.1\n3,0.1,0.1,0.1\n", "increase"),
+        ("radius_mm,r,g,b\n0,0.1,0.1,0.1\n1,0.1,0.1,0.1\n1,0.1,0.1,0.1\n3,0.1,0.1,0.1\n", "increase"),
+        ("radius_mm,r,g,b\n-1,0.1,0.1,0.1\n1,0.1,0.1,0.1\n2,0.1,0.1,0.1\n3,0.1,0.1,0.1\n", ">= 0"),
+        ("radius_mm,r,g,b\n0,0,0.1,0.1\n1,0,0.1,0.1\n2,0,0.1,0.1\n3,0,0.1,0.1\n", "positive"),
+        ("radius_mm,r,g,b\n0,9,9,9\n1,9,9,9\n2,9,9,9\n3,9,9,9\n", "exceeds 1"),
+    ],
+)
+def test_bad_csv_raises_clear_error(tmp_path, text, message):
+    with pytest.raises(dermis.DermisError, match=message):
+        Tabulated.from_csv(_write(tmp_path, text))
+
+
+def test_missing_or_binary_csv(tmp_path):
+    with pytest.raises(dermis.DermisError, match="not found"):
+        Tabulated.from_csv(tmp_path / "none.csv")
+    path = tmp_path / "binary.csv"
+    path.write_bytes(b"\xff\xfe\x00\x81")
+    with pytest.raises(dermis.DermisError, match="cannot read"):
+        Tabulated.from_csv(path)
+
+
+def test_parse_csv_returns_arrays():
+    radius, values = parse_csv(GOOD)
+    assert radius.shape == (5,) and values.shape == (5, 3)

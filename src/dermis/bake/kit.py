@@ -1,0 +1,451 @@
+"""The skin kit: every texture, kernel and table for one diffusion profile, in one folder.
+
+:func:`bake_kit` runs the steps of :data:`KIT_STEPS` in order. Each :class:`KitStep` bakes one
+thing, writes it through :meth:`Kit.write` (atomic, one JSON sidecar per texture) and contributes
+a section to ``README.txt`` that says how to sample what it wrote. Adding an artefact to the kit
+is adding one entry to :data:`KIT_STEPS`.
+
+The kit is deterministic: the same profile and settings give byte-identical files (no clock, no
+random numbers, sorted JSON keys, shortest float32 text).
+
+The ``*_metadata`` functions describe each artefact for its sidecar (what it is, axes with units,
+channel meaning); ``dermis bake`` uses them too, so a texture baked alone and the kit's copy carry
+the same description.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from dermis import __version__
+from dermis.bake.kernel import (
+    CONSTANT_SEPARABLE_SSS_FALLOFF,
+    CONSTANT_SEPARABLE_SSS_STRENGTH,
+    bake_kernel,
+    burley_disk_samples,
+    burley_disk_weights,
+    kernel_from_profile,
+)
+from dermis.bake.preintegrated import MAXIMUM_SIZE, bake_preintegrated
+from dermis.errors import DermisError
+from dermis.io import find_format, sidecar_path, texture_axis, write_output
+from dermis.profiles import Profile, profile as resolve_profile, save_profile
+
+#: Default size of the kit's 2-D LUTs (width along N.L, height along curvature), texels.
+CONSTANT_KIT_SIZE = (256, 256)
+
+#: Default largest curvature of the kit's LUTs, 1/mm (r >= 2 mm).
+CONSTANT_KIT_KAPPA_MAX = 0.5
+
+#: Tap counts of the kit's separable kernels: the three SeparableSSS.h ships.
+KIT_KERNEL_SAMPLES = (11, 17, 25)
+
+#: Sample counts of the kit's Burley disks: Unity HDRP's low / medium / high budgets.
+KIT_DISK_SAMPLES = (20, 40, 80)
+
+#: Values within this distance outside [0, 1] are rounding, clipped before a [0, 1] format.
+_UNIT_TOLERANCE = 1e-5
+
+#: Sidecar channel names of a kernel row.
+KERNEL_CHANNELS = ["weight_r", "weight_g", "weight_b", "offset_mm"]
+
+KERNEL_LAYOUT = (
+    "row 0 is the centre tap (offset 0); rows 1..N/2 the negative offsets from the outermost "
+    "inwards; rows N/2+1..N-1 the positive offsets from the innermost outwards; columns "
+    "(r, g, b weight, offset in mm of skin); each weight channel sums to 1"
+)
+
+KERNEL_USAGE = (
+    "out = k[0].rgb * C(uv) + sum_{i>=1} k[i].rgb * C(uv + k[i].a * step), horizontally then "
+    "vertically, on linear HDR diffuse light before tone mapping; SeparableSSS.h's SSSSBlurPS uses "
+    "step = sssWidth / (3 tan(fovy / 2) linearDepth) * direction * strength"
+)
+
+
+# --------------------------------------------------------------------------------------- metadata
+def preintegrated_metadata(profile_, width: int, height: int, geometry: str, kappa_max: float) -> dict:
+    """Sidecar entries of a pre-integrated LUT from :func:`dermis.bake.preintegrated.bake_preintegrated`.
+
+    Parameters
+    ----------
+    profile_ : Profile
+    width, height : int
+        Texels along N.L (u) and curvature (v).
+    geometry : str
+        ``"ring"``, ``"sphere"``, ``"penner-book"`` or ``"ue4"``.
+    kappa_max : float
+        Curvature at the far edge of the last row, 1/mm.
+
+    Returns
+    -------
+    dict
+        ``texture``, ``geometry``, ``kappa_max_per_mm``, ``axes``, ``lookup``, ``profile`` (and
+        ``channels`` for the grey ue4 LUT).
+    """
+    meta = {
+        "texture": f"pre-integrated skin diffuse D(N.L, curvature), {geometry} geometry (Penner 2011)",
+        "geometry": geometry,
+        "kappa_max_per_mm": float(kappa_max),
+        "axes": [
+            texture_axis("n_dot_l", "1", 1.0 / width - 1.0, 1.0 - 1.0 / width, width, along="u"),
+            texture_axis(
+                "curvature", "1/mm", 0.5 * kappa_max / height, kappa_max * (1.0 - 0.5 / height), height, along="v"
+            ),
+        ],
+        "lookup": "u = N.L * 0.5 + 0.5, v = curvature / kappa_max (curvature = 1 / radius in 1/mm)",
+        "profile": profile_,
+    }
+    if geometry == "ue4":
+        meta["channels"] = ["ue4_transmission"]
+        meta["lookup"] = (
+            "u = saturate(N.L * 0.5 + 0.5), v = 1 - Opacity = curvature / kappa_max; "
+            "UE4 adds LUT * SubsurfaceColor to default-lit Lambert; the value is the Rec.709 "
+            "luminance of the ring LUT minus saturate(N.L)"
+        )
+    return meta
+
+
+def kernel_metadata(kernel: np.ndarray, method: str, parameters: dict) -> dict:
+    """Sidecar entries of a separable kernel (:func:`dermis.bake.kernel.bake_kernel` and friends).
+
+    Parameters
+    ----------
+    kernel : ndarray, shape (N, 4)
+    method : str
+        What built it, e.g. ``"Jimenez2015"`` or ``"profile"``.
+    parameters : dict
+        The arguments that built it (strength, falloff, profile, radius, ...).
+    """
+    return {
+        "texture": f"separable SSS kernel, {kernel.shape[0]} taps ({method})",
+        "channels": list(KERNEL_CHANNELS),
+        "layout": KERNEL_LAYOUT,
+        "usage": KERNEL_USAGE,
+        "offset_unit": "mm of skin",
+        "samples": int(kernel.shape[0]),
+        "method": method,
+        "parameters": parameters,
+    }
+
+
+def disk_metadata(profile_, count: int, what: str) -> dict:
+    """Sidecar entries of a Burley disk sample set or its weights (``what``: samples / weights)."""
+    if what == "samples":
+        channels = ["x_mm", "y_mm", "radius_mm", "rcp_pdf_mm2"]
+        meaning = (
+            "radius_i = CDF^-1((i + 0.5) / count) of the widest channel, azimuth i * golden angle; "
+            "rcp_pdf = A_s / R_s(radius), so sum_i R_c(radius_i) rcp_pdf_i / count estimates A_c"
+        )
+    else:
+        channels = ["weight_r", "weight_g", "weight_b"]
+        meaning = "w_ci = R_c(radius_i) rcp_pdf_i normalised so that each channel sums to 1"
+    return {
+        "texture": f"Burley disk {what}, {count} samples (Unity HDRP style)",
+        "channels": channels,
+        "meaning": meaning,
+        "samples": int(count),
+        "profile": profile_,
+    }
+
+
+# --------------------------------------------------------------------------------------- the kit
+@dataclass
+class Kit:
+    """What the steps of a kit share: the profile, the folder, the settings, the files written.
+
+    Attributes
+    ----------
+    profile : Profile
+    folder : Path
+    width, height : int
+        Size of the 2-D LUTs, texels.
+    kappa_max : float
+        Largest curvature of the LUTs, 1/mm.
+    written : list of Path
+        Every file written so far, sidecars included, in order.
+    """
+
+    profile: Profile
+    folder: Path
+    width: int
+    height: int
+    kappa_max: float
+    written: list[Path] = field(default_factory=list)
+
+    def write(self, stem: str, array, formats, metadata: dict) -> list[Path]:
+        """Write ``array`` as ``<stem><ext>`` in each of ``formats`` (names for :func:`dermis.io.write_output`).
+
+        Returns the files written, sidecars included; they are appended to :attr:`written`.
+        """
+        paths = []
+        for name in formats:
+            fmt = find_format(name)
+            data = _unit_range(array) if fmt.name in ("png16", "png8") else array
+            target = write_output(self.folder / f"{stem}{fmt.extension}", data, fmt.name, metadata)
+            paths.append(target)
+            if fmt.kind != "table":
+                paths.append(sidecar_path(target))
+        self.written.extend(paths)
+        return paths
+
+
+@dataclass(frozen=True)
+class KitStep:
+    """One entry of the kit: a name (for progress), a bake, and its README section.
+
+    Attributes
+    ----------
+    name : str
+    bake : callable
+        ``bake(kit)`` writes its files through ``kit.write``.
+    readme : callable
+        ``readme(kit) -> str``: how to sample what the step wrote.
+    """
+
+    name: str
+    bake: Callable[[Kit], object]
+    readme: Callable[[Kit], str]
+
+
+def _unit_range(array) -> np.ndarray:
+    """``array`` clipped to [0, 1] when it leaves that range by rounding only (else unchanged)."""
+    data = np.asarray(array, dtype=np.float32)
+    if data.min() >= -_UNIT_TOLERANCE and data.max() <= 1.0 + _UNIT_TOLERANCE:
+        return np.clip(data, 0.0, 1.0)
+    return data
+
+
+def _preintegrated(geometry: str, stem: str, formats):
+    def bake(kit: Kit):
+        lut = bake_preintegrated(kit.profile, kit.width, kit.height, geometry=geometry, kappa_max=kit.kappa_max)
+        kit.write(stem, lut, formats, preintegrated_metadata(kit.profile, kit.width, kit.height, geometry, kit.kappa_max))
+
+    return bake
+
+
+def _bake_ue4(kit: Kit):
+    lut = bake_preintegrated(kit.profile, kit.width, kit.height, geometry="ue4", kappa_max=kit.kappa_max)
+    meta = preintegrated_metadata(kit.profile, kit.width, kit.height, "ue4", kit.kappa_max)
+    kit.write("preintegrated_ue4", lut, ["exr-half"], meta)
+    clamped = dict(meta, clamped="negative values clamped to 0, as an unsigned texture format stores them")
+    kit.write("preintegrated_ue4", np.clip(lut, 0.0, 1.0), ["png16"], clamped)
+
+
+def _bake_jimenez_kernels(kit: Kit):
+    for samples in KIT_KERNEL_SAMPLES:
+        kernel = bake_kernel(samples)
+        parameters = {"strength": list(CONSTANT_SEPARABLE_SSS_STRENGTH), "falloff": list(CONSTANT_SEPARABLE_SSS_FALLOFF)}
+        kit.write(f"kernel_jimenez2015_{samples}", kernel, ["json", "glsl", "hlsl"],
+                  kernel_metadata(kernel, "Jimenez2015", parameters))
+
+
+def _bake_profile_kernels(kit: Kit):
+    for samples in KIT_KERNEL_SAMPLES:
+        kernel = kernel_from_profile(kit.profile, samples)
+        radius = float(np.max(np.abs(kernel[:, 3])))
+        parameters = {"profile": kit.profile, "radius_mm": radius, "strength": [1.0, 1.0, 1.0]}
+        kit.write(f"kernel_profile_{samples}", kernel, ["json", "glsl", "hlsl"],
+                  kernel_metadata(kernel, "profile 1-D marginal", parameters))
+
+
+def _bake_disks(kit: Kit):
+    for count in KIT_DISK_SAMPLES:
+        samples = burley_disk_samples(kit.profile, count)
+        kit.write(f"burley_disk_{count}", samples, ["json", "glsl", "hlsl"], disk_metadata(kit.profile, count, "samples"))
+        weights = burley_disk_weights(kit.profile, samples)
+        kit.write(f"burley_disk_{count}_weights", weights, ["json", "glsl", "hlsl"],
+                  disk_metadata(kit.profile, count, "weights"))
+
+
+def _bake_profile_file(kit: Kit):
+    kit.written.append(save_profile(kit.profile, kit.folder / "profile.json"))
+
+
+def _readme_preintegrated(kit: Kit) -> str:
+    return f"""\
+PRE-INTEGRATED LUTS (Penner & Borshukov 2011)
+  preintegrated_ring.{{exr,png,ktx2,dds}}  main LUT: ring over the full circle, exact for a cylinder
+  preintegrated_sphere.{{exr,png}}         the same integral over a sphere (energy conserving)
+  Size {kit.width} x {kit.height}, RGB, linear (no tone map, no gamma); EXR/KTX2/DDS half float,
+  PNG 16-bit. Texel [j, i] holds D at N.L = 2 (i + 0.5) / {kit.width} - 1 and
+  curvature = {kit.kappa_max:g} (j + 0.5) / {kit.height} 1/mm (row 0 = flat skin, first row in the file).
+  Sample with bilinear filtering, clamp to edge:
+    GLSL: vec3 d = texture(lut, vec2(NdotL * 0.5 + 0.5, curvature / kappaMax)).rgb;
+    HLSL: float3 d = lut.SampleLevel(linearClamp, float2(NdotL * 0.5 + 0.5, curvature / kappaMax), 0).rgb;
+  with kappaMax = {kit.kappa_max:g} and curvature = 1 / radius in 1/mm (baked per vertex or in a
+  curvature map; length(fwidth(N)) / length(fwidth(P)) works but shows triangle edges).
+  d replaces saturate(N.L) in the diffuse term: diffuse = albedo * lightColour * d.
+"""
+
+
+def _readme_ue4(kit: Kit) -> str:
+    return """\
+UE4 PREINTEGRATED SKIN LUT
+  preintegrated_ue4.exr  one grey channel, half float, signed: luminance of the ring LUT minus
+                         saturate(N.L) (negative where curvature darkens the lit side)
+  preintegrated_ue4.png  the same clamped to [0, 1], as UE4's unsigned texture stores it
+  UE4 shades default-lit Lambert and adds LUT * SubsurfaceColor:
+    HLSL: float t = lut.SampleLevel(linearClamp, float2(saturate(NdotL * 0.5 + 0.5), 1 - Opacity), 0).r;
+  where 1 - Opacity = curvature / kappaMax.
+"""
+
+
+def _readme_kernels(kit: Kit) -> str:
+    counts = ", ".join(str(n) for n in KIT_KERNEL_SAMPLES)
+    return f"""\
+SEPARABLE SSS KERNELS (Jimenez et al. 2015)
+  kernel_jimenez2015_N.{{json,glsl,hlsl}}  N = {counts}: SeparableSSS.h's own kernel (its d'Eon
+      red-channel profile, strength (0.48, 0.41, 0.28), falloff (1, 0.37, 0.3)); the same for every
+      profile, equal to the presets SeparableSSS.h ships (to
+      their 6 printed digits).
+  kernel_profile_N.{{json,glsl,hlsl}}      N = {counts}: this profile's 1-D marginal (line-integrated
+      profile) on the same tap layout, strength 1 (a pure blur), offsets in mm of skin.
+  Rows: {KERNEL_LAYOUT}.
+  Each pass: {KERNEL_USAGE}.
+    GLSL: vec3 sum = KERNEL[0].rgb * texture(colour, uv).rgb;
+          for (int i = 1; i < KERNEL_WIDTH; ++i)
+              sum += KERNEL[i].rgb * texture(colour, uv + KERNEL[i].a * step).rgb;
+  The .glsl/.hlsl files declare KERNEL_..._WIDTH and the array (name from the file stem, upper case).
+"""
+
+
+def _readme_disks(kit: Kit) -> str:
+    counts = ", ".join(str(n) for n in KIT_DISK_SAMPLES)
+    return f"""\
+BURLEY DISK SAMPLES (Unity HDRP style, Golubev 2018)
+  burley_disk_N.{{json,glsl,hlsl}}          N = {counts}: rows (x_mm, y_mm, radius_mm, rcp_pdf_mm2);
+      radii from the inverse CDF of the widest channel at u = (i + 0.5) / N, azimuth i * golden angle.
+  burley_disk_N_weights.{{json,glsl,hlsl}}  per-channel weights R_c(r) * rcp_pdf, each channel summing to 1.
+  One-pass blur: sum_i w_i * C(uv + (x_i, y_i) * mmToUv), rotating the pattern per pixel (and letting
+  TAA average) to trade banding for noise; mmToUv = projection scale / (linear depth * world mm).
+"""
+
+
+def _readme_profile(kit: Kit) -> str:
+    return """\
+PROFILE
+  profile.json  the diffusion profile of this kit; dermis.profile("profile.json") loads it.
+"""
+
+
+#: The kit, step by step (extend by appending a :class:`KitStep`).
+KIT_STEPS: tuple[KitStep, ...] = (
+    KitStep("pre-integrated LUT, ring", _preintegrated("ring", "preintegrated_ring", ["exr-half", "png16", "ktx2-half", "dds-half"]), _readme_preintegrated),
+    KitStep("pre-integrated LUT, sphere", _preintegrated("sphere", "preintegrated_sphere", ["exr-half", "png16"]), lambda kit: ""),
+    KitStep("UE4 grey LUT", _bake_ue4, _readme_ue4),
+    KitStep("separable kernels (Jimenez 2015)", _bake_jimenez_kernels, _readme_kernels),
+    KitStep("separable kernels (profile)", _bake_profile_kernels, lambda kit: ""),
+    KitStep("Burley disk samples", _bake_disks, _readme_disks),
+    KitStep("profile file", _bake_profile_file, _readme_profile),
+)
+
+
+def _readme(kit: Kit, steps) -> str:
+    name = kit.profile.name or kit.profile.kind
+    head = f"""\
+dermis {__version__} skin kit for profile "{name}" ({kit.profile.kind})
+
+Conventions: distances in mm, curvature in 1/mm (a sphere of radius r has curvature 1/r); every
+texture holds linear values (decode nothing; do not tone map); texel (row, col) has its centre at
+u = (col + 0.5) / width, v = (row + 0.5) / height, row 0 being the first row in the file (upload
+rows in stored order). Each texture has a sidecar <file>.json with its axes, units, channels,
+encoding and value range; the .json tables hold the same description and the numbers.
+
+"""
+    sections = [section(kit) for section in (step.readme for step in steps)]
+    files = "\n".join(f"  {path.name}" for path in sorted(kit.written, key=lambda p: p.name))
+    return head + "\n".join(s for s in sections if s) + f"\nFILES\n{files}\n  README.txt\n"
+
+
+def _check_settings(size, kappa_max) -> tuple[int, int, float]:
+    """Validate the kit's size and curvature before anything is created."""
+    try:
+        width, height = (int(v) for v in size)
+    except (TypeError, ValueError):
+        raise DermisError(f"kit size must be (width, height) in texels, got {size!r}") from None
+    for value, what in ((width, "width"), (height, "height")):
+        if not 1 <= value <= MAXIMUM_SIZE:
+            raise DermisError(f"kit {what} must be between 1 and {MAXIMUM_SIZE} texels, got {value}")
+    try:
+        kappa_max = float(kappa_max)
+    except (TypeError, ValueError):
+        raise DermisError(f"kappa_max must be a number in 1/mm, got {kappa_max!r}") from None
+    if not np.isfinite(kappa_max) or kappa_max <= 0.0:
+        raise DermisError(f"kappa_max must be a finite curvature > 0 (1/mm), got {kappa_max}")
+    return width, height, kappa_max
+
+
+def _prepare_folder(out_dir) -> Path:
+    folder = Path(out_dir)
+    if folder.exists() and not folder.is_dir():
+        raise DermisError(f"cannot write the kit into {folder}: it is a file, not a folder")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise DermisError(f"cannot create the kit folder {folder}: {error.strerror}") from None
+    return folder
+
+
+def bake_kit(
+    profile,
+    out_dir,
+    progress: Callable[[str, int, int], object] | None = None,
+    *,
+    size=CONSTANT_KIT_SIZE,
+    kappa_max: float = CONSTANT_KIT_KAPPA_MAX,
+    steps: tuple[KitStep, ...] = KIT_STEPS,
+) -> list[Path]:
+    """Bake every texture, kernel and table of one profile into ``out_dir``.
+
+    Parameters
+    ----------
+    profile : Profile or str
+        The diffusion profile, a registered name or a profile file.
+    out_dir : str or Path
+        Folder to write into; created (with its parents) if missing. Existing kit files are
+        replaced, each atomically.
+    progress : callable, optional
+        ``progress(step_name, completed, total)``, called before each step and once at the end
+        with ``completed == total``.
+    size : (int, int)
+        Width (along N.L) and height (along curvature) of the 2-D LUTs, texels, 1..8192.
+    kappa_max : float
+        Largest curvature of the LUTs, 1/mm.
+    steps : tuple of KitStep
+        What to bake; :data:`KIT_STEPS` by default.
+
+    Returns
+    -------
+    list of Path
+        Every file written, sidecars and ``README.txt`` included, in the order written.
+
+    Raises
+    ------
+    DermisError
+        Unknown profile, bad size or curvature, or a folder that cannot be created or written.
+    """
+    profile_ = resolve_profile(profile)
+    width, height, kappa_max = _check_settings(size, kappa_max)
+    folder = _prepare_folder(out_dir)
+    kit = Kit(profile_, folder, width, height, kappa_max)
+    total = len(steps)
+    for index, step in enumerate(steps):
+        if progress is not None:
+            progress(step.name, index, total)
+        step.bake(kit)
+    readme = save_readme(kit, steps)
+    kit.written.append(readme)
+    if progress is not None:
+        progress("done", total, total)
+    return list(kit.written)
+
+
+def save_readme(kit: Kit, steps) -> Path:
+    """Write ``README.txt`` (atomically) describing what ``steps`` wrote into the kit's folder."""
+    from dermis.io.atomic import atomic_write_text
+
+    return atomic_write_text(kit.folder / "README.txt", _readme(kit, steps))

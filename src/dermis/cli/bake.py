@@ -1,0 +1,312 @@
+"""``dermis bake``: write lookup textures, kernels and whole kits to files.
+
+Each subcommand parses its options, checks every one of them and the output path before any work
+starts (so a mistake costs nothing and leaves no file), calls the public baker, and writes through
+:func:`dermis.io.write_output` (atomic, with a JSON sidecar). The format comes from ``--format``
+or else from the suffix of ``-o``; naming a format whose suffix differs from the path's is an
+error. Anything that takes a while shows a progress display on a terminal (stderr).
+
+Adding a subcommand: decorate a function with ``@command.command("name")``, reuse the option
+decorators below (:func:`profile_option`, :func:`size_option`, :func:`format_option`,
+:func:`output_option`), resolve the output with :func:`resolve_output` first and write with
+:func:`write_baked`.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from contextlib import contextmanager
+from pathlib import Path
+
+import click
+
+from dermis.errors import DermisError
+
+#: Largest texture side accepted by ``--size``, texels.
+MAXIMUM_SIZE = 8192
+
+#: Geometries of ``dermis bake preintegrated``.
+GEOMETRIES = ("ring", "sphere", "penner-book", "ue4")
+
+#: Choices of ``--format`` (short names; ``exr`` is float, ``ktx2`` and ``dds`` half).
+FORMAT_CHOICES = ("exr", "png16", "png8", "ktx2", "dds", "npy", "json", "glsl", "hlsl")
+
+_SIZE = re.compile(r"^\s*(\d+)\s*[xX]\s*(\d+)\s*$")
+
+
+# --------------------------------------------------------------------------------------- parsing
+def parse_size(text: str) -> tuple[int, int]:
+    """``"WxH"`` (or ``"N"`` for N x N) as (width, height), each 1..8192 texels."""
+    match = _SIZE.match(text) or re.match(r"^\s*(\d+)\s*$", text)
+    if match is None:
+        raise DermisError(f"--size must look like 256x256 (width x height in texels), got {text!r}")
+    width = int(match.group(1))
+    height = int(match.group(2)) if match.re.groups == 2 else width
+    for value, what in ((width, "width"), (height, "height")):
+        if not 1 <= value <= MAXIMUM_SIZE:
+            raise DermisError(f"--size {what} must be between 1 and {MAXIMUM_SIZE} texels, got {value}")
+    return width, height
+
+
+def parse_rgb(text: str, what: str) -> tuple[float, float, float]:
+    """``"0.48,0.41,0.28"`` (or one number for all three) as an RGB triple."""
+    parts = [part for part in re.split(r"[,\s]+", text.strip()) if part]
+    try:
+        values = [float(part) for part in parts]
+    except ValueError:
+        raise DermisError(f"{what} must be three numbers like 0.48,0.41,0.28, got {text!r}") from None
+    if len(values) == 1:
+        values = values * 3
+    if len(values) != 3:
+        raise DermisError(f"{what} must be one number or three (R,G,B), got {text!r}")
+    return tuple(values)
+
+
+def load_profile_option(name_or_path: str):
+    """The profile named by ``--profile`` (a registered name or a profile JSON file)."""
+    from dermis.profiles import profile
+
+    return profile(name_or_path)
+
+
+def resolve_output(path, format_name: str | None, *, kinds=("texture", "table", "shader"), texels: int | None = None):
+    """The file to write and its format, checked before any baking.
+
+    Parameters
+    ----------
+    path : str or Path
+        ``-o``; a path without a suffix takes the format's extension.
+    format_name : str or None
+        ``--format``; None means "from the suffix".
+    kinds : tuple of str
+        Format kinds this subcommand can write.
+    texels : int, optional
+        Texels of the result, to refuse shader-constant output that would be too large.
+
+    Returns
+    -------
+    (Path, FileFormat)
+
+    Raises
+    ------
+    DermisError
+        Unknown or conflicting format, a folder that is missing or not writable, or a target
+        that is a folder.
+    """
+    from dermis.io import find_format
+    from dermis.io.formats import format_for_path
+    from dermis.io.shader_constants import MAX_ARRAY_ELEMENTS
+
+    path = Path(path)
+    if format_name is None:
+        fmt = format_for_path(path)
+    else:
+        fmt = find_format(format_name)
+        if path.suffix and path.suffix.lower() != fmt.extension:
+            raise DermisError(
+                f"--format {format_name} writes {fmt.extension} files but -o is {path}; "
+                f"change one of them (e.g. -o {path.with_suffix(fmt.extension)})"
+            )
+        if not path.suffix:
+            path = path.with_name(path.name + fmt.extension)
+    if fmt.kind not in kinds:
+        raise DermisError(f"this bake cannot be written as {fmt.name}; use one of {', '.join(FORMAT_CHOICES)} that fits")
+    if fmt.kind == "shader" and texels is not None and texels > MAX_ARRAY_ELEMENTS:
+        raise DermisError(
+            f"{texels} texels is too many for a {fmt.name} constant array (at most {MAX_ARRAY_ELEMENTS}); "
+            "use a smaller --size or a texture format (exr, ktx2, dds)"
+        )
+    check_writable(path)
+    return path, fmt
+
+
+def check_writable(path: Path) -> None:
+    """Raise :class:`DermisError` unless ``path`` can be created or replaced."""
+    folder = path.parent if str(path.parent) else Path(".")
+    if path.is_dir():
+        raise DermisError(f"-o {path} is a folder; give a file name")
+    if not folder.is_dir():
+        raise DermisError(f"cannot write {path}: folder {folder} does not exist")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise DermisError(f"cannot write {path}: folder {folder} is not writable")
+
+
+def write_baked(path: Path, fmt, array, metadata: dict, *, name: str | None = None) -> Path:
+    """Write a bake's result (atomically, with its sidecar) and return the path."""
+    from dermis.io import write_output
+
+    return write_output(path, array, fmt.name, metadata, name=name)
+
+
+# --------------------------------------------------------------------------------------- progress
+def _console():
+    from rich.console import Console
+
+    return Console(stderr=True)
+
+
+@contextmanager
+def working(description: str):
+    """A spinner with elapsed time on stderr while the block runs (terminals only)."""
+    from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+    console = _console()
+    columns = (SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn())
+    with Progress(*columns, console=console, transient=True, disable=not console.is_terminal) as progress:
+        progress.add_task(description, total=None)
+        yield
+
+
+@contextmanager
+def step_progress(description: str):
+    """A progress bar over named steps; yields ``update(step_name, completed, total)``."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    console = _console()
+    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
+    with Progress(*columns, console=console, transient=True, disable=not console.is_terminal) as progress:
+        task = progress.add_task(description, total=None)
+
+        def update(step: str, completed: int, total: int) -> None:
+            progress.update(task, description=f"{description}: {step}", completed=completed, total=total)
+
+        yield update
+
+
+def report(path: Path) -> None:
+    """Say on stdout which file was written."""
+    click.echo(f"wrote {path}")
+
+
+# --------------------------------------------------------------------------------------- options
+def profile_option(default: str | None = "dEon2007"):
+    """``--profile NAME|FILE``: a registered profile or a profile JSON file."""
+    return click.option(
+        "--profile", "profile_name", default=default, show_default=default is not None, metavar="NAME|FILE",
+        help="Diffusion profile: a registered name (dermis profile list) or a profile .json file.",
+    )
+
+
+def size_option(default: str = "256x256"):
+    """``--size WxH`` in texels."""
+    return click.option("--size", default=default, show_default=True, metavar="WxH",
+                        help=f"Texture size in texels, each side 1..{MAXIMUM_SIZE}.")
+
+
+def format_option(func):
+    """``--format``: one of :data:`FORMAT_CHOICES`; by default from the suffix of ``-o``."""
+    return click.option(
+        "--format", "format_name", type=click.Choice(FORMAT_CHOICES, case_sensitive=False), default=None,
+        help="Output format; by default from the suffix of -o (exr = float, ktx2/dds = half).",
+    )(func)
+
+
+def output_option(func):
+    """``-o/--output PATH`` (required)."""
+    return click.option("-o", "--output", required=True, type=click.Path(dir_okay=False, path_type=Path),
+                        help="File to write; a sidecar <file>.json is written next to textures.")(func)
+
+
+def kappa_max_option(func):
+    """``--kappa-max K`` in 1/mm."""
+    return click.option("--kappa-max", type=float, default=0.5, show_default=True,
+                        help="Curvature (1/mm) at the far edge of the last row; 0.5 means radius >= 2 mm.")(func)
+
+
+# --------------------------------------------------------------------------------------- commands
+@click.group(name="bake")
+def command() -> None:
+    """Bake lookup textures, separable kernels and whole kits.
+
+    Every texture is linear (no tone map, no gamma) and gets a JSON sidecar <file>.json with its
+    axes, units, channel meaning and encoding.
+    """
+
+
+@command.command("preintegrated")
+@profile_option()
+@size_option()
+@click.option("--geometry", type=click.Choice(GEOMETRIES), default="ring", show_default=True,
+              help="ring (Penner, exact for a cylinder), sphere, penner-book (the printed variant), "
+                   "ue4 (one grey channel for UE4's Preintegrated Skin).")
+@kappa_max_option
+@format_option
+@output_option
+def preintegrated(profile_name, size, geometry, kappa_max, format_name, output) -> None:
+    """Penner's pre-integrated LUT: u = N.L * 0.5 + 0.5, v = curvature / kappa-max."""
+    from dermis.bake.kit import preintegrated_metadata
+    from dermis.bake.preintegrated import bake_preintegrated
+
+    width, height = parse_size(size)
+    profile_ = load_profile_option(profile_name)
+    path, fmt = resolve_output(output, format_name, texels=width * height)
+    with working(f"baking {width}x{height} {geometry} LUT"):
+        lut = bake_preintegrated(profile_, width, height, geometry=geometry, kappa_max=kappa_max)
+    report(write_baked(path, fmt, lut, preintegrated_metadata(profile_, width, height, geometry, kappa_max)))
+
+
+@command.command("kernel")
+@profile_option(default=None)
+@click.option("--samples", type=int, default=17, show_default=True,
+              help="Number of taps: odd, 3..255 (SeparableSSS.h ships 11, 17, 25).")
+@click.option("--strength", default=None, metavar="R,G,B",
+              help="Share of each channel that is blurred, 0..1 [default: 0.48,0.41,0.28 for the "
+                   "Jimenez kernel, 1 for a profile's kernel].")
+@click.option("--falloff", default=None, metavar="R,G,B",
+              help="Per-channel width of the Jimenez kernel, > 0 [default: 1,0.37,0.3]; not with --profile.")
+@click.option("--radius-mm", type=float, default=None,
+              help="Offset of the outermost taps of a profile's kernel, mm [default: 99% of its energy].")
+@format_option
+@output_option
+def kernel(profile_name, samples, strength, falloff, radius_mm, format_name, output) -> None:
+    """Separable SSS kernel: rows (r, g, b weight, offset in mm), centre tap first.
+
+    Without --profile: Jimenez et al.'s kernel as SeparableSSS.h computes it. With --profile: the
+    profile's 1-D marginal on the same tap layout.
+    """
+    from dermis.bake.kernel import (
+        CONSTANT_SEPARABLE_SSS_FALLOFF,
+        CONSTANT_SEPARABLE_SSS_STRENGTH,
+        bake_kernel,
+        kernel_from_profile,
+    )
+    from dermis.bake.kit import kernel_metadata
+
+    path, fmt = resolve_output(output, format_name, texels=samples)
+    if profile_name is None:
+        if radius_mm is not None:
+            raise DermisError("--radius-mm applies to a profile's kernel; add --profile or drop it")
+        strength_rgb = parse_rgb(strength, "--strength") if strength else CONSTANT_SEPARABLE_SSS_STRENGTH
+        falloff_rgb = parse_rgb(falloff, "--falloff") if falloff else CONSTANT_SEPARABLE_SSS_FALLOFF
+        result = bake_kernel(samples, strength=strength_rgb, falloff=falloff_rgb)
+        meta = kernel_metadata(result, "Jimenez2015", {"strength": list(strength_rgb), "falloff": list(falloff_rgb)})
+    else:
+        if falloff is not None:
+            raise DermisError("--falloff shapes the Jimenez kernel only; a profile's kernel takes its width from the profile")
+        profile_ = load_profile_option(profile_name)
+        strength_rgb = parse_rgb(strength, "--strength") if strength else (1.0, 1.0, 1.0)
+        result = kernel_from_profile(profile_, samples, radius_mm=radius_mm, strength=strength_rgb)
+        radius = float(abs(result[:, 3]).max())
+        meta = kernel_metadata(result, "profile 1-D marginal",
+                               {"profile": profile_, "radius_mm": radius, "strength": list(strength_rgb)})
+    report(write_baked(path, fmt, result, meta))
+
+
+@command.command("kit")
+@profile_option()
+@size_option()
+@kappa_max_option
+@click.option("-o", "--output", required=True, type=click.Path(file_okay=False, path_type=Path),
+              help="Folder to write the kit into (created if missing).")
+def kit(profile_name, size, kappa_max, output) -> None:
+    """Everything for one profile in one folder: LUTs, kernels, disk samples, README.txt."""
+    from dermis.bake.kit import bake_kit
+
+    width, height = parse_size(size)
+    profile_ = load_profile_option(profile_name)
+    if output.exists() and not output.is_dir():
+        raise DermisError(f"-o {output} is a file; the kit needs a folder")
+    with step_progress("baking kit") as update:
+        paths = bake_kit(profile_, output, progress=update, size=(width, height), kappa_max=kappa_max)
+    click.echo(f"wrote {len(paths)} files to {output}")

@@ -85,13 +85,17 @@ def _decode_scanline(data: bytes, offset: int, width: int, path) -> tuple[np.nda
                 offset += 1
                 if count > 128:
                     count -= 128
-                    if x + count > width or offset >= len(data):
+                    if x + count > width:
                         raise DermisError(f"{path}: a run overflows its scanline")
+                    if offset >= len(data):
+                        raise DermisError(f"{path}: the file ends inside the image data")
                     target[x:x + count] = data[offset]
                     offset += 1
                 else:
-                    if count == 0 or x + count > width or offset + count > len(data):
+                    if count == 0 or x + count > width:
                         raise DermisError(f"{path}: a literal packet overflows its scanline")
+                    if offset + count > len(data):
+                        raise DermisError(f"{path}: the file ends inside the image data")
                     target[x:x + count] = np.frombuffer(data, np.uint8, count, offset)
                     offset += count
                 x += count

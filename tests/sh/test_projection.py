@@ -1,0 +1,98 @@
+"""Equirect and cube projection: solid angles, orientation, recovery of band-limited environments."""
+
+import numpy as np
+import pytest
+
+from dermis import DermisError
+from dermis.sh import (
+    cubemap_directions,
+    cubemap_solid_angles,
+    equirect_directions,
+    equirect_solid_angles,
+    sh_irradiance,
+    sh_project,
+    sh_render_cubemap,
+    sh_render_equirect,
+)
+
+RANDOM_SH = np.random.default_rng(42).normal(size=(9, 3))
+
+
+def test_equirect_solid_angles_are_exact_bands():
+    h, w = 9, 20
+    omega = equirect_solid_angles(h, w)
+    assert omega.sum() == pytest.approx(4 * np.pi, rel=1e-14)
+    theta = np.pi * np.arange(h + 1) / h
+    np.testing.assert_allclose(omega[:, 0], (2 * np.pi / w) * (np.cos(theta[:-1]) - np.cos(theta[1:])), rtol=1e-13)
+
+
+def test_equirect_axes_are_y_up_and_centre_minus_z():
+    d = equirect_directions(4, 8)
+    assert d[0, 0, 1] > 0.9 and d[-1, 0, 1] < -0.9  # row 0 is near +Y
+    mid = equirect_directions(1, 4)[0]  # centres at u = 1/8, 3/8, 5/8, 7/8 on the equator
+    np.testing.assert_allclose(mid[1] + mid[2], [0, 0, -np.sqrt(2)], atol=1e-12)  # around u = 0.5: -Z
+    assert mid[3, 0] > 0.5 and mid[0, 0] < -0.5  # right of centre is +X, left is -X
+
+
+def test_cubemap_solid_angles_sum_to_4pi_and_match_subdivision():
+    omega = cubemap_solid_angles(8)
+    assert omega.sum() == pytest.approx(4 * np.pi, rel=1e-14)
+    # brute force for the corner texel: integrate dA / (x^2 + y^2 + 1)^(3/2) over it
+    n = 400
+    t = -1 + (np.arange(n) + 0.5) / n * (2 / 8)
+    x, y = np.meshgrid(t, t)
+    brute = np.sum((2 / 8 / n) ** 2 / (x * x + y * y + 1) ** 1.5)
+    assert omega[0, 0, 0] == pytest.approx(brute, rel=1e-5)
+
+
+def test_cubemap_faces_follow_opengl_table():
+    d = cubemap_directions(2)
+    # face centres, OpenGL order +X, -X, +Y, -Y, +Z, -Z
+    centres = d.mean(axis=(1, 2))
+    centres /= np.linalg.norm(centres, axis=-1, keepdims=True)
+    np.testing.assert_allclose(centres, [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], atol=1e-12)
+    # +X face: s grows towards -Z, t grows towards -Y (OpenGL 4.6 table 8.19)
+    assert d[0, 0, 1, 2] < d[0, 0, 0, 2] and d[0, 1, 0, 1] < d[0, 0, 0, 1]
+    # +Y face: s grows towards +X, t towards +Z
+    assert d[2, 0, 1, 0] > d[2, 0, 0, 0] and d[2, 1, 0, 2] > d[2, 0, 0, 2]
+    # -Z face: s grows towards -X
+    assert d[5, 0, 1, 0] < d[5, 0, 0, 0]
+
+
+def test_band_limited_equirect_is_recovered_with_second_order_error():
+    errors = []
+    for h in (64, 128, 256):
+        errors.append(np.abs(sh_project(sh_render_equirect(RANDOM_SH, h, 2 * h)) - RANDOM_SH).max())
+    assert errors[-1] < 1e-4
+    ratios = np.array(errors[:-1]) / np.array(errors[1:])
+    np.testing.assert_allclose(ratios, 4.0, rtol=0.05)  # midpoint rule in theta: O(1/H^2)
+
+
+def test_band_limited_cubemap_is_recovered():
+    errors = [np.abs(sh_project(sh_render_cubemap(RANDOM_SH, n)) - RANDOM_SH).max() for n in (32, 64)]
+    assert errors[1] < 1e-4
+    assert errors[0] / errors[1] == pytest.approx(4.0, rel=0.1)
+
+
+def test_constant_environment_gives_irradiance_pi():
+    normals = np.random.default_rng(1).normal(size=(50, 3))
+    for env in (np.ones((256, 512, 3)), np.ones((6, 64, 64, 3))):
+        np.testing.assert_allclose(sh_irradiance(sh_project(env), normals), np.pi, rtol=1e-4)
+    sh = sh_project(np.ones((256, 512, 3)))
+    assert sh[0, 0] == pytest.approx(2 * np.sqrt(np.pi), rel=1e-13)  # exact solid angles sum to 4 pi
+
+
+def test_channels_and_alpha():
+    grey = sh_project(np.full((32, 64), 2.0))
+    rgba = sh_project(np.concatenate([np.full((32, 64, 3), 2.0), np.zeros((32, 64, 1))], axis=-1))
+    np.testing.assert_allclose(grey, rgba)
+    assert grey.shape == (9, 3)
+
+
+def test_bad_environments_are_rejected():
+    with pytest.raises(DermisError, match="NaN"):
+        sh_project(np.full((8, 16, 3), np.nan))
+    with pytest.raises(DermisError, match="shape"):
+        sh_project(np.ones((8, 4, 3)))
+    with pytest.raises(DermisError, match="shape"):
+        sh_project(np.ones((5, 8, 8, 3)))

@@ -184,7 +184,7 @@ class Kit:
         paths = []
         for name in formats:
             fmt = find_format(name)
-            data = _unit_range(array) if fmt.name in ("png16", "png8") else array
+            data = clip_rounding(array) if fmt.name in ("png16", "png8") else array
             target = write_output(self.folder / f"{stem}{fmt.extension}", data, fmt.name, metadata)
             paths.append(target)
             if fmt.kind != "table":
@@ -211,8 +211,12 @@ class KitStep:
     readme: Callable[[Kit], str]
 
 
-def _unit_range(array) -> np.ndarray:
-    """``array`` clipped to [0, 1] when it leaves that range by rounding only (else unchanged)."""
+def clip_rounding(array) -> np.ndarray:
+    """``array`` clipped to [0, 1] when it leaves that range by rounding only (else unchanged).
+
+    Quadrature leaves values such as -1e-19 or 1 + 1e-7 where the exact result is 0 or 1; a [0, 1]
+    format (PNG) would refuse them. Anything further outside is left for the writer to refuse.
+    """
     data = np.asarray(array, dtype=np.float32)
     if data.min() >= -_UNIT_TOLERANCE and data.max() <= 1.0 + _UNIT_TOLERANCE:
         return np.clip(data, 0.0, 1.0)

@@ -134,8 +134,11 @@ def check_writable(path: Path) -> None:
 
 def write_baked(path: Path, fmt, array, metadata: dict, *, name: str | None = None) -> Path:
     """Write a bake's result (atomically, with its sidecar) and return the path."""
+    from dermis.bake.kit import clip_rounding
     from dermis.io import write_output
 
+    if fmt.name in ("png16", "png8"):
+        array = clip_rounding(array)
     return write_output(path, array, fmt.name, metadata, name=name)
 
 

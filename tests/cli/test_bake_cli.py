@@ -1,0 +1,164 @@
+"""Tests of ``dermis bake`` (dermis.cli.bake) through the CLI entry point."""
+
+import json
+
+import numpy as np
+import pytest
+
+from dermis.cli.main import main
+from dermis.io import read_sidecar, read_texture
+
+# SeparableSSS.h (iryoku/separable-sss), 11-tap preset, first two rows: (r, g, b weight, offset).
+PRESET_11_HEAD = [[0.560479, 0.669086, 0.784728, 0.0], [0.00471691, 0.000184771, 5.07566e-005, -2.0]]
+
+
+def run(capsys, *argv):
+    code = main(["bake", *map(str, argv)])
+    captured = capsys.readouterr()
+    return code, captured.out, captured.err
+
+
+@pytest.mark.parametrize("name", ["lut.exr", "lut.png", "lut.ktx2", "lut.dds", "lut.npy", "lut.json"])
+def test_preintegrated_writes_every_texture_format(tmp_path, capsys, name):
+    target = tmp_path / name
+    code, out, err = run(capsys, "preintegrated", "--size", "16x8", "-o", target)
+    assert code == 0, err
+    assert str(target) in out
+    lut = read_texture(target)
+    assert lut.shape == (8, 16, 3)
+    # Penner's D is a weighted mean of saturate(cos): inside [0, 1], dark at N.L = -1, bright at 1.
+    assert lut.min() >= -1e-12 and lut.max() <= 1
+    assert np.all(lut[:, 0] < 0.05) and np.all(lut[:, -1] > 0.7)
+    if not name.endswith(".json"):
+        assert read_sidecar(target)["geometry"] == "ring"
+
+
+def test_preintegrated_options_reach_the_baker(tmp_path, capsys):
+    target = tmp_path / "ue4.exr"
+    code, _, err = run(capsys, "preintegrated", "--geometry", "ue4", "--size", "8x4", "--kappa-max", "0.25",
+                       "--profile", "burley-hdrp", "-o", target)
+    assert code == 0, err
+    assert read_texture(target).shape == (4, 8, 1)
+    sidecar = read_sidecar(target)
+    assert sidecar["kappa_max_per_mm"] == 0.25
+    assert sidecar["profile"]["name"] == "burley-hdrp"
+    assert sidecar["axes"][1]["first_texel_centre"] == pytest.approx(0.25 * 0.5 / 4)
+
+
+def test_explicit_format_matching_the_suffix(tmp_path, capsys):
+    target = tmp_path / "lut.exr"
+    code, _, err = run(capsys, "preintegrated", "--size", "8x8", "--format", "exr", "-o", target)
+    assert code == 0, err
+    assert read_sidecar(target)["format"]["name"] == "exr-float"
+
+
+def test_format_adds_a_missing_suffix(tmp_path, capsys):
+    code, _, err = run(capsys, "preintegrated", "--size", "8x8", "--format", "png16", "-o", tmp_path / "lut")
+    assert code == 0, err
+    assert read_texture(tmp_path / "lut.png").shape == (8, 8, 3)
+
+
+@pytest.mark.parametrize("name", ["kernel.json", "kernel.npy", "kernel.exr"])
+def test_kernel_default_is_the_separable_sss_kernel(tmp_path, capsys, name):
+    target = tmp_path / name
+    code, _, err = run(capsys, "kernel", "--samples", "11", "-o", target)
+    assert code == 0, err
+    kernel = read_texture(target)
+    assert kernel.shape == (1, 11, 4)
+    np.testing.assert_allclose(kernel[0, :2], PRESET_11_HEAD, rtol=1e-5)
+
+
+@pytest.mark.parametrize("language, declaration", [("glsl", "const vec4 SSS_KERNEL[17] = vec4[17]("),
+                                                   ("hlsl", "static const float4 SSS_KERNEL[17] = {")])
+def test_kernel_shader_snippets(tmp_path, capsys, language, declaration):
+    target = tmp_path / f"sss_kernel.{language}"
+    code, _, err = run(capsys, "kernel", "--format", language, "-o", target)
+    assert code == 0, err
+    text = target.read_text()
+    assert declaration in text
+    assert text.count("4(") == 17  # one vec4(...) / float4(...) per tap
+    assert read_sidecar(target)["channels"] == ["weight_r", "weight_g", "weight_b", "offset_mm"]
+
+
+def test_kernel_of_a_profile(tmp_path, capsys):
+    target = tmp_path / "burley.json"
+    code, _, err = run(capsys, "kernel", "--profile", "burley-hdrp", "--samples", "9", "--radius-mm", "4", "-o", target)
+    assert code == 0, err
+    kernel = read_texture(target)[0]
+    assert kernel[0, 3] == 0.0 and np.max(np.abs(kernel[:, 3])) == pytest.approx(4.0)
+    np.testing.assert_allclose(kernel[:, :3].sum(axis=0), 1.0, atol=1e-5)
+    assert json.loads(target.read_text())["parameters"]["profile"]["name"] == "burley-hdrp"
+
+
+def test_kernel_strength_and_falloff(tmp_path, capsys):
+    target = tmp_path / "k.json"
+    code, _, err = run(capsys, "kernel", "--samples", "5", "--strength", "0", "--falloff", "1,0.5,0.25", "-o", target)
+    assert code == 0, err
+    kernel = read_texture(target)[0]
+    np.testing.assert_array_equal(kernel[0, :3], 1.0)  # zero strength: the identity
+    np.testing.assert_array_equal(kernel[1:, :3], 0.0)
+
+
+def test_kit_writes_a_complete_folder(tmp_path, capsys):
+    target = tmp_path / "kit"
+    code, out, err = run(capsys, "kit", "--profile", "burley-hdrp", "--size", "8x8", "-o", target)
+    assert code == 0, err
+    names = {path.name for path in target.iterdir()}
+    assert {"README.txt", "profile.json", "preintegrated_ring.exr", "preintegrated_ring.ktx2",
+            "preintegrated_ring.dds", "preintegrated_ring.png", "kernel_jimenez2015_17.glsl"} <= names
+    assert f"wrote {len(names)} files" in out
+    assert read_texture(target / "preintegrated_sphere.exr").shape == (8, 8, 3)
+
+
+@pytest.fixture
+def bad_profile(tmp_path_factory):
+    path = tmp_path_factory.mktemp("profiles") / "negative.json"
+    path.write_text(json.dumps({"kind": "gaussian_sum", "variances_mm2": [-1.0], "weights_rgb": [[1, 1, 1]]}))
+    return path
+
+
+ERROR_CASES = {
+    "unknown profile": ["preintegrated", "--profile", "no-such-skin", "-o", "{out}/a.exr"],
+    "negative variance": ["preintegrated", "--profile", "{bad}", "-o", "{out}/a.exr"],
+    "size zero": ["preintegrated", "--size", "0x16", "-o", "{out}/a.exr"],
+    "size too large": ["preintegrated", "--size", "16x8193", "-o", "{out}/a.exr"],
+    "malformed size": ["preintegrated", "--size", "16by16", "-o", "{out}/a.exr"],
+    "negative size": ["preintegrated", "--size", "-16x16", "-o", "{out}/a.exr"],
+    "unknown format": ["preintegrated", "--format", "tga", "-o", "{out}/a.tga"],
+    "unknown suffix": ["preintegrated", "-o", "{out}/a.tga"],
+    "format conflicts with suffix": ["preintegrated", "--format", "exr", "-o", "{out}/a.png"],
+    "missing folder": ["preintegrated", "-o", "{out}/missing/a.exr"],
+    "folder under a file": ["preintegrated", "-o", "{out}/plain.txt/a.exr"],
+    "output is a folder": ["preintegrated", "--format", "exr", "-o", "{out}/sub.exr"],
+    "bad kappa": ["preintegrated", "--size", "8x8", "--kappa-max", "-1", "-o", "{out}/a.exr"],
+    "unknown geometry": ["preintegrated", "--geometry", "cube", "-o", "{out}/a.exr"],
+    "too many texels for glsl": ["preintegrated", "--size", "128x64", "-o", "{out}/a.glsl"],
+    "png of signed ue4 LUT": ["preintegrated", "--geometry", "ue4", "--size", "8x8", "-o", "{out}/a.png"],
+    "negative samples": ["kernel", "--samples", "-3", "-o", "{out}/k.json"],
+    "even samples": ["kernel", "--samples", "16", "-o", "{out}/k.json"],
+    "absurd samples": ["kernel", "--samples", "100001", "-o", "{out}/k.json"],
+    "strength above one": ["kernel", "--strength", "1.5", "-o", "{out}/k.json"],
+    "malformed strength": ["kernel", "--strength", "0.4,0.4", "-o", "{out}/k.json"],
+    "zero falloff": ["kernel", "--falloff", "0", "-o", "{out}/k.json"],
+    "falloff with profile": ["kernel", "--profile", "dEon2007", "--falloff", "1", "-o", "{out}/k.json"],
+    "radius without profile": ["kernel", "--radius-mm", "3", "-o", "{out}/k.json"],
+    "negative radius": ["kernel", "--profile", "dEon2007", "--radius-mm", "-3", "-o", "{out}/k.json"],
+    "kernel as png": ["kernel", "-o", "{out}/k.png"],
+    "kit into a file": ["kit", "--size", "4x4", "-o", "{out}/plain.txt"],
+    "kit bad size": ["kit", "--size", "0x4", "-o", "{out}/kit"],
+    "kit unknown profile": ["kit", "--profile", "nope", "-o", "{out}/kit"],
+}
+
+
+@pytest.mark.parametrize("case", sorted(ERROR_CASES))
+def test_bad_input_is_one_line_exit_2_and_no_file(tmp_path, capsys, bad_profile, case):
+    (tmp_path / "plain.txt").write_text("a file")
+    (tmp_path / "sub.exr").mkdir()
+    before = sorted(path.relative_to(tmp_path) for path in tmp_path.rglob("*"))
+    argv = [arg.format(out=tmp_path, bad=bad_profile) for arg in ERROR_CASES[case]]
+    code, out, err = run(capsys, *argv)
+    assert code == 2
+    lines = err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("dermis: error: "), err
+    assert "Traceback" not in err and out == ""
+    assert sorted(path.relative_to(tmp_path) for path in tmp_path.rglob("*")) == before

@@ -1,6 +1,8 @@
 """Tests of the skin kit (dermis.bake.kit.bake_kit)."""
 
 import json
+import shutil
+import subprocess
 
 import numpy as np
 import pytest
@@ -162,3 +164,40 @@ def test_kit_refuses_an_unknown_profile(tmp_path):
     with pytest.raises(DermisError):
         bake_kit("no-such-profile", tmp_path / "kit", size=(4, 4))
     assert not (tmp_path / "kit").exists()
+
+
+GLSLANG = shutil.which("glslangValidator")
+
+
+@pytest.mark.skipif(GLSLANG is None, reason="glslangValidator is not installed")
+@pytest.mark.parametrize("stem", ["kernel_jimenez2015_17", "kernel_profile_25", "burley_disk_40_weights"])
+def test_kit_shader_snippets_compile_in_a_blur(kit, tmp_path, stem):
+    folder, _, _ = kit
+    name = stem.upper()
+    components = ".rgb" if "weights" not in stem else ""
+    glsl = (
+        "#version 330 core\nuniform sampler2D colour;\nin vec2 uv;\nout vec4 result;\n"
+        + (folder / f"{stem}.glsl").read_text()
+        + f"void main() {{\n    vec3 sum = vec3(0.0);\n"
+        f"    for (int i = 0; i < {name}_WIDTH; ++i)\n"
+        f"        sum += {name}[i]{components} * texture(colour, uv + vec2(float(i), 0.0)).rgb;\n"
+        "    result = vec4(sum, 1.0);\n}\n"
+    )
+    (tmp_path / "blur.frag").write_text(glsl)
+    done = subprocess.run([GLSLANG, str(tmp_path / "blur.frag")], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stdout + done.stderr
+    hlsl = (
+        "Texture2D colour : register(t0);\nSamplerState linearClamp : register(s0);\n"
+        + (folder / f"{stem}.hlsl").read_text()
+        + "float4 main(float4 position : SV_Position, float2 uv : TEXCOORD0) : SV_Target {\n"
+        "    float3 sum = 0;\n"
+        f"    for (int i = 0; i < {name}_WIDTH; ++i)\n"
+        f"        sum += {name}[i]{components} * colour.SampleLevel(linearClamp, uv + float2(i, 0), 0).rgb;\n"
+        "    return float4(sum, 1);\n}\n"
+    )
+    (tmp_path / "blur.hlsl").write_text(hlsl)
+    done = subprocess.run(
+        [GLSLANG, "-D", "-V", "-e", "main", "-S", "frag", "-o", str(tmp_path / "blur.spv"), str(tmp_path / "blur.hlsl")],
+        capture_output=True, text=True, timeout=60,
+    )
+    assert done.returncode == 0, done.stdout + done.stderr

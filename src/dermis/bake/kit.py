@@ -310,10 +310,12 @@ SEPARABLE SSS KERNELS (Jimenez et al. 2015)
       profile) on the same tap layout, strength 1 (a pure blur), offsets in mm of skin.
   Rows: {KERNEL_LAYOUT}.
   Each pass: {KERNEL_USAGE}.
-    GLSL: vec3 sum = KERNEL[0].rgb * texture(colour, uv).rgb;
-          for (int i = 1; i < KERNEL_WIDTH; ++i)
-              sum += KERNEL[i].rgb * texture(colour, uv + KERNEL[i].a * step).rgb;
-  The .glsl/.hlsl files declare KERNEL_..._WIDTH and the array (name from the file stem, upper case).
+    GLSL (#include "kernel_jimenez2015_17.glsl"):
+          vec3 sum = KERNEL_JIMENEZ2015_17[0].rgb * texture(colour, uv).rgb;
+          for (int i = 1; i < KERNEL_JIMENEZ2015_17_WIDTH; ++i)
+              sum += KERNEL_JIMENEZ2015_17[i].rgb * texture(colour, uv + KERNEL_JIMENEZ2015_17[i].a * step).rgb;
+  Each .glsl/.hlsl file declares <STEM>_WIDTH, <STEM>_HEIGHT and the array <STEM> (the file stem in
+  upper case).
 """
 
 
@@ -324,8 +326,9 @@ BURLEY DISK SAMPLES (Unity HDRP style, Golubev 2018)
   burley_disk_N.{{json,glsl,hlsl}}          N = {counts}: rows (x_mm, y_mm, radius_mm, rcp_pdf_mm2);
       radii from the inverse CDF of the widest channel at u = (i + 0.5) / N, azimuth i * golden angle.
   burley_disk_N_weights.{{json,glsl,hlsl}}  per-channel weights R_c(r) * rcp_pdf, each channel summing to 1.
-  One-pass blur: sum_i w_i * C(uv + (x_i, y_i) * mmToUv), rotating the pattern per pixel (and letting
-  TAA average) to trade banding for noise; mmToUv = projection scale / (linear depth * world mm).
+  One-pass blur over the screen: out = sum_i w_i * C(uv + R * (x_i, y_i) * uvPerMm), with R a
+  per-pixel rotation (let TAA average it: banding becomes noise) and, for a perspective projection
+  P and view-space depth z, uvPerMm = 0.5 * (P[0][0], P[1][1]) * worldUnitsPerMm / z.
 """
 
 

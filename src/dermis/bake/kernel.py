@@ -329,10 +329,11 @@ def kernel_from_profile(profile_, samples: int, radius_mm: float | None = None, 
     -----
     A separable blur applies k(x) k(y). The 1-D kernel used is the profile's 1-D marginal, the
     line-integrated profile K(x) = Int R(sqrt(x^2 + y^2)) dy (:meth:`Profile.line_integrated`),
-    normalised. For a sum of Gaussians this is exact: k(x) k(y) equals R. For any other profile the
-    product has the right marginals, so the response to a straight light edge along either blur
-    axis is exact, but the 2-D point response is not radially symmetric (too much energy along the
-    diagonals for heavy-tailed profiles such as Burley's).
+    normalised. For a single Gaussian this is exact: k(x) k(y) equals R. For anything else (a sum
+    of Gaussians included, as in Jimenez et al.'s own kernel) the product has the right marginals,
+    so the response to a straight light edge along either blur axis is exact, but the 2-D point
+    response is not radially symmetric: with exponential tails such as Burley's, k(x) k(y) falls
+    off faster along the diagonals than along the axes (a diamond-shaped point response).
 
     Each tap's weight is the integral of K over its cell (from the midpoint to its left neighbour to
     the midpoint to its right one; the outer cells end at the outer taps, as the reference

@@ -15,7 +15,7 @@ profiles that are smooth between their :meth:`Profile.breakpoints`:
 
 * radial integrals (:meth:`cdf`) use geometric panels (ratio 1.25) from 1e-9 of the support radius
   up to it, so a lobe of any width between those scales is resolved;
-* the line integral substitutes y = c sinh(u) and splits u into panels no wider than 0.5, which
+* the line integral substitutes y = c sinh(u) and splits u into panels no wider than 1, which
   follow the profile's exponential or Gaussian fall-off on a logarithmic scale in r;
 * the inverse CDF is a safeguarded Newton iteration inside the panel that brackets the root.
 """
@@ -35,7 +35,7 @@ _RADIAL_RATIO = 1.25
 _RADIAL_START = 1e-9
 
 #: Widest panel (in u, where y = c sinh u) of the numerical line integral.
-_LINE_PANEL_WIDTH = 0.5
+_LINE_PANEL_WIDTH = 1.0
 
 #: Fraction of the total reflectance that the numerical defaults may leave beyond their range.
 _TAIL_TOLERANCE = 1e-15
@@ -130,7 +130,7 @@ class Profile(ABC):
         The default substitutes y = c sinh(u), which turns the integrand into the smooth
         ``c cosh(u) R(c cosh(u))`` and removes the 1/r singularity some profiles have at r = 0,
         then integrates u from 0 to acosh((c + r_s) / c), r_s the support radius for 1e-15, on
-        panels no wider than 0.5 that also split at the profile's breakpoints.
+        panels no wider than 1 that also split at the profile's breakpoints.
 
         Parameters
         ----------

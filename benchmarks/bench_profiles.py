@@ -1,0 +1,73 @@
+"""Cost and accuracy of the profile numerics against their closed forms, and of Gaussian fits.
+
+Run: ``.venv/bin/python benchmarks/bench_profiles.py``. Prints the median of several runs after a
+warm-up; each generic (numerical) method is timed next to the closed form it replaces, which is
+the baseline, with the ratio and the largest relative difference between the two.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+import numpy as np
+
+import dermis
+from dermis.profiles import Profile
+from dermis.profiles.fit import fit_gaussians
+
+REPEATS = 5
+
+
+def median_seconds(function, repeats: int = REPEATS) -> float:
+    function()  # warm-up (caches, first-call imports)
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        function()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def compare(label: str, closed, generic) -> None:
+    baseline = median_seconds(closed)
+    numeric = median_seconds(generic)
+    reference, value = closed(), generic()
+    keep = np.abs(reference) > 1e-250
+    error = float(np.max(np.abs(value[keep] / reference[keep] - 1.0)))
+    print(f"| {label:<44} | {baseline * 1e3:10.2f} | {numeric * 1e3:10.2f} | {numeric / baseline:7.1f} | {error:9.1e} |")
+
+
+def main() -> None:
+    c = np.geomspace(1e-3, 10.0, 10_000)
+    u = np.linspace(0.001, 0.999, 10_000)
+    print("| method (10 000 points)                       | closed, ms | generic ms |   ratio | max rel d |")
+    print("|----------------------------------------------|------------|------------|---------|-----------|")
+    for name in ("dEon2007", "burley-hdrp", "jensen-skin1"):
+        item = dermis.profile(name)
+        compare(f"line_integrated {name}", lambda: item.line_integrated(c), lambda: Profile.line_integrated(item, c))
+    for name in ("dEon2007", "jensen-skin1"):
+        item = dermis.profile(name)
+        compare(f"cdf {name}", lambda: item.cdf(c), lambda: Profile.cdf(item, c))
+    item = dermis.profile("burley-hdrp")
+    compare("inverse_cdf burley-hdrp", lambda: item.inverse_cdf(u), lambda: Profile.inverse_cdf(item, u))
+
+    print()
+    print("| fit                                | median s | L1 error of r R(r), R G B  |")
+    print("|------------------------------------|----------|----------------------------|")
+    burley = dermis.profile("burley-hdrp")
+    cases = [
+        ("dEon2007, n = 6", dermis.profile("dEon2007"), 6, None),
+        ("jensen-skin1, n = 6", dermis.profile("jensen-skin1"), 6, None),
+        ("burley-hdrp, n = 6, [0, 3 d_max]", burley, 6, 3 * float(np.max(burley.shape_distance))),
+        ("burley-hdrp, n = 10, [0, 3 d_max]", burley, 10, 3 * float(np.max(burley.shape_distance))),
+    ]
+    for label, item, n, r_max in cases:
+        seconds = median_seconds(lambda: fit_gaussians(item, n, r_max=r_max), repeats=3)
+        report = fit_gaussians(item, n, r_max=r_max)[1]
+        errors = "  ".join(f"{e:.2e}" for e in report.relative_l1)
+        print(f"| {label:<34} | {seconds:8.3f} | {errors:<26} |")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,297 @@
+"""The real-time skin models a user compares, evaluated on the reference sphere (CPU, NumPy).
+
+Each model returns the same quantity as the references of :mod:`dermis.reference.ground_truth`:
+normalised scattered irradiance per linear RGB channel for a light of unit irradiance, on the view
+of :mod:`dermis.reference.view`, 0 off the sphere (diffuse radiance = albedo / pi * image). The
+sphere's curvature is kappa = 1 / rho everywhere.
+
+Models (:data:`MODELS`)
+-----------------------
+``lambert``
+    saturate(N . L).
+``ue4_preintegrated``
+    UE4's Preintegrated Skin shading model: Lambert plus LUT(saturate(N . L * 0.5 + 0.5), v) *
+    SubsurfaceColor, the LUT being the grey ``"ue4"`` texture of
+    :func:`dermis.bake.preintegrated.bake_preintegrated` clamped at 0 as UE's unsigned texture
+    stores it, so it only adds light (mostly on the shadowed side). v is the curvature coordinate
+    kappa / kappa_max (UE feeds 1 - Opacity there; here it is the sphere's curvature, which is
+    what the texture encodes). SubsurfaceColor defaults to white.
+``preintegrated_ring``, ``preintegrated_sphere``, ``preintegrated_penner_book``
+    Penner's LUT of that geometry baked at ``lut_size`` x ``lut_size`` texels and read as a GPU
+    does: bilinear filtering between texel centres, clamp to edge, at
+    u = N . L * 0.5 + 0.5, v = kappa / kappa_max.
+``ssss_11``, ``ssss_17``, ``ssss_25``
+    A CPU emulation of Jimenez et al.'s screen-space separable SSS pass: the Lambert irradiance
+    image blurred horizontally then vertically with :func:`dermis.bake.kernel.bake_kernel`'s kernel
+    (the reference kernel with its default strength and falloff; offsets are mm of skin, i.e.
+    ``sssWidth`` = 3 mm in the reference shader's units) at image-space offsets, each tap read with
+    linear filtering. A tap that lands off the sphere takes the centre pixel's colour, which is what
+    the shader's follow-surface term does at a depth discontinuity; the depth-based blend inside the
+    disc is not emulated. Offsets are measured on the image plane, not on the surface, so the
+    blur narrows towards the silhouette exactly as a screen-space pass does. The GPU pass is in
+    :mod:`dermis.render`.
+``ssss_profile_11``, ``ssss_profile_17``, ``ssss_profile_25``
+    The same pass with :func:`dermis.bake.kernel.kernel_from_profile` (the profile's own separable
+    kernel, strength 1): isolates the screen-space error from the kernel's mismatch.
+``sh_lambert``, ``sh_skin_zh``, ``sh_skin_zh_ring``
+    Under the L2 SH probe of the directional light (light ``"sh"``): Lambert SH irradiance
+    (:func:`dermis.sh.sh_irradiance`), and skin through the ZH LUT of
+    :func:`dermis.bake.zh.bake_zh` (``method="sphere"`` or ``"ring"``, ``zh_width`` texels) read
+    with linear filtering (:func:`dermis.bake.zh.zh_lookup`).
+
+References
+----------
+.. [1] Penner, E., Borshukov, G. (2011). Pre-integrated skin shading. GPU Pro 2, 41-55.
+.. [2] Jimenez, J. et al. (2015). Separable subsurface scattering. Computer Graphics Forum 34(6).
+.. [3] Epic Games. Unreal Engine 4, ShadingModels.ush (PreintegratedSkinBxDF).
+.. [4] Neubelt, D., Pettineo, M. (2013). Crafting a next-gen material pipeline for The Order: 1886.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from dermis.errors import DermisError
+from dermis.profiles import profile as _resolve_profile
+from dermis.reference.view import check_size, pixel_size_mm, sphere_view, unit_light
+
+
+@dataclass(frozen=True)
+class ModelInfo:
+    """What a model is: the light it is shaded under and a one-line description."""
+
+    light: str
+    description: str
+
+
+#: Every model :func:`model_image` renders, by name.
+MODELS: dict[str, ModelInfo] = {
+    "lambert": ModelInfo("directional", "Lambert, saturate(N.L)"),
+    "ue4_preintegrated": ModelInfo("directional", "UE4 Preintegrated Skin: Lambert + grey LUT x SubsurfaceColor"),
+    "preintegrated_ring": ModelInfo("directional", "Penner LUT, ring geometry, bilinear"),
+    "preintegrated_sphere": ModelInfo("directional", "Penner LUT, sphere geometry, bilinear"),
+    "preintegrated_penner_book": ModelInfo("directional", "Penner LUT as printed in GPU Pro 2, bilinear"),
+    **{f"ssss_{taps}": ModelInfo("directional", f"separable SSS, Jimenez kernel, {taps} taps (CPU)") for taps in (11, 17, 25)},
+    **{f"ssss_profile_{taps}": ModelInfo("directional", f"separable SSS, profile kernel, {taps} taps (CPU)")
+       for taps in (11, 17, 25)},
+    "sh_lambert": ModelInfo("sh", "Lambert SH irradiance of the probe"),
+    "sh_skin_zh": ModelInfo("sh", "skin ZH LUT (sphere band factors), linear filtering"),
+    "sh_skin_zh_ring": ModelInfo("sh", "skin ZH LUT (ring transfer), linear filtering"),
+}
+
+#: The models of a default error table.
+DEFAULT_MODELS = ("lambert", "ue4_preintegrated", "preintegrated_ring", "preintegrated_sphere",
+                  "ssss_11", "ssss_17", "ssss_25", "sh_lambert", "sh_skin_zh")
+
+_LUT_GEOMETRY = {"preintegrated_ring": "ring", "preintegrated_sphere": "sphere",
+                 "preintegrated_penner_book": "penner-book", "ue4_preintegrated": "ue4"}
+_ZH_METHOD = {"sh_skin_zh": "sphere", "sh_skin_zh_ring": "ring"}
+
+
+def check_model(model: str) -> str:
+    """Return ``model`` if it names a model of :data:`MODELS`, else raise a DermisError."""
+    if model not in MODELS:
+        raise DermisError(f"unknown model {model!r}; choose from {', '.join(MODELS)}")
+    return model
+
+
+def sample_bilinear(texture: np.ndarray, u, v) -> np.ndarray:
+    """Read ``texture`` (height, width, channels) at (u, v) in [0, 1] like a GPU sampler.
+
+    Texel [j, i] has its centre at u = (i + 0.5) / width, v = (j + 0.5) / height; coordinates are
+    clamped to the outermost texel centres (clamp to edge) and filtered bilinearly.
+
+    Returns
+    -------
+    ndarray, shape (..., channels), float64
+    """
+    texture = np.asarray(texture, dtype=np.float64)
+    height, width = texture.shape[:2]
+    x = np.clip(np.asarray(u, dtype=np.float64) * width - 0.5, 0.0, width - 1.0)
+    y = np.clip(np.asarray(v, dtype=np.float64) * height - 0.5, 0.0, height - 1.0)
+    x0 = np.minimum(np.floor(x).astype(np.int64), max(width - 2, 0))
+    y0 = np.minimum(np.floor(y).astype(np.int64), max(height - 2, 0))
+    x1, y1 = np.minimum(x0 + 1, width - 1), np.minimum(y0 + 1, height - 1)
+    tx, ty = (x - x0)[..., None], (y - y0)[..., None]
+    top = texture[y0, x0] * (1.0 - tx) + texture[y0, x1] * tx
+    bottom = texture[y1, x0] * (1.0 - tx) + texture[y1, x1] * tx
+    return top * (1.0 - ty) + bottom * ty
+
+
+def separable_blur(image: np.ndarray, mask: np.ndarray, kernel: np.ndarray, pixels_per_mm: float) -> np.ndarray:
+    """Horizontal then vertical pass of a separable SSS kernel over an image, as the shader does.
+
+    Parameters
+    ----------
+    image : ndarray, shape (height, width, 3)
+        Linear diffuse irradiance.
+    mask : ndarray, shape (height, width), bool
+        Pixels on the surface; taps elsewhere take the centre pixel's colour.
+    kernel : ndarray, shape (taps, 4)
+        Rows (r, g, b weight, offset in mm), as :func:`dermis.bake.kernel.bake_kernel` returns.
+    pixels_per_mm : float
+        Image-plane scale.
+
+    Returns
+    -------
+    ndarray, shape (height, width, 3), float64
+    """
+    kernel = np.asarray(kernel, dtype=np.float64)
+    horizontal = _blur_rows(np.asarray(image, dtype=np.float64), mask, kernel, pixels_per_mm)
+    vertical = _blur_rows(horizontal.transpose(1, 0, 2), mask.T, kernel, pixels_per_mm)
+    return vertical.transpose(1, 0, 2)
+
+
+def _blur_rows(image: np.ndarray, mask: np.ndarray, kernel: np.ndarray, pixels_per_mm: float) -> np.ndarray:
+    """One pass along axis 1 with linear filtering between the two pixels around each tap."""
+    width = image.shape[1]
+    column = np.arange(width, dtype=np.float64)
+    out = kernel[0, :3] * image
+    for weights, offset in zip(kernel[1:, :3], kernel[1:, 3]):
+        position = column + offset * pixels_per_mm
+        left = np.floor(position).astype(np.int64)
+        fraction = (position - left)[None, :, None]
+        sample = 0.0
+        for index, share in ((left, 1.0 - fraction), (left + 1, fraction)):
+            inside = (index >= 0) & (index < width)
+            safe = np.clip(index, 0, width - 1)
+            valid = inside[None, :] & mask[:, safe]
+            sample = sample + share * np.where(valid[..., None], image[:, safe], image)
+        out = out + weights * sample
+    return out
+
+
+class SphereModels:
+    """Renders every model of :data:`MODELS` for one profile, baking each texture once.
+
+    Parameters
+    ----------
+    profile : Profile or str
+    lut_size : int
+        Width and height of the pre-integrated LUTs, texels.
+    kappa_max : float
+        Largest curvature of the LUTs (and the ZH LUT), 1/mm; spheres with 1/rho above it read the
+        last texel (clamp to edge), as a shader would.
+    zh_width : int
+        Curvature texels of the ZH LUT.
+    subsurface_color : array_like, shape (3,)
+        UE4's SubsurfaceColor for ``ue4_preintegrated``, linear RGB.
+    """
+
+    def __init__(self, profile, lut_size: int = 256, kappa_max: float = 0.5, zh_width: int = 256,
+                 subsurface_color=(1.0, 1.0, 1.0)):
+        self.profile = _resolve_profile(profile)
+        self.lut_size = int(lut_size)
+        self.kappa_max = float(kappa_max)
+        self.zh_width = int(zh_width)
+        color = np.broadcast_to(np.asarray(subsurface_color, dtype=np.float64), (3,))
+        if not np.all(np.isfinite(color)) or np.any(color < 0):
+            raise DermisError(f"subsurface colour must be finite and >= 0, got {color.tolist()}")
+        if not np.isfinite(self.kappa_max) or self.kappa_max <= 0:
+            raise DermisError(f"kappa_max must be > 0 (1/mm), got {kappa_max}")
+        self.subsurface_color = color
+        self._textures: dict = {}
+
+    def texture(self, model: str) -> np.ndarray:
+        """The baked texture or kernel a model reads (cached)."""
+        if model not in self._textures:
+            self._textures[model] = self._bake(model)
+        return self._textures[model]
+
+    def _bake(self, model: str) -> np.ndarray:
+        if model in _LUT_GEOMETRY:
+            from dermis.bake.preintegrated import bake_preintegrated
+
+            return bake_preintegrated(self.profile, self.lut_size, self.lut_size, geometry=_LUT_GEOMETRY[model],
+                                      kappa_max=self.kappa_max)
+        if model in _ZH_METHOD:
+            from dermis.bake.zh import bake_zh
+
+            return bake_zh(self.profile, self.zh_width, kappa_max=self.kappa_max, method=_ZH_METHOD[model])
+        from dermis.bake.kernel import bake_kernel, kernel_from_profile
+
+        taps = int(model.rsplit("_", 1)[1])
+        if model.startswith("ssss_profile_"):
+            return kernel_from_profile(self.profile, taps)
+        return bake_kernel(taps)
+
+    def image(self, model: str, radius_mm, light_dir, size: int) -> np.ndarray:
+        """One model's picture of the sphere.
+
+        Parameters
+        ----------
+        model : str
+            A key of :data:`MODELS`.
+        radius_mm : float
+            Sphere radius, mm, > 0.
+        light_dir : array_like, shape (3,)
+            Direction towards the light; for ``sh_*`` models the probe is its L2 SH projection.
+        size : int
+            Image width and height, pixels.
+
+        Returns
+        -------
+        ndarray, shape (size, size, 3), float32
+        """
+        model = check_model(model)
+        radius = float(radius_mm)
+        if not np.isfinite(radius) or radius <= 0:
+            raise DermisError(f"sphere radius must be a finite number of mm > 0, got {radius_mm!r}")
+        light = unit_light(light_dir)
+        normals, mask = sphere_view(check_size(size))
+        n_dot_l = normals @ light
+        lambert = np.repeat(np.maximum(n_dot_l, 0.0)[..., None], 3, axis=-1)
+        v = (1.0 / radius) / self.kappa_max
+        if model == "lambert":
+            values = lambert
+        elif model == "ue4_preintegrated":
+            wrap = np.maximum(sample_bilinear(self.texture(model), 0.5 * n_dot_l + 0.5, v), 0.0)
+            values = lambert + wrap * self.subsurface_color
+        elif model in _LUT_GEOMETRY:
+            values = sample_bilinear(self.texture(model), 0.5 * n_dot_l + 0.5, v)
+        elif model.startswith("ssss_"):
+            values = separable_blur(lambert * mask[..., None], mask, self.texture(model),
+                                    1.0 / pixel_size_mm(radius, size))
+        else:
+            values = self._sh_image(model, light, normals, mask, radius)
+        return np.where(mask[..., None], values, 0.0).astype(np.float32)
+
+    def _sh_image(self, model, light, normals, mask, radius) -> np.ndarray:
+        from dermis.sh.irradiance import sh_irradiance, sh_irradiance_zonal
+        from dermis.sh.lights import sh_directional_light
+
+        sh = sh_directional_light(light)
+        safe_normals = np.where(mask[..., None], normals, np.array([0.0, 0.0, 1.0]))
+        if model == "sh_lambert":
+            return sh_irradiance(sh, safe_normals)
+        from dermis.bake.zh import zh_lookup
+
+        zonal = zh_lookup(self.texture(model), 1.0 / radius, kappa_max=self.kappa_max)
+        return sh_irradiance_zonal(sh, safe_normals, zonal)
+
+
+def model_image(model: str, profile, radius_mm, light_dir, size: int, lut_size: int = 256,
+                kappa_max: float = 0.5, zh_width: int = 256, subsurface_color=(1.0, 1.0, 1.0)) -> np.ndarray:
+    """One model's picture of the sphere (bakes what it needs; use :class:`SphereModels` for many).
+
+    Parameters
+    ----------
+    model : str
+        A key of :data:`MODELS`.
+    profile : Profile or str
+    radius_mm : float
+    light_dir : array_like, shape (3,)
+    size : int
+    lut_size, kappa_max, zh_width, subsurface_color
+        As in :class:`SphereModels`.
+
+    Returns
+    -------
+    ndarray, shape (size, size, 3), float32
+        Normalised scattered irradiance, 0 off the sphere.
+    """
+    renderer = SphereModels(profile, lut_size=lut_size, kappa_max=kappa_max, zh_width=zh_width,
+                            subsurface_color=subsurface_color)
+    return renderer.image(model, radius_mm, light_dir, size)

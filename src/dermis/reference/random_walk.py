@@ -1,0 +1,319 @@
+"""Physical reference: a volumetric Monte Carlo random walk inside a sphere under a directional light.
+
+The medium (:class:`~dermis.reference.chiang2016.Medium`) scatters isotropically and is bounded by a
+smooth dielectric of relative index eta (1.4 for skin). For each RGB channel, photons of a
+directional light of unit irradiance arrive uniformly over the sphere's projected disc (pi rho^2 of
+power), are reflected at the surface with the Fresnel probability or refracted in (Snell), then
+walk: free paths are exponential in sigma_t, each collision absorbs with probability
+1 - sigma_s / sigma_t (analog absorption) or scatters into a uniform direction, and each arrival at
+the boundary is reflected with the Fresnel probability (always under total internal reflection)
+or leaves the sphere. Specular reflection at entry is not counted: like the diffusion model, the
+result is the subsurface (diffuse) part only.
+
+Estimator. The walk is rotationally symmetric about L, so exit points are binned by the angle
+theta between their normal and L (bins uniform in theta). The exitance of bin k is
+M_k = n_k pi rho^2 / (N 2 pi rho^2 (cos theta_k0 - cos theta_k1)), with n_k of the N photons leaving
+in it; its standard error follows from the multinomial counts. Radiance towards the camera is taken
+as M / pi, i.e. the exit is assumed diffuse (Lambertian) instead of following the Fresnel
+transmission lobe. Known biases: (1) that Lambertian exit, a few per cent at grazing view near the
+silhouette; (2) averaging over a bin (error O(h^2 M'')): with 256 bins a bin is 0.7 degrees wide,
+which blurs the terminator of a large sphere over about 0.012 rho. Both are documented rather than
+corrected; the statistical error is reported per bin and falls as 1 / sqrt(N).
+
+Normalisation. :attr:`RandomWalkResult.normalised` divides by the sphere's overall diffuse
+reflectance (exiting over incident power), so that it integrates over the sphere to the incident
+power, like the normalised diffusion answer and the LUTs: the comparison then measures transport,
+not albedo. Diffuse radiance = albedo / pi * normalised.
+
+Photons run in fixed batches of :data:`BATCH_PHOTONS`, each seeded from (seed, channel, batch) by
+NumPy's ``SeedSequence``, so a result depends only on the seed and the photon count.
+
+References
+----------
+.. [1] Chiang, M. J.-Y., Kutz, P., Burley, B. (2016). Practical and controllable subsurface
+   scattering for production path tracing. ACM SIGGRAPH 2016 Talks (random walk with the
+   coefficients of :mod:`dermis.reference.chiang2016`).
+.. [2] Pharr, M., Jakob, W., Humphreys, G. (2016). Physically Based Rendering, 3rd ed., sections
+   8.2 (dielectric Fresnel equations, eq. 8.4, 8.5) and 15.2 (sampling free paths).
+.. [3] Marsaglia, G. (1972). Choosing a point from the surface of a sphere. Annals of Mathematical
+   Statistics 43(2), 645-646.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numba
+import numpy as np
+
+from dermis.errors import DermisError
+from dermis.profiles.base import Profile
+from dermis.reference.chiang2016 import Medium, medium_from_profile
+
+#: Photons per independently seeded batch (a result depends on the seed and photon count only).
+BATCH_PHOTONS = 65536
+
+#: Most collisions followed for one photon; photons past it are counted as lost (never seen for
+#: skin: a walk of that length has weight below 1e-300 at alpha = 0.999).
+MAX_EVENTS = 1_000_000
+
+#: Number of angular bins used by default.
+DEFAULT_BINS = 256
+
+
+
+@numba.njit(cache=True, fastmath=True, inline="always")
+def _fresnel_dielectric(cos_i, eta_i, eta_t):
+    """Unpolarised Fresnel reflectance, 1 under total internal reflection [2]_ eq. 8.4-8.5."""
+    sin_t = eta_i / eta_t * np.sqrt(max(0.0, 1.0 - cos_i * cos_i))
+    if sin_t >= 1.0:
+        return 1.0, 0.0
+    cos_t = np.sqrt(1.0 - sin_t * sin_t)
+    r_s = (eta_i * cos_i - eta_t * cos_t) / (eta_i * cos_i + eta_t * cos_t)
+    r_p = (eta_t * cos_i - eta_i * cos_t) / (eta_t * cos_i + eta_i * cos_t)
+    return 0.5 * (r_s * r_s + r_p * r_p), cos_t
+
+
+@numba.njit(cache=True, fastmath=True)
+def _walk_batch(photons, seed, radius, sigma_t, albedo, eta, bins, max_events, counts, stats):
+    """Trace ``photons`` photons of one channel; add exits to ``counts`` (bins,) and ``stats`` (6,).
+
+    Frame: the light travels along -z (L = +z); the sphere is centred at the origin. The batch
+    seeds the generator of the thread that runs it, so its result does not depend on scheduling.
+    """
+    np.random.seed(seed)
+    for _ in range(photons):
+        # Uniform on the projected disc, onto the lit hemisphere.
+        r = radius * np.sqrt(np.random.random())
+        phi = 2.0 * np.pi * np.random.random()
+        px, py = r * np.cos(phi), r * np.sin(phi)
+        pz = np.sqrt(max(0.0, radius * radius - px * px - py * py))
+        nx, ny, nz = px / radius, py / radius, pz / radius
+        cos_i = nz
+        reflectance, cos_t = _fresnel_dielectric(cos_i, 1.0, eta)
+        if np.random.random() < reflectance:
+            stats[0] += 1
+            continue
+        stats[1] += 1
+        ratio = 1.0 / eta
+        # Refracted direction t = ratio d + (ratio cos_i - cos_t) n for d = (0, 0, -1).
+        k = ratio * cos_i - cos_t
+        dx, dy, dz = k * nx, k * ny, -ratio + k * nz
+        norm = np.sqrt(dx * dx + dy * dy + dz * dz)
+        dx, dy, dz = dx / norm, dy / norm, dz / norm
+        # Analog absorption, drawn once: the number of scatterings before absorption is geometric,
+        # P(K >= k) = albedo^k, which saves a random number per collision.
+        if albedo < 1.0:
+            scatterings_left = np.floor(np.log(1.0 - np.random.random()) / np.log(albedo))
+        else:
+            scatterings_left = 1e300  # finite: fastmath assumes no infinities
+        events = 0
+        while True:
+            free_path = -np.log(1.0 - np.random.random()) / sigma_t
+            # Distance to the sphere along d from inside: |p + s d| = radius.
+            pd = px * dx + py * dy + pz * dz
+            pp = px * px + py * py + pz * pz
+            s_exit = -pd + np.sqrt(max(0.0, pd * pd - (pp - radius * radius)))
+            if free_path < s_exit:
+                px, py, pz = px + free_path * dx, py + free_path * dy, pz + free_path * dz
+                if scatterings_left < 1.0:
+                    stats[3] += 1
+                    break
+                scatterings_left -= 1.0
+                # Uniform direction by Marsaglia's disc rejection [3]_: no trigonometry.
+                while True:
+                    u = 2.0 * np.random.random() - 1.0
+                    v = 2.0 * np.random.random() - 1.0
+                    q = u * u + v * v
+                    if q < 1.0:
+                        break
+                root = 2.0 * np.sqrt(1.0 - q)
+                dx, dy, dz = u * root, v * root, 1.0 - 2.0 * q
+            else:
+                px, py, pz = px + s_exit * dx, py + s_exit * dy, pz + s_exit * dz
+                norm = np.sqrt(px * px + py * py + pz * pz)
+                nx, ny, nz = px / norm, py / norm, pz / norm
+                px, py, pz = nx * radius, ny * radius, nz * radius
+                cos_out = dx * nx + dy * ny + dz * nz
+                reflectance, cos_t = _fresnel_dielectric(cos_out, eta, 1.0)
+                if np.random.random() < reflectance:
+                    dx, dy, dz = dx - 2.0 * cos_out * nx, dy - 2.0 * cos_out * ny, dz - 2.0 * cos_out * nz
+                else:
+                    theta = np.arccos(min(1.0, max(-1.0, nz)))
+                    index = min(bins - 1, int(theta / np.pi * bins))
+                    counts[index] += 1
+                    stats[2] += 1
+                    break
+            events += 1
+            stats[5] += 1
+            if events >= max_events:
+                stats[4] += 1
+                break
+
+
+@numba.njit(cache=True, parallel=True)
+def _walk_batches(sizes, seeds, radius, sigma_t, albedo, eta, bins, max_events, counts, stats):
+    """Run independent batches in parallel: row b of ``counts`` (b, bins) and ``stats`` (b, 6)."""
+    for batch in numba.prange(sizes.size):
+        _walk_batch(sizes[batch], seeds[batch], radius, sigma_t, albedo, eta, bins, max_events,
+                    counts[batch], stats[batch])
+
+
+@dataclass(frozen=True)
+class RandomWalkResult:
+    """Binned exitance of a random walk on a sphere, per RGB channel.
+
+    Attributes
+    ----------
+    radius_mm : float
+        Sphere radius.
+    theta_edges : ndarray, shape (bins + 1,)
+        Bin edges in theta (radians, angle between the exit normal and L), uniform on [0, pi].
+    exitance : ndarray, shape (bins, 3)
+        Subsurface exitance per bin for unit irradiance (unit incident flux per mm^2 at normal
+        incidence): power per mm^2 of sphere surface.
+    stderr : ndarray, shape (bins, 3)
+        Standard error of ``exitance`` (multinomial counts).
+    reflectance : ndarray, shape (3,)
+        Overall diffuse reflectance of the sphere: exiting power over incident power pi rho^2.
+    counts : ndarray, shape (bins, 3), int64
+        Photons leaving through each bin.
+    stats : dict
+        Photon totals per channel (arrays of shape (3,)): ``photons``, ``reflected`` (specular at
+        entry), ``entered``, ``exited``, ``absorbed``, ``lost`` (past :data:`MAX_EVENTS`) and
+        ``collisions`` (free-path steps, including arrivals at the boundary).
+    """
+
+    radius_mm: float
+    theta_edges: np.ndarray
+    exitance: np.ndarray
+    stderr: np.ndarray
+    reflectance: np.ndarray
+    counts: np.ndarray
+    stats: dict
+
+    @property
+    def theta_centres(self) -> np.ndarray:
+        """Bin centres in theta, radians, shape (bins,)."""
+        return 0.5 * (self.theta_edges[:-1] + self.theta_edges[1:])
+
+    @property
+    def normalised(self) -> np.ndarray:
+        """Exitance divided by the overall reflectance, shape (bins, 3): integrates to pi rho^2."""
+        return self.exitance / self.reflectance
+
+    @property
+    def normalised_stderr(self) -> np.ndarray:
+        """Standard error of :attr:`normalised`, shape (bins, 3) (conditional on the exit total)."""
+        exited = self.counts.sum(axis=0)
+        share = self.counts / exited
+        areas = self._bin_areas()[:, None]
+        return np.sqrt(self.counts * (1.0 - share)) * np.pi * self.radius_mm ** 2 / (exited * areas)
+
+    def _bin_areas(self) -> np.ndarray:
+        return 2.0 * np.pi * self.radius_mm ** 2 * -np.diff(np.cos(self.theta_edges))
+
+    def evaluate(self, cos_theta, normalised: bool = True) -> tuple[np.ndarray, np.ndarray]:
+        """Exitance and standard error at cos(theta) = N . L, linearly interpolated between bins.
+
+        Parameters
+        ----------
+        cos_theta : array_like, shape (...)
+        normalised : bool
+            Divide by the overall reflectance (see the module notes).
+
+        Returns
+        -------
+        value, stderr : ndarray, shape (..., 3), float64
+        """
+        theta = np.arccos(np.clip(np.asarray(cos_theta, dtype=np.float64), -1.0, 1.0))
+        value = self.normalised if normalised else self.exitance
+        error = self.normalised_stderr if normalised else self.stderr
+        centres = self.theta_centres
+        out_value = np.stack([np.interp(theta, centres, value[:, c]) for c in range(3)], axis=-1)
+        out_error = np.stack([np.interp(theta, centres, error[:, c]) for c in range(3)], axis=-1)
+        return out_value, out_error
+
+
+def _medium(medium_or_profile, eta: float) -> Medium:
+    if isinstance(medium_or_profile, Medium):
+        return medium_or_profile
+    if isinstance(medium_or_profile, (Profile, str)):
+        return medium_from_profile(medium_or_profile, eta=eta)
+    raise DermisError(f"expected a Medium, a Profile or a profile name, got {type(medium_or_profile).__name__}")
+
+
+def _batch_seed(seed: int, channel: int, batch: int) -> int:
+    return int(np.random.SeedSequence(seed, spawn_key=(channel, batch)).generate_state(1)[0])
+
+
+def random_walk_sphere(medium, radius_mm, photons: int = 200_000, seed: int = 0, bins: int = DEFAULT_BINS,
+                       eta: float = 1.4, progress: Callable[[int, int], None] | None = None) -> RandomWalkResult:
+    """Random-walk subsurface exitance of a sphere under a directional light of unit irradiance.
+
+    Parameters
+    ----------
+    medium : Medium, Profile or str
+        The medium, or a profile converted by
+        :func:`~dermis.reference.chiang2016.medium_from_profile` (Chiang et al. 2016).
+    radius_mm : float
+        Sphere radius in mm, > 0.
+    photons : int
+        Photons per RGB channel, >= 1000. The standard error falls as 1 / sqrt(photons).
+    seed : int
+        Seed (>= 0); equal seeds and photon counts give identical results.
+    bins : int
+        Angular bins over theta in [0, pi], 8 .. 65536.
+    eta : float
+        Relative refractive index used when ``medium`` is a profile (a :class:`Medium` carries its own).
+    progress : callable(step, total), optional
+        Called after each RGB channel (total = 3).
+
+    Returns
+    -------
+    RandomWalkResult
+
+    Notes
+    -----
+    About 60 ns per collision on one core, batches spread over the cores (Numba threads); skin
+    with albedo near 1 takes a few hundred collisions per photon. The first call in a fresh
+    environment compiles the walk (a few seconds; cached afterwards).
+    """
+    medium = _medium(medium, eta)
+    radius = float(radius_mm)
+    if not np.isfinite(radius) or radius <= 0:
+        raise DermisError(f"sphere radius must be a finite number of mm > 0, got {radius_mm!r}")
+    photons, bins, seed = int(photons), int(bins), int(seed)
+    if photons < 1000:
+        raise DermisError(f"use at least 1000 photons per channel, got {photons}")
+    if not 8 <= bins <= 65536:
+        raise DermisError(f"bins must lie in 8 .. 65536, got {bins}")
+    if seed < 0:
+        raise DermisError(f"seed must be >= 0, got {seed}")
+    batches = -(-photons // BATCH_PHOTONS)
+    sizes = np.minimum(BATCH_PHOTONS, photons - BATCH_PHOTONS * np.arange(batches)).astype(np.int64)
+    counts = np.zeros((3, bins), dtype=np.int64)
+    stats = np.zeros((3, 6), dtype=np.int64)
+    for channel in range(3):
+        seeds = np.array([_batch_seed(seed, channel, batch) for batch in range(batches)], dtype=np.int64)
+        batch_counts = np.zeros((batches, bins), dtype=np.int64)
+        batch_stats = np.zeros((batches, 6), dtype=np.int64)
+        _walk_batches(sizes, seeds, radius, float(medium.sigma_t[channel]),
+                      float(medium.single_scattering_albedo[channel]), medium.eta, bins, MAX_EVENTS,
+                      batch_counts, batch_stats)
+        counts[channel], stats[channel] = batch_counts.sum(axis=0), batch_stats.sum(axis=0)
+        if progress is not None:
+            progress(channel + 1, 3)
+    edges = np.linspace(0.0, np.pi, bins + 1)
+    areas = 2.0 * np.pi * radius ** 2 * -np.diff(np.cos(edges))  # (bins,)
+    photon_power = np.pi * radius ** 2 / photons
+    counts = counts.T  # (bins, 3)
+    share = counts / photons
+    exitance = counts * photon_power / areas[:, None]
+    stderr = np.sqrt(counts * (1.0 - share)) * photon_power / areas[:, None]
+    names = ("reflected", "entered", "exited", "absorbed", "lost", "collisions")
+    summary = {"photons": np.full(3, photons, dtype=np.int64)}
+    summary.update({name: stats[:, index].copy() for index, name in enumerate(names)})
+    return RandomWalkResult(radius_mm=radius, theta_edges=edges, exitance=exitance, stderr=stderr,
+                            reflectance=summary["exited"] / photons, counts=counts, stats=summary)

@@ -1,0 +1,154 @@
+"""The accuracy table: every model against the references over sphere radii and light angles.
+
+One row per (model, radius, light angle, reference). The expensive parts are shared: the diffusion
+answer is one table in theta per radius (it does not depend on the light direction), the random
+walk one run per radius (it is symmetric about the light), the LUTs and kernels are baked once.
+
+Models shaded under the SH probe (``sh_*``) are compared with the diffusion answer under the same
+probe (the L2 projection of the directional light); the random walk has no probe and is used for
+directional models only.
+"""
+
+from __future__ import annotations
+
+from typing import Callable, Iterable
+
+import numpy as np
+
+from dermis.errors import DermisError
+from dermis.profiles import profile as _resolve_profile
+from dermis.reference.ground_truth import REFERENCES, diffusion_image, diffusion_sh_image, random_walk_image
+from dermis.reference.metrics import DEFAULT_EXPOSURE, compare_images
+from dermis.reference.models import DEFAULT_MODELS, MODELS, SphereModels, check_model
+from dermis.reference.random_walk import random_walk_sphere
+from dermis.reference.sphere_quadrature import sphere_band_factors, sphere_table
+from dermis.reference.view import check_size, light_direction, sphere_view
+
+#: Sphere radii of the default table, mm (ears and nose to cheeks and foreheads, then flat skin).
+DEFAULT_RADII_MM = (2.0, 5.0, 10.0, 25.0, 80.0)
+
+#: Angles between the view direction and the light of the default table, degrees.
+DEFAULT_LIGHT_ANGLES_DEG = (0.0, 45.0, 90.0, 135.0)
+
+#: Keys of every row, in order.
+ROW_KEYS = ("model", "radius_mm", "light_angle_deg", "light", "reference", "rmse", "max_abs",
+            "mean_de2000", "reference_noise")
+
+
+def _positive_values(values: Iterable, what: str) -> tuple[float, ...]:
+    try:
+        result = tuple(float(value) for value in values)
+    except (TypeError, ValueError):
+        raise DermisError(f"{what} must be a list of numbers") from None
+    if not result or not all(np.isfinite(result)):
+        raise DermisError(f"{what} must be a non-empty list of finite numbers")
+    return result
+
+
+def error_table(profile, radii=DEFAULT_RADII_MM, light_angles_deg=DEFAULT_LIGHT_ANGLES_DEG, size: int = 64,
+                models=DEFAULT_MODELS, references=("diffusion",), photons: int = 200_000, seed: int = 0,
+                lut_size: int = 256, kappa_max: float = 0.5, zh_width: int = 256,
+                albedo=(1.0, 1.0, 1.0), exposure: float = DEFAULT_EXPOSURE,
+                progress: Callable[[int, int], None] | None = None) -> list[dict]:
+    """Errors of each model against the ground truth on spheres of several radii and light angles.
+
+    Parameters
+    ----------
+    profile : Profile or str
+        Diffusion profile shared by the models and the references.
+    radii : sequence of float
+        Sphere radii, mm, > 0.
+    light_angles_deg : sequence of float
+        Angles between the view direction and the light, degrees (see
+        :func:`dermis.reference.view.light_direction`).
+    size : int
+        Image width and height, pixels (64-96 is plenty for the metrics).
+    models : sequence of str
+        Keys of :data:`dermis.reference.models.MODELS`.
+    references : sequence of {"diffusion", "random_walk"}
+        Ground truths to compare with. ``"random_walk"`` uses Chiang et al.'s medium (an equivalent
+        Burley medium for non-Burley profiles) and ``photons`` photons per channel and radius.
+    photons, seed : int
+        Random walk controls.
+    lut_size, kappa_max, zh_width : int, float, int
+        Texture settings of the models (:class:`~dermis.reference.models.SphereModels`).
+    albedo : array_like, shape (3,)
+        Linear albedo applied before the tone map for ``mean_de2000``.
+    exposure : float
+        Exposure of :func:`~dermis.reference.metrics.tone_map`.
+    progress : callable(step, total), optional
+        Called after each unit of work (a reference per radius, or one model image), with the
+        number done so far and the total; suits a ``rich`` progress bar.
+
+    Returns
+    -------
+    list of dict
+        One dict per row with the keys of :data:`ROW_KEYS`: ``model``, ``radius_mm``,
+        ``light_angle_deg``, ``light`` ("directional" or "sh"), ``reference``, ``rmse``,
+        ``max_abs`` (linear, 1 = unit irradiance), ``mean_de2000`` and ``reference_noise`` (RMS
+        standard error of the reference over the sphere: 0 for the diffusion answer, the Monte Carlo
+        noise floor for the random walk). Rows are ordered by radius, light angle, model, reference.
+
+    Examples
+    --------
+    >>> rows = error_table("dEon2007", radii=(10,), light_angles_deg=(45,), size=16,
+    ...                    models=("lambert",), lut_size=16)
+    >>> sorted(rows[0]) == sorted(ROW_KEYS), rows[0]["model"]
+    (True, 'lambert')
+    """
+    profile = _resolve_profile(profile)
+    radii = _positive_values(radii, "radii")
+    if any(radius <= 0 for radius in radii):
+        raise DermisError(f"radii must be > 0 mm, got {list(radii)}")
+    angles = _positive_values(light_angles_deg, "light angles")
+    size = check_size(size)
+    models = tuple(check_model(model) for model in models)
+    references = tuple(references)
+    if not models or not references:
+        raise DermisError("give at least one model and one reference")
+    for reference in references:
+        if reference not in REFERENCES:
+            raise DermisError(f"unknown reference {reference!r}; choose from {', '.join(REFERENCES)}")
+
+    renderer = SphereModels(profile, lut_size=lut_size, kappa_max=kappa_max, zh_width=zh_width)
+    _, mask = sphere_view(size)
+    needs_sh = any(MODELS[model].light == "sh" for model in models)
+    walk = "random_walk" in references
+    total = len(radii) * (1 + int(walk) + len(angles) * len(models))
+    step = 0
+    rows = []
+
+    def advance():
+        nonlocal step
+        step += 1
+        if progress is not None:
+            progress(step, total)
+
+    for radius in radii:
+        table = sphere_table(profile, radius)
+        band_factors = sphere_band_factors(profile, radius) if needs_sh else None
+        advance()
+        walk_result = random_walk_sphere(profile, radius, photons=photons, seed=seed) if walk else None
+        if walk:
+            advance()
+        for angle in angles:
+            light = light_direction(angle)
+            truth = {("diffusion", "directional"): diffusion_image(profile, radius, light, size, table=table)}
+            if needs_sh:
+                truth["diffusion", "sh"] = diffusion_sh_image(profile, radius, light, size, band_factors)
+            if walk:
+                truth["random_walk", "directional"] = random_walk_image(profile, radius, light, size, result=walk_result)
+            for model in models:
+                kind = MODELS[model].light
+                image = renderer.image(model, radius, light, size)
+                for reference in references:
+                    if (reference, kind) not in truth:
+                        continue
+                    entry = truth[reference, kind]
+                    reference_image, noise = entry if isinstance(entry, tuple) else (entry, None)
+                    metrics = compare_images(image, reference_image, mask, albedo=albedo, exposure=exposure)
+                    noise_rms = 0.0 if noise is None else float(np.sqrt(np.mean(np.asarray(noise, np.float64)[mask] ** 2)))
+                    rows.append({"model": model, "radius_mm": radius, "light_angle_deg": angle, "light": kind,
+                                 "reference": reference, **metrics, "reference_noise": noise_rms})
+                advance()
+    return rows

@@ -1,0 +1,95 @@
+"""The one view every reference and model image uses: an orthographic sphere filling the frame.
+
+Axes (right-handed, world = view space): +x to the right of the image, +y up, +z towards the
+camera. The camera looks along -z at a sphere of radius rho centred at the origin; the image of
+``size`` x ``size`` pixels spans [-rho, rho] in x and y, so a pixel is 2 rho / size mm wide.
+Pixel [j, i] (row j from the top, column i from the left) is sampled at its centre,
+
+    x = (2 (i + 0.5) / size - 1) rho,   y = (1 - 2 (j + 0.5) / size) rho,
+
+and sees the point with normal N = (x, y, sqrt(rho^2 - x^2 - y^2)) / rho. Pixels whose centre falls
+outside the disc x^2 + y^2 < rho^2 are masked out (value 0 in every image).
+
+Lights are directions *towards* the light. :func:`light_direction` turns the angle between the view
+direction and the light into L = (sin a, 0, cos a): 0 degrees lights the sphere from the camera,
+90 degrees from the right (terminator through the centre of the image), 180 from behind.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from dermis.errors import DermisError
+
+#: Smallest and largest image size accepted, pixels.
+MINIMUM_SIZE, MAXIMUM_SIZE = 2, 4096
+
+
+def check_size(size) -> int:
+    """Validate an image size in pixels (2 .. 4096)."""
+    try:
+        value = int(size)
+    except (TypeError, ValueError):
+        raise DermisError(f"image size must be an integer number of pixels, got {size!r}") from None
+    if value != size or not MINIMUM_SIZE <= value <= MAXIMUM_SIZE:
+        raise DermisError(f"image size must be an integer in {MINIMUM_SIZE} .. {MAXIMUM_SIZE}, got {size!r}")
+    return value
+
+
+def sphere_view(size: int) -> tuple[np.ndarray, np.ndarray]:
+    """Normals and coverage of the orthographic sphere image.
+
+    Parameters
+    ----------
+    size : int
+        Image width and height in pixels.
+
+    Returns
+    -------
+    normals : ndarray, shape (size, size, 3), float64
+        Unit surface normal seen by each pixel (zero outside the disc).
+    mask : ndarray, shape (size, size), bool
+        True where the pixel centre lies on the sphere.
+    """
+    size = check_size(size)
+    coordinate = 2.0 * (np.arange(size) + 0.5) / size - 1.0
+    x = coordinate[None, :]
+    y = -coordinate[:, None]
+    r2 = x * x + y * y
+    mask = r2 < 1.0
+    z = np.sqrt(np.maximum(0.0, 1.0 - r2))
+    normals = np.stack(np.broadcast_arrays(x, y, z), axis=-1) * mask[..., None]
+    return normals, mask
+
+
+def light_direction(angle_deg: float) -> np.ndarray:
+    """Unit direction towards a light at ``angle_deg`` from the view direction, in the x-z plane.
+
+    Parameters
+    ----------
+    angle_deg : float
+        Angle between +z (towards the camera) and the light, degrees; positive turns towards +x.
+
+    Returns
+    -------
+    ndarray, shape (3,), float64
+        (sin a, 0, cos a).
+    """
+    angle = float(angle_deg)
+    if not np.isfinite(angle):
+        raise DermisError(f"light angle must be a finite number of degrees, got {angle_deg!r}")
+    a = np.radians(angle)
+    return np.array([np.sin(a), 0.0, np.cos(a)])
+
+
+def unit_light(light_dir) -> np.ndarray:
+    """Normalise a direction towards the light, shape (3,); a zero or non-finite vector is an error."""
+    light = np.asarray(light_dir, dtype=np.float64).reshape(-1)
+    if light.shape != (3,) or not np.all(np.isfinite(light)) or np.linalg.norm(light) == 0:
+        raise DermisError(f"light direction must be a finite non-zero 3-vector, got {light_dir!r}")
+    return light / np.linalg.norm(light)
+
+
+def pixel_size_mm(radius_mm: float, size: int) -> float:
+    """Width of one pixel on the image plane, 2 rho / size, mm."""
+    return 2.0 * float(radius_mm) / check_size(size)

@@ -6,7 +6,7 @@ import re
 import numpy as np
 import pytest
 
-from dermis.io.float_text import float32_json, float32_text
+from dermis.io.float_text import float32_json, float32_json_list, float32_text
 
 
 @pytest.mark.parametrize(
@@ -39,3 +39,16 @@ def test_float64_input_is_rounded_to_nearest_float32():
 def test_json_value_round_trips():
     for value in np.float32([0.1, 1 / 3, 1e-7, 123456.78]):
         assert np.float32(json.loads(json.dumps(float32_json(value)))) == value
+
+
+def test_json_list_matches_single_values_and_text():
+    values = np.random.default_rng(2).normal(size=(3, 4)).astype(np.float32) * np.float32(1e-3)
+    listed = float32_json_list(values)
+    assert listed == [float32_json(v) for v in values.ravel()]
+    assert [float(float32_text(v)) for v in values.ravel()] == listed
+
+
+def test_independent_of_numpy_print_options():
+    with np.printoptions(legacy="1.13", precision=3):
+        assert float32_text(1 / 3) == "0.33333334"
+        assert float32_json(1 / 3) == 0.33333334

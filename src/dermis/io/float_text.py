@@ -40,5 +40,16 @@ def float32_text(value) -> str:
 
 
 def float32_json(value) -> float:
-    """A Python float whose ``repr`` is :func:`float32_text` of ``value`` (for ``json.dumps``)."""
+    """A Python float that prints (``repr``, ``json.dumps``) as the shortest float32 decimal.
+
+    Converting the shortest decimal to a Python float keeps its digits, so
+    ``numpy.float32(json.loads(json.dumps(x)))`` gives the float32 back exactly. (``str`` of a
+    NumPy scalar is not used: it depends on ``numpy.set_printoptions``, which colour-science sets
+    to ``legacy="1.13"`` on import, and then prints only 6 digits.)
+    """
     return float(float32_text(value))
+
+
+def float32_json_list(values) -> list[float]:
+    """:func:`float32_json` of every element of ``values`` (any shape), flattened, in C order."""
+    return [float32_json(single) for single in np.asarray(values, dtype=np.float32).ravel()]

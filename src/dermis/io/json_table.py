@@ -13,7 +13,7 @@ import json
 import numpy as np
 
 from dermis.errors import DermisError
-from dermis.io.float_text import float32_json
+from dermis.io.float_text import float32_json_list
 
 #: The key that holds the numbers; metadata may not use it.
 DATA_KEY = "data"
@@ -36,9 +36,11 @@ def encode_json_table(image: np.ndarray, description: dict) -> str:
     if DATA_KEY in description:
         raise DermisError(f"metadata key {DATA_KEY!r} is where a JSON table keeps its numbers; rename it")
     head = json.dumps(description, indent=2, sort_keys=True, allow_nan=False, ensure_ascii=False)
+    channels = image.shape[2]
     rows = []
     for row in image:
-        texels = [[float32_json(v) for v in texel] for texel in row]
+        flat = float32_json_list(row)
+        texels = [flat[start : start + channels] for start in range(0, len(flat), channels)]
         rows.append("    " + json.dumps(texels, allow_nan=False))
     body = ",\n".join(rows)
     # Indented json.dumps of a non-empty dict ends in "\n}": open it up and append the data.

@@ -50,6 +50,10 @@ IDENTIFIER = bytes([0xAB, 0x4B, 0x54, 0x58, 0x20, 0x32, 0x30, 0xBB, 0x0D, 0x0A, 
 #: Vulkan format numbers (VkFormat enumeration, Vulkan 1.0 specification).
 VK_FORMAT_R16G16B16A16_SFLOAT = 97
 VK_FORMAT_R32G32B32A32_SFLOAT = 109
+VK_FORMAT_NAMES = {
+    VK_FORMAT_R16G16B16A16_SFLOAT: "VK_FORMAT_R16G16B16A16_SFLOAT",
+    VK_FORMAT_R32G32B32A32_SFLOAT: "VK_FORMAT_R32G32B32A32_SFLOAT",
+}
 
 #: vkFormat by pixel type, with the component dtype (typeSize is its itemsize).
 PIXEL_TYPES = {

@@ -23,13 +23,13 @@ import numpy as np
 from dermis import __version__
 from dermis.errors import DermisError
 from dermis.io.atomic import atomic_write_bytes, atomic_write_text
+from dermis.io.dds import DXGI_FORMAT_NAMES, decode_dds, encode_dds
 from dermis.io.dds import PIXEL_TYPES as DDS_PIXEL_TYPES
-from dermis.io.dds import decode_dds, encode_dds
 from dermis.io.exr import channel_names, decode_exr, encode_exr
 from dermis.io.formats import FileFormat, find_format, format_for_path
 from dermis.io.json_table import decode_json_table, encode_json_table
 from dermis.io.ktx2 import PIXEL_TYPES as KTX2_PIXEL_TYPES
-from dermis.io.ktx2 import decode_ktx2, encode_ktx2
+from dermis.io.ktx2 import VK_FORMAT_NAMES, decode_ktx2, encode_ktx2
 from dermis.io.npy import decode_npy, encode_npy
 from dermis.io.pngfile import decode_png, encode_png, png_encoding_tag
 from dermis.io.shader_constants import constant_name_for, texture_constants
@@ -46,8 +46,6 @@ _EXPANSION = {
     3: "A = 1 added",
     4: None,
 }
-_VK_FORMAT_NAMES = {97: "VK_FORMAT_R16G16B16A16_SFLOAT", 109: "VK_FORMAT_R32G32B32A32_SFLOAT"}
-_DXGI_FORMAT_NAMES = {10: "DXGI_FORMAT_R16G16B16A16_FLOAT", 2: "DXGI_FORMAT_R32G32B32A32_FLOAT"}
 
 
 def expand_to_rgba(image: np.ndarray) -> np.ndarray:
@@ -204,7 +202,7 @@ def encode_texture(image: np.ndarray, fmt: FileFormat, encoding: str) -> tuple[b
             details |= {
                 "container": "KTX 2.0",
                 "vk_format": vk_format,
-                "vk_format_name": _VK_FORMAT_NAMES[vk_format],
+                "vk_format_name": VK_FORMAT_NAMES[vk_format],
                 "key_value": {"KTXorientation": "rd", "KTXwriter": f"dermis {__version__}"},
             }
             return encode_ktx2(rgba, pixel_type, details["key_value"]["KTXwriter"]), details
@@ -212,7 +210,7 @@ def encode_texture(image: np.ndarray, fmt: FileFormat, encoding: str) -> tuple[b
         details |= {
             "container": "DDS (DX10 header)",
             "dxgi_format": dxgi_format,
-            "dxgi_format_name": _DXGI_FORMAT_NAMES[dxgi_format],
+            "dxgi_format_name": DXGI_FORMAT_NAMES[dxgi_format],
             "alpha_mode": "opaque" if channels != 4 else "custom",
         }
         return encode_dds(rgba, pixel_type, alpha_is_opaque=channels != 4), details

@@ -59,14 +59,22 @@ MATERIAL_PARAMETERS: tuple[MaterialParameter, ...] = (
 _BY_NAME = {parameter.name: parameter for parameter in MATERIAL_PARAMETERS}
 
 
-def material_uniform_block() -> str:
-    """GLSL declarations of the material uniforms (``uniform vec3 u_normal_blur; // ...``)."""
+def material_uniform_block(language: str = "glsl") -> str:
+    """Declarations of the material uniforms.
+
+    ``language="glsl"`` gives ``uniform vec3 u_normal_blur; // ...``; ``"hlsl"`` gives globals of
+    the ``$Globals`` constant buffer, ``float3 u_normal_blur; // ...``.
+    """
+    if language not in ("glsl", "hlsl"):
+        raise DermisError(f"language must be glsl or hlsl, got {language!r}")
     lines = ["// Generated from dermis.render.material.MATERIAL_PARAMETERS: do not edit by hand."]
     for p in MATERIAL_PARAMETERS:
         default = ", ".join(f"{v:g}" for v in p.default)
-        lines.append(
-            f"uniform {p.glsl_type} u_{p.name}; // {p.meaning}; [{p.minimum:g}, {p.maximum:g}] {p.units}, default ({default})"
-        )
+        comment = f"// {p.meaning}; [{p.minimum:g}, {p.maximum:g}] {p.units}, default ({default})"
+        if language == "glsl":
+            lines.append(f"uniform {p.glsl_type} u_{p.name}; {comment}")
+        else:
+            lines.append(f"{'float3' if p.size == 3 else 'float'} u_{p.name}; {comment}")
     return "\n".join(lines) + "\n"
 
 

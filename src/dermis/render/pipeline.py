@@ -58,8 +58,8 @@ CONSTANT_LUT_WIDTH = 256
 CONSTANT_LUT_HEIGHT = 128
 #: Largest curvature of the LUT, 1/mm (a 2 mm radius; Penner's common mapping r = 2 mm / v).
 CONSTANT_CURVATURE_MAX = 0.5
-#: Texels of the transmittance table T(d).
-CONSTANT_TRANSMITTANCE_TEXELS = 256
+#: Texels of the transmittance table T(d) (quadratically spaced in d).
+CONSTANT_TRANSMITTANCE_TEXELS = 512
 #: Translucency position shrink along the normal, mm (Jimenez et al. 2010 use 0.005 scene units).
 CONSTANT_TRANSLUCENCY_SHRINK = 0.005
 #: Shadow-map comparison bias, mm.
@@ -107,7 +107,7 @@ def transmittance_table(profile_: Profile, texels: int = CONSTANT_TRANSMITTANCE_
     Returns
     -------
     table : ndarray, shape (texels, 3), float32
-        ``profile_.transmittance`` at d_i = d_max i / (texels - 1).
+        ``profile_.transmittance`` at d_i = d_max (i / (texels - 1))^2.
     d_max : float
         mm; the smallest of 1, 2, 4, ... 64 mm at which every channel is below 1e-5 of its T(0).
     """
@@ -117,7 +117,7 @@ def transmittance_table(profile_: Profile, texels: int = CONSTANT_TRANSMITTANCE_
         if np.all(np.asarray(profile_.transmittance(np.array([candidate])))[0] <= 1e-5 * np.maximum(start, 1e-30)):
             d_max = float(candidate)
             break
-    d = np.linspace(0.0, d_max, texels)
+    d = d_max * np.linspace(0.0, 1.0, texels) ** 2
     return np.asarray(profile_.transmittance(d), dtype=np.float32), d_max
 
 
@@ -392,12 +392,89 @@ def _transmittance_texture(renderer: Renderer, profile_: Profile):
     return renderer._textures[key], renderer._textures[key + ("d_max",)]
 
 
-def _kernel_bytes(profile_: Profile, taps: int) -> bytes:
+def kernel_from_profile_bytes(profile_: Profile, taps: int) -> bytes:
+    """The profile's separable kernel (dermis.bake.kernel.kernel_from_profile) as uniform bytes."""
     from dermis.bake.kernel import kernel_from_profile
 
-    kernel = np.zeros((25, 4), np.float32)
-    kernel[:taps] = kernel_from_profile(profile_, taps)
-    return kernel.tobytes()
+    return kernel_bytes(kernel_from_profile(profile_, taps))
+
+
+def kernel_bytes(kernel) -> bytes:
+    """(taps, 4) kernel rows padded to the shader's 25 vec4s."""
+    kernel = np.asarray(kernel, dtype=np.float32)
+    if kernel.ndim != 2 or kernel.shape[1] != 4 or not 1 <= kernel.shape[0] <= 25:
+        raise DermisError(f"an SSS kernel has shape (taps <= 25, 4), got {kernel.shape}")
+    padded = np.zeros((25, 4), np.float32)
+    padded[: kernel.shape[0]] = kernel
+    return padded.tobytes()
+
+
+def sss_pass(renderer: Renderer, targets: dict, kernel: bytes, taps: int, fov_y: float, sss_width: float, follow_surface: float):
+    """Blur ``targets["diffuse"]`` horizontally then vertically; returns the blurred texture.
+
+    Reads the skin mask (albedo.a) and linear depth (position.w) of the G-buffer in ``targets``.
+    """
+    blur = renderer.program("fullscreen.vert", "post_sss_separable.frag")
+    width, height = targets["diffuse"].size
+    targets["albedo"].use(location=1)
+    targets["position"].use(location=2)
+    blur["u_gbuffer_albedo"].value = 1
+    blur["u_gbuffer_position"].value = 2
+    blur["u_kernel"].write(kernel)
+    blur["u_kernel_taps"].value = taps
+    blur["u_tan_half_fovy"].value = math.tan(math.radians(fov_y) / 2.0)
+    blur["u_aspect"].value = width / height
+    blur["u_sss_width"].value = sss_width
+    blur["u_follow_surface"].value = follow_surface
+    for source, framebuffer, direction in (
+        (targets["diffuse"], targets["fb_blur"], (1.0, 0.0)),
+        (targets["blur"], targets["fb_blurred"], (0.0, 1.0)),
+    ):
+        framebuffer.use()
+        framebuffer.viewport = (0, 0, width, height)
+        source.use(location=0)
+        blur["u_color"].value = 0
+        blur["u_direction"].value = direction
+        renderer.fullscreen(blur)
+    return targets["blurred_diffuse"]
+
+
+def blur_image(renderer: Renderer, image, depth, skin, kernel, fov_y: float, sss_width: float = 1.0, follow_surface: float = 1.0) -> np.ndarray:
+    """Run the separable SSS pass alone on given images (for tests and experiments).
+
+    Parameters
+    ----------
+    image : array_like, shape (H, W, 3)
+        Linear diffuse light, row 0 at the top.
+    depth : array_like, shape (H, W)
+        Linear view depth, mm.
+    skin : array_like, shape (H, W), bool
+        Where the blur applies.
+    kernel : array_like, shape (taps, 4)
+        Kernel rows (r, g, b weight, offset mm), centre first.
+    fov_y : float
+        Vertical field of view, degrees.
+
+    Returns
+    -------
+    ndarray, shape (H, W, 3), float32
+    """
+    image = np.asarray(image, dtype=np.float32)
+    height, width, _ = image.shape
+    targets = renderer.targets(width, height)
+    rgba = np.zeros((height, width, 4), np.float32)
+    rgba[..., :3] = image
+    targets["diffuse"].write(np.ascontiguousarray(rgba[::-1]).tobytes())
+    position = np.zeros((height, width, 4), np.float32)
+    position[..., 3] = depth
+    targets["position"].write(np.ascontiguousarray(position[::-1]).tobytes())
+    albedo = np.zeros((height, width, 4), np.float32)
+    albedo[..., 3] = np.where(np.asarray(skin, bool), 1.0, 3.0)
+    targets["albedo"].write(np.ascontiguousarray(albedo[::-1]).tobytes())
+    renderer.ctx.disable(renderer.ctx.BLEND)
+    kernel = np.asarray(kernel, dtype=np.float32)
+    result = sss_pass(renderer, targets, kernel_bytes(kernel), kernel.shape[0], fov_y, sss_width, follow_surface)
+    return _read(result, 3, np.float32)
 
 
 def _read(texture, channels: int, dtype) -> np.ndarray:
@@ -533,29 +610,11 @@ def render(
 
     diffuse = targets["diffuse"]
     if mode == "ssss":
-        blur = renderer.program("fullscreen.vert", "post_sss_separable.frag")
         with _timed(ctx, timings, "sss"):
-            targets["albedo"].use(location=1)
-            targets["position"].use(location=2)
-            blur["u_gbuffer_albedo"].value = 1
-            blur["u_gbuffer_position"].value = 2
-            blur["u_kernel"].write(_kernel_bytes(profile_, settings.sss_taps))
-            blur["u_kernel_taps"].value = settings.sss_taps
-            blur["u_tan_half_fovy"].value = math.tan(math.radians(camera.fov_y) / 2.0)
-            blur["u_aspect"].value = width / height
-            blur["u_sss_width"].value = settings.sss_width
-            blur["u_follow_surface"].value = settings.follow_surface
-            for source, framebuffer, direction in (
-                (targets["diffuse"], targets["fb_blur"], (1.0, 0.0)),
-                (targets["blur"], targets["fb_blurred"], (0.0, 1.0)),
-            ):
-                framebuffer.use()
-                framebuffer.viewport = (0, 0, width, height)
-                source.use(location=0)
-                blur["u_color"].value = 0
-                blur["u_direction"].value = direction
-                renderer.fullscreen(blur)
-        diffuse = targets["blurred_diffuse"]
+            diffuse = sss_pass(
+                renderer, targets, kernel_from_profile_bytes(profile_, settings.sss_taps), settings.sss_taps,
+                camera.fov_y, settings.sss_width, settings.follow_surface,
+            )
 
     composite = renderer.program("fullscreen.vert", "post_composite.frag")
     with _timed(ctx, timings, "composite"):

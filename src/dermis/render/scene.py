@@ -141,6 +141,12 @@ class Scene:
         data = {**self.settings.__dict__, **changes}
         return replace(self, settings=_settings(data, self.name))
 
+    def with_material(self, **overrides) -> "Scene":
+        """A copy with some skin material parameters replaced (validated)."""
+        from dermis.render.material import material_values
+
+        return replace(self, material=material_values({**self.material, **overrides}))
+
     @property
     def emitters(self) -> tuple[Emitter, ...]:
         """The emitter objects as spheres for the probe's SH projection."""

@@ -67,7 +67,8 @@ def resolve_includes(text: str, slots: dict[str, str] | None = None, folder: str
     """
     from dermis.render.material import material_uniform_block
 
-    slots = {"MATERIAL_UNIFORMS": material_uniform_block(), **(slots or {})}
+    language = "hlsl" if folder == "hlsl" else "glsl"
+    slots = {"MATERIAL_UNIFORMS": material_uniform_block(language), **(slots or {})}
     seen: set[str] = set()
 
     def expand(source: str) -> str:
@@ -120,4 +121,21 @@ def assemble(
     text = "".join(lines) + body
     if stub_main:
         text += "\nvoid main() {}\n"
+    return text
+
+
+def hlsl_names() -> list[str]:
+    """File names of the HLSL port (``dermis/shaders/hlsl/*.hlsl``), sorted."""
+    folder = resources.files("dermis").joinpath("shaders", "hlsl")
+    return sorted(entry.name for entry in folder.iterdir() if entry.name.endswith(".hlsl"))
+
+
+def assemble_hlsl(name: str, slots: dict[str, str] | None = None, stub_main: bool = False) -> str:
+    """One self-contained HLSL source of the port (includes resolved, material globals generated).
+
+    With ``stub_main`` a trivial pixel shader ``main`` is appended so the functions compile alone.
+    """
+    text = resolve_includes(read_shader(name, "hlsl"), slots, folder="hlsl")
+    if stub_main:
+        text += "\nfloat4 main() : SV_Target { return float4(0.0, 0.0, 0.0, 1.0); }\n"
     return text

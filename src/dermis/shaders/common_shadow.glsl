@@ -60,12 +60,35 @@ vec2 shadow_texture_uv(vec2 face_uv, float face) {
     return face_uv;
 }
 
+// Bilinear interpolation of the stored distance over the texels that saw a surface (texels still
+// holding the clear value, >= 1e29, are left out and the weights renormalised), done by hand with
+// texelFetch: smooth thickness on curved and oblique surfaces, no bright fringe at the map's
+// silhouettes, and no need for filterable float textures (WebGL 2).
 float shadow_map_distance(vec3 p) {
     vec4 c = shadow_coordinates(p);
     if (c.w == 0.0) {
         return light_distance(p);
     }
-    return texture(u_shadow_map, shadow_texture_uv(c.xy, c.z)).r;
+    vec2 face_texel = u_light_type == LIGHT_POINT ? u_shadow_texel * vec2(6.0, 1.0) : u_shadow_texel;
+    vec2 face_size = 1.0 / face_texel;
+    vec2 texel = c.xy * face_size - 0.5;
+    vec2 base = floor(texel);
+    vec2 f = texel - base;
+    float sum = 0.0;
+    float weight = 0.0;
+    for (int y = 0; y <= 1; ++y) {
+        for (int x = 0; x <= 1; ++x) {
+            vec2 face_xy = clamp(base + vec2(float(x), float(y)), vec2(0.0), face_size - 1.0);
+            ivec2 xy = ivec2(face_xy) + ivec2(u_light_type == LIGHT_POINT ? int(c.z) * int(face_size.x) : 0, 0);
+            float d = texelFetch(u_shadow_map, xy, 0).r;
+            float w = (x == 1 ? f.x : 1.0 - f.x) * (y == 1 ? f.y : 1.0 - f.y);
+            if (d < 1e29) {
+                sum += w * d;
+                weight += w;
+            }
+        }
+    }
+    return weight > 0.0 ? sum / weight : light_distance(p);
 }
 
 float shadow_visibility(vec3 p, float bias) {

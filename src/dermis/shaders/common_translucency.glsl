@@ -10,7 +10,8 @@
 //   2. thickness d = u_translucency_scale * max(|P' - light| - shadow_map_distance(P'), 0), mm
 //      (linear distances, see common_shadow.glsl; scale 1 = physical thickness);
 //   3. T(d) from the profile's transmittance, baked by Python into u_transmittance_lut
-//      (RGB, linear, sample i at d = u_transmittance_max * i / (width - 1));
+//      (RGB, linear, sample i at d = u_transmittance_max * (i / (width - 1))^2: quadratic spacing
+//      puts texels where the narrow Gaussians make T steep, near d = 0);
 //   4. result = T(d) * saturate(0.3 + dot(L, -N)) * radiance; added to the diffuse light and not
 //      multiplied by the shadow term (the light arrives from behind, through the occluder).
 // The caller multiplies by albedo, like every other diffuse term.
@@ -28,7 +29,7 @@ uniform float u_translucency_shrink;     // mm
 
 vec3 skin_transmittance(float thickness_mm) {
     float width = float(textureSize(u_transmittance_lut, 0).x);
-    float x = clamp(thickness_mm / u_transmittance_max, 0.0, 1.0);
+    float x = sqrt(clamp(thickness_mm / u_transmittance_max, 0.0, 1.0));
     return texture(u_transmittance_lut, vec2((x * (width - 1.0) + 0.5) / width, 0.5)).rgb;
 }
 

@@ -22,6 +22,13 @@ uniform sampler2D u_gbuffer_albedo;
 uniform sampler2D u_gbuffer_normal;
 uniform sampler2D u_gbuffer_position;
 uniform sampler2D u_gbuffer_blurred;
+#if PROBE_MODE != 0
+uniform vec3 u_probe_sh[9];        // radiance SH of the probe (dermis.sh order, linear RGB)
+#endif
+#if PROBE_MODE == 2
+uniform sampler2D u_skin_zh_lut;   // width x 3, z_l / z_l(Lambert) (dermis.bake.zh)
+uniform float u_curvature_max;     // 1/mm, the table's kappa_max
+#endif
 
 in vec2 v_uv;
 layout(location = 0) out vec4 o_diffuse;
@@ -40,9 +47,13 @@ void main() {
         vec4 normal = texture(u_gbuffer_normal, v_uv);
         vec3 n = normalize(normal.xyz);
 #if PROBE_MODE == 1
-        vec3 irradiance = PROBE_IRRADIANCE_LAMBERT(n);
+        vec3 irradiance = sh_irradiance_lambert(n, u_probe_sh);
 #else
-        vec3 irradiance = PROBE_IRRADIANCE_SKIN(n, normal.w);
+        vec3 zh0;
+        vec3 zh1;
+        vec3 zh2;
+        sh_skin_zh_fetch(u_skin_zh_lut, normal.w, u_curvature_max, zh0, zh1, zh2);
+        vec3 irradiance = sh_irradiance_skin_zh(n, u_probe_sh, zh0, zh1, zh2);
 #endif
         o_diffuse = vec4(albedo.rgb * irradiance / PI, 0.0);
     }

@@ -1,0 +1,53 @@
+"""The scene's SH light probe: coefficients from its emitters, and the skin ZH table.
+
+The probe's order-2 radiance SH is the sum of :func:`dermis.sh.sh_sphere_light` over the scene's
+emissive spheres, seen from the probe's position (the 2017 blog post's "emissive sphere and one
+light probe"). The skin transfer (:func:`dermis.bake.zh.bake_zh`, exact sphere band factors) is
+uploaded as a width x 3 texture of z_l / z_l(Lambert), the layout ``common_sh.glsl`` reads.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from dermis.errors import DermisError
+
+#: Curvature texels of the skin ZH table.
+CONSTANT_ZH_TEXELS = 256
+
+
+def probe_sh(scene) -> np.ndarray:
+    """Radiance SH (9, 3) at the scene's probe from its emitter spheres (linear, float64)."""
+    from dermis.sh import sh_sphere_light
+
+    if scene.probe is None:
+        raise DermisError(f"scene {scene.name} has no [probe]")
+    sh = np.zeros((9, 3))
+    for emitter in scene.emitters:
+        offset = np.subtract(emitter.position, scene.probe.position)
+        sh += sh_sphere_light(offset, emitter.radius, emitter.radiance)
+    return sh
+
+
+def zh_texture_image(profile_, kappa_max: float) -> np.ndarray:
+    """(3, width, 3) float32 texture data: row l holds z_l / z_l(Lambert) per curvature texel."""
+    from dermis.bake.zh import bake_zh
+    from dermis.sh import DATA_LAMBERT_ZH
+
+    lut = bake_zh(profile_, CONSTANT_ZH_TEXELS, kappa_max)
+    return (lut / np.asarray(DATA_LAMBERT_ZH)[:, None, None]).astype(np.float32)
+
+
+def probe_uniforms(renderer, program, scene, probe: str, profile_, kappa_max: float) -> None:
+    """Set ``u_probe_sh`` (and for ``"skin-zh"`` the ZH table on unit 7) on ``program``."""
+    from dermis.render.pipeline import _profile_key
+
+    sh = probe_sh(scene).astype(np.float32)
+    renderer._set(program, "u_probe_sh", sh.tobytes())
+    if probe == "skin-zh":
+        key = ("zh", _profile_key(profile_), kappa_max)
+        if key not in renderer._textures:
+            renderer.float_texture(key, zh_texture_image(profile_, kappa_max))
+        renderer._textures[key].use(location=7)
+        renderer._set(program, "u_skin_zh_lut", 7)
+        renderer._set(program, "u_curvature_max", kappa_max)

@@ -1,0 +1,27 @@
+// common_translucency.hlsl: HLSL port of common_translucency.glsl (Jimenez et al. 2010,
+// "Real-time realistic skin translucency"). The engine supplies the thickness: the distance the
+// light travels inside the object, |P' - light| - shadow-map distance at P' (P' shrunk by
+// u_translucency_shrink mm along the normal), in mm, from a shadow map that stores linear
+// distance. T(d) comes from u_transmittance_lut (width x 1, RGB; texel i at
+// d = u_transmittance_max * (i / (width - 1))^2), baked from the profile by dermis.
+// result = T(d) * saturate(0.3 + dot(L, -N)) * radiance, added to diffuse, not shadowed.
+
+#include "common_surface.hlsl"
+
+Texture2D<float4> u_transmittance_lut;
+float u_transmittance_max;      // mm
+float u_translucency_scale;     // 1 = physical thickness
+float u_translucency_shrink;    // mm
+
+float3 skin_transmittance(float thickness_mm) {
+    uint width, height;
+    u_transmittance_lut.GetDimensions(width, height);
+    float x = sqrt(saturate(thickness_mm / u_transmittance_max));
+    float u = (x * (float(width) - 1.0) + 0.5) / float(width);
+    return u_transmittance_lut.SampleLevel(DermisLinearClamp, float2(u, 0.5), 0.0).rgb;
+}
+
+float3 skin_translucency(SkinSurface s, SkinLight l, float light_path_mm) {
+    float thickness = u_translucency_scale * max(light_path_mm, 0.0);
+    return skin_transmittance(thickness) * saturate(0.3 + dot(l.direction, -s.normal_blurred)) * l.radiance;
+}

@@ -204,8 +204,19 @@ def test_gaussian_transmittance_is_jimenez_form():
         lambda: Burley(0.5, -1.0),
         lambda: Burley.from_mean_free_path(0.5, 1.0, fit="nonsense"),
         lambda: Burley.from_mean_free_path(0.5, 0.0),
+        lambda: Burley("pale", 1.0),
+        lambda: Burley(0.5, [1.0, 2.0]),
+        lambda: GaussianSum(["a"], np.ones((1, 3))),
+        lambda: GaussianSum([1.0], [[1.0, "x", 1.0]]),
     ],
 )
 def test_invalid_parameters_raise(build):
     with pytest.raises(dermis.DermisError):
         build()
+
+
+@pytest.mark.parametrize("name", ANALYTIC)
+@pytest.mark.parametrize("tolerance", [0.0, 1.0, -1e-3, float("nan"), "small"])
+def test_support_radius_rejects_bad_tolerance(name, tolerance):
+    with pytest.raises(dermis.DermisError, match="tolerance"):
+        dermis.profile(name).support_radius(tolerance)

@@ -27,6 +27,8 @@ from functools import cached_property
 
 import numpy as np
 
+from dermis.errors import DermisError
+
 #: Gauss-Legendre nodes per integration panel of the numerical defaults.
 _PANEL_ORDER = 20
 
@@ -63,6 +65,23 @@ def as_radius(r) -> np.ndarray:
     ndarray, shape (..., 1)
     """
     return np.asarray(r, dtype=np.float64)[..., None]
+
+
+def check_tolerance(tolerance) -> float:
+    """Return ``tolerance`` as a float after checking it is a fraction in (0, 1).
+
+    Raises
+    ------
+    DermisError
+        If it is not a number strictly between 0 and 1.
+    """
+    try:
+        value = float(tolerance)
+    except (TypeError, ValueError):
+        raise DermisError(f"a tolerance must be a number in (0, 1), got {tolerance!r}") from None
+    if not 0.0 < value < 1.0:
+        raise DermisError(f"a tolerance must lie strictly between 0 and 1, got {value}")
+    return value
 
 
 def _blocks(size: int, block: int = _BLOCK):

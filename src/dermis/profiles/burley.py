@@ -20,10 +20,9 @@ References
 from __future__ import annotations
 
 import numpy as np
-from scipy.special import k0e
 
 from dermis.errors import DermisError
-from dermis.profiles.base import Profile, as_radius
+from dermis.profiles.base import Profile, as_radius, check_tolerance
 
 
 def scaling_searchlight_diffuse_mfp(albedo) -> np.ndarray:
@@ -61,7 +60,10 @@ CONSTANT_UE4_SKIN_MEAN_FREE_PATH = np.array([1.0, 0.0890, 0.0721]) * 2.6748
 
 
 def _rgb(value, what: str) -> np.ndarray:
-    array = np.broadcast_to(np.asarray(value, dtype=np.float64), (3,)).copy()
+    try:
+        array = np.broadcast_to(np.asarray(value, dtype=np.float64), (3,)).copy()
+    except (TypeError, ValueError):
+        raise DermisError(f"{what} must be a number or three numbers (RGB), got {value!r}") from None
     if not np.all(np.isfinite(array)):
         raise DermisError(f"{what} must be finite, got {array.tolist()}")
     return array
@@ -135,6 +137,8 @@ class Burley(Profile):
         Int exp(-sqrt(c^2 + y^2)/s) / sqrt(c^2 + y^2) dy = 2 K0(c/s). Diverges logarithmically at
         c = 0; ``c`` below 1e-12 mm is raised to it.
         """
+        from scipy.special import k0e  # imported here: scipy.special would slow `import dermis`
+
         c = np.maximum(as_radius(c), 1e-12)
         d = self.shape_distance
         near, far = c / d, c / (3.0 * d)
@@ -158,6 +162,7 @@ class Burley(Profile):
         return 3.0 * np.log((1.0 + cube + 1.0 / cube) / (4.0 * v)) * self.shape_distance
 
     def support_radius(self, tolerance: float = 1e-9) -> np.ndarray:
+        tolerance = check_tolerance(tolerance)
         # 1 - CDF <= exp(-r / 3d) once r > 0, so this radius leaves at most `tolerance`.
         return 3.0 * self.shape_distance * np.log(1.0 / tolerance)
 

@@ -35,10 +35,9 @@ References
 from __future__ import annotations
 
 import numpy as np
-from scipy.special import k1e
 
 from dermis.errors import DermisError
-from dermis.profiles.base import Profile, as_radius
+from dermis.profiles.base import Profile, as_radius, check_tolerance
 
 #: Jensen et al. (2001, figure 5) measured skin, "Skin1": reduced scattering sigma_s' (1/mm, RGB).
 DATA_JENSEN2001_SKIN1_SIGMA_S_PRIME = np.array([0.74, 0.88, 1.01])
@@ -192,6 +191,8 @@ class Dipole(Profile):
         From Int (s d + 1) e^{-s d} / d^3 dy = 2 s K1(s rho) / rho along a line at distance rho
         from the source, K1 the modified Bessel function of the second kind; finite at c = 0.
         """
+        from scipy.special import k1e  # imported here: scipy.special would slow `import dermis`
+
         c = as_radius(c)
         sigma = self.effective_transport
         total = 0.0
@@ -202,6 +203,7 @@ class Dipole(Profile):
 
     def support_radius(self, tolerance: float = 1e-9) -> np.ndarray:
         """Bisection of the closed-form tail; the start uses tail <= 2 e^{-sigma_tr r} / sum."""
+        tolerance = check_tolerance(tolerance)
         sigma = self.effective_transport
         z_r, z_v = self.source_depths
         weight = np.exp(-sigma * z_r) + np.exp(-sigma * z_v)

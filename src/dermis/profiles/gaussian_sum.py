@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from dermis.errors import DermisError
-from dermis.profiles.base import Profile, as_radius
+from dermis.profiles.base import Profile, as_radius, check_tolerance
 
 #: d'Eon & Luebke 2007 skin: variances in mm^2, shape (6,). Source: GPU Gems 3, fig. 14-13.
 DATA_DEON2007_VARIANCES = np.array([0.0064, 0.0484, 0.187, 0.567, 1.99, 7.41])
@@ -52,8 +52,11 @@ class GaussianSum(Profile):
     kind = "gaussian_sum"
 
     def __init__(self, variances, weights, name: str = ""):
-        variances = np.asarray(variances, dtype=np.float64).reshape(-1)
-        weights = np.asarray(weights, dtype=np.float64)
+        try:
+            variances = np.asarray(variances, dtype=np.float64).reshape(-1)
+            weights = np.asarray(weights, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise DermisError("Gaussian variances and weights must be numbers (weights shaped (n, 3))") from None
         if weights.ndim == 1:
             weights = np.repeat(weights[:, None], 3, axis=1)
         if variances.size == 0:
@@ -97,6 +100,7 @@ class GaussianSum(Profile):
         return (inside @ self.weights) / self.total_reflectance()
 
     def support_radius(self, tolerance: float = 1e-9) -> np.ndarray:
+        tolerance = check_tolerance(tolerance)
         # 1 - CDF of the widest lobe with weight in a channel is exp(-r^2 / 2v).
         used = self.weights > 0
         widest = np.max(np.where(used, self.variances[:, None], 0.0), axis=0)

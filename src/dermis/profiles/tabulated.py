@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from dermis.errors import DermisError
-from dermis.profiles.base import Profile, as_radius
+from dermis.profiles.base import Profile, as_radius, check_tolerance
 
 #: Fewest rows a table may have.
 MIN_ROWS = 4
@@ -202,6 +202,7 @@ class Tabulated(Profile):
 
     def support_radius(self, tolerance: float = 1e-9) -> np.ndarray:
         """The smallest table radius beyond which at most ``tolerance`` of A remains, shape (3,)."""
+        tolerance = check_tolerance(tolerance)
         remaining = 1.0 - self._cumulative / self._cumulative[-1]  # (n, 3)
         first = np.argmax(remaining <= tolerance, axis=0)
         return self.radius[first]

@@ -31,6 +31,7 @@ from dermis.bake.kernel import (
     kernel_from_profile,
 )
 from dermis.bake.preintegrated import MAXIMUM_SIZE, bake_preintegrated
+from dermis.bake.zh import bake_zh, zh_lut_metadata, zh_texture_image
 from dermis.errors import DermisError
 from dermis.io import find_format, sidecar_path, texture_axis, write_output
 from dermis.profiles import Profile, profile as resolve_profile, save_profile
@@ -265,6 +266,12 @@ def _bake_disks(kit: Kit):
                   disk_metadata(kit.profile, count, "weights"))
 
 
+def _bake_zh(kit: Kit):
+    lut = bake_zh(kit.profile, kit.height, kappa_max=kit.kappa_max)
+    kit.write("skin_zh", zh_texture_image(lut), ["exr-half", "png16", "ktx2-half", "dds-half"],
+              zh_lut_metadata(kit.profile, kit.height, kit.kappa_max))
+
+
 def _bake_profile_file(kit: Kit):
     kit.written.append(save_profile(kit.profile, kit.folder / "profile.json"))
 
@@ -332,6 +339,20 @@ BURLEY DISK SAMPLES (Unity HDRP style, Golubev 2018)
 """
 
 
+def _readme_zh(kit: Kit) -> str:
+    return f"""\
+SKIN UNDER SH PROBES (zonal harmonics per curvature; Neubelt & Pettineo 2013)
+  skin_zh.{{exr,png,ktx2,dds}}  {kit.height} x 3 texels, RGB, linear: texel (row l, col i) = z_l / z_l(Lambert),
+      the skin's diffuse transfer in band l at curvature {kit.kappa_max:g} (i + 0.5) / {kit.height} 1/mm (exact
+      sphere band factors; 1 = Lambert). Row l = band l, first row in the file at v = 0.
+  With common_sh.glsl (or hlsl/common_sh.hlsl) and the probe's radiance SH sh[9]:
+    GLSL: vec3 zh0, zh1, zh2;
+          sh_skin_zh_fetch(skinZh, curvature, {kit.kappa_max:g}, zh0, zh1, zh2);
+          vec3 irradiance = sh_irradiance_skin_zh(N, sh, zh0, zh1, zh2);
+  in place of sh_irradiance_lambert(N, sh); diffuse = albedo * irradiance / pi.
+"""
+
+
 def _readme_profile(kit: Kit) -> str:
     return """\
 PROFILE
@@ -347,6 +368,7 @@ KIT_STEPS: tuple[KitStep, ...] = (
     KitStep("separable kernels (Jimenez 2015)", _bake_jimenez_kernels, _readme_kernels),
     KitStep("separable kernels (profile)", _bake_profile_kernels, lambda kit: ""),
     KitStep("Burley disk samples", _bake_disks, _readme_disks),
+    KitStep("skin ZH transfer for SH probes", _bake_zh, _readme_zh),
     KitStep("profile file", _bake_profile_file, _readme_profile),
 )
 

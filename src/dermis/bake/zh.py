@@ -38,8 +38,9 @@ Methods
     the noise). As kappa -> 0 it tends to Lambert plus noise, Lambert having no part past 90 degrees.
 
 Texture layout (:func:`write_zh_lut`): width x 3 texels, RGB; row l is band l and holds the band
-factor z_l / z_l(Lambert) (1 for flat skin, in [0, 1] for the exact methods, so 16-bit PNG holds
-it too); the shaders multiply by Lambert's z_l (``shaders/common_sh.glsl``).
+factor z_l / z_l(Lambert) (1 for flat skin; in [0, 1] for ``"sphere"``, so 16-bit PNG holds it
+too, while the ring's z_0 exceeds Lambert's by up to 10 % and needs a float format); the shaders
+multiply by Lambert's z_l (``shaders/common_sh.glsl``).
 
 References
 ----------
@@ -447,46 +448,55 @@ def zh_lookup(lut, curvature, kappa_max: float = 0.5) -> np.ndarray:
     return np.moveaxis(lut[:, left], 0, -2) * (1.0 - t) + np.moveaxis(lut[:, right], 0, -2) * t
 
 
-def zh_lut_metadata(profile, width: int, kappa_max: float, method: str, samples: int, seed: int) -> dict:
-    """Sidecar entries describing a ZH LUT texture written by :func:`write_zh_lut`."""
+def zh_texture_image(lut) -> np.ndarray:
+    """Texture data of a ZH LUT: z_l / z_l(Lambert), shape (3, width, 3), float32 (row l = band l)."""
+    lut = np.asarray(lut, dtype=np.float64)
+    if lut.ndim != 3 or lut.shape[0] != 3 or lut.shape[2] != 3:
+        raise DermisError(f"a ZH LUT has shape (3, width, 3), got {lut.shape}")
+    return (lut / DATA_LAMBERT_ZH[:, None, None]).astype(np.float32)
+
+
+def zh_lut_metadata(profile, width: int, kappa_max: float, method: str = "sphere", samples: int = CONSTANT_SEED_MC_SAMPLES, seed: int = 0) -> dict:
+    """Sidecar entries describing a ZH LUT texture (:func:`zh_texture_image`), for ``dermis.io``."""
     from dermis.io import texture_axis
 
-    first, last = kappa_max * 0.5 / width, kappa_max * (width - 0.5) / width
+    width = _check_width(width)
+    kappa_max = _check_kappa_max(kappa_max)
+    method = _check_method(method)
     meta = {
         "texture": (
             "skin zonal-harmonic transfer per curvature; texel (row l, col i) = z_l / z_l(Lambert) "
-            "for band l at curvature i; multiply by Lambert's z_l to get z_l, then "
-            "E(n) = sum_l sqrt(4 pi / (2l + 1)) z_l sum_m L_lm Y_lm(n)"
+            "for band l at curvature i; multiply by lambert_zh[l] to get z_l, then "
+            "E(n) = sum_l sqrt(4 pi / (2l + 1)) z_l sum_m L_lm Y_lm(n) (common_sh.glsl)"
         ),
         "zh_method": method,
         "lambert_zh": DATA_LAMBERT_ZH.tolist(),
         "kappa_max_per_mm": kappa_max,
-        "sh_basis": "real SH, order (0,0),(1,-1)=y,(1,0)=z,(1,1)=x,(2,-2)=xy,(2,-1)=yz,(2,0),(2,1)=xz,(2,2)=x^2-y^2, no Condon-Shortley phase",
+        "sh_basis": (
+            "real SH, order (0,0), (1,-1)=y, (1,0)=z, (1,1)=x, (2,-2)=xy, (2,-1)=yz, (2,0), "
+            "(2,1)=xz, (2,2)=x^2-y^2, no Condon-Shortley phase"
+        ),
         "axes": [
-            texture_axis("curvature", "1/mm", first, last, width, along="u"),
-            texture_axis(
-                "band", "1", 0.0, 2.0, 3, along="v", spacing="index", mapping="row l holds band l = 0, 1, 2"
-            ),
+            texture_axis("curvature", "1/mm", kappa_max * 0.5 / width, kappa_max * (width - 0.5) / width, width, along="u"),
+            texture_axis("band", "1", 0.0, 2.0, 3, along="v"),
         ],
         "profile": _as_profile(profile),
     }
     if method == "seed-mc":
-        meta |= {"seed_mc_samples": samples, "seed_mc_seed": seed}
+        meta |= {"seed_mc_samples": _check_samples(samples), "seed_mc_seed": int(seed)}
     return meta
 
 
 def write_zh_lut(path, lut, profile, kappa_max: float = 0.5, method: str = "sphere", *, format=None, samples: int = CONSTANT_SEED_MC_SAMPLES, seed: int = 0):
-    """Write a ZH LUT from :func:`bake_zh` as a texture (width x 3, RGB) with its sidecar.
+    """Write a ZH LUT from :func:`bake_zh` in any ``dermis.io`` output format, with its sidecar.
 
-    The texels hold z_l / z_l(Lambert), row l = band l (see the module notes); any texture format
-    of :func:`dermis.io.write_texture` works (PNG needs values in [0, 1], which the exact methods
-    give). Returns the path written.
+    The texels hold z_l / z_l(Lambert), row l = band l (see the module notes): a width x 3 RGB
+    texture (EXR, PNG 16, KTX2, DDS, .npy), a JSON table or GLSL/HLSL constants. PNG needs values
+    in [0, 1], which the ``"sphere"`` method gives (the ring's z_0 exceeds Lambert's: use a float
+    format for it). Returns the path written.
     """
-    from dermis.io import write_texture
+    from dermis.io import write_output
 
-    lut = np.asarray(lut, dtype=np.float64)
-    if lut.ndim != 3 or lut.shape[0] != 3 or lut.shape[2] != 3:
-        raise DermisError(f"a ZH LUT has shape (3, width, 3), got {lut.shape}")
-    image = (lut / DATA_LAMBERT_ZH[:, None, None]).astype(np.float32)
-    metadata = zh_lut_metadata(profile, lut.shape[1], _check_kappa_max(kappa_max), _check_method(method), samples, seed)
-    return write_texture(path, image, format=format, metadata=metadata)
+    image = zh_texture_image(lut)
+    metadata = zh_lut_metadata(profile, image.shape[1], kappa_max, method, samples, seed)
+    return write_output(path, image, format, metadata)

@@ -313,3 +313,27 @@ def kit(profile_name, size, kappa_max, output) -> None:
     with step_progress("baking kit") as update:
         paths = bake_kit(profile_, output, progress=update, size=(width, height), kappa_max=kappa_max)
     click.echo(f"wrote {len(paths)} files to {output}")
+
+
+@command.command("zh")
+@profile_option()
+@click.option("--method", type=click.Choice(("sphere", "ring", "seed-mc")), default="sphere", show_default=True,
+              help="sphere (exact band factors, instant), ring (Penner's ring over the whole sphere), "
+                   "seed-mc (the 2017 blog's Monte Carlo over the upper hemisphere, a baseline).")
+@click.option("--size", "width", type=int, default=256, show_default=True,
+              help=f"Curvature texels of the width x 3 LUT, 1..{MAXIMUM_SIZE}.")
+@kappa_max_option
+@click.option("--samples", type=int, default=30000, show_default=True, help="Monte Carlo samples per texel (seed-mc only).")
+@click.option("--seed", type=int, default=0, show_default=True, help="Random seed (seed-mc only).")
+@format_option
+@output_option
+def zh(profile_name, method, width, kappa_max, samples, seed, format_name, output) -> None:
+    """Skin ZH transfer for SH probes: u = curvature / kappa-max, row l = band l, texel z_l / z_l(Lambert)."""
+    from dermis.bake.zh import bake_zh, zh_lut_metadata, zh_texture_image
+
+    profile_ = load_profile_option(profile_name)
+    path, fmt = resolve_output(output, format_name, texels=3 * width)
+    meta = zh_lut_metadata(profile_, width, kappa_max, method, samples, seed)
+    with working(f"baking {width}-texel {method} ZH LUT"):
+        lut = bake_zh(profile_, width, kappa_max=kappa_max, method=method, samples=samples, seed=seed)
+    report(write_baked(path, fmt, zh_texture_image(lut), meta))

@@ -16,9 +16,14 @@ texel's interval ends (:class:`ChebyshevCumulative`).
 
 from __future__ import annotations
 
+import math
+
+import numba
 import numpy as np
+from scipy.special import i0e, ive
 
 from dermis.bake._quadrature import ChebyshevCumulative, graded_breaks
+from dermis.bake._quadrature_series import bessel_ratios, clamped_cosine_fourier
 
 
 def _angular_support(support_mm: float, radius_mm: float, limit: float) -> float:
@@ -74,3 +79,159 @@ def ring_general(kernel, support_mm: float, radius_mm: float, theta: np.ndarray,
     sin_part = sine_moment(b) - sine_moment(a_wrapped)
     lit = np.cos(theta)[:, None] * cos_part - np.sin(theta)[:, None] * sin_part
     return np.maximum(lit, 0.0) / (2.0 * total[6:9])
+
+
+# ----------------------------------------------------------------------------- Gaussian sums
+#
+# One 1-D Gaussian of variance v seen round a ring of radius r is, in x, exp(k (cos x - 1)) with
+# k = r^2 / v: a von Mises density with normaliser 2 pi e^{-k} I_0(k). Its convolution with
+# saturate(cos) has the Fourier series sum_n c_n (I_n(k) / I_0(k)) cos(n theta), exact and fast
+# while k is small. For large k the lobe is narrow: away from the terminator it returns
+# (I_1/I_0) saturate(N.L) to machine precision, and within |S| < WINDOW_S of it, with
+# S = sqrt(2k) sin(b/2) and b = pi/2 - theta, the substitution s = sqrt(2k) sin(x/2) turns
+#   Int_0^b e^{k (cos x - 1)} cos x dx = sqrt(2/k) Int_0^S e^{-s^2} (1 - 2u) (1 - u)^(-1/2) ds,
+# u = s^2 / 2k, into incomplete Gaussian moments (erf and e^{-S^2} S^(2m-1)) times the binomial
+# series of (1 - 2u)(1 - u)^(-1/2), truncated after ASYMPTOTIC_TERMS terms: the error is about
+# (2M + 1)!! / (2 (2k)^(M+1)), 1e-12 at k = 64 (checked against adaptive quadrature).
+
+#: Concentration k = r^2 / v at which a lobe switches from the Fourier series to the window.
+SERIES_LIMIT = 64.0
+
+#: Highest Fourier order kept; the truncation error at k = SERIES_LIMIT is below 1e-15.
+FOURIER_ORDER = 64
+
+#: Half-width of the terminator window in S = sqrt(2k) sin(b/2): outside, e^{-S^2} < 3e-16.
+WINDOW_S = 6.0
+
+#: Terms of the binomial series in the window.
+ASYMPTOTIC_TERMS = 6
+
+
+def _binomial_series(terms: int) -> np.ndarray:
+    """Coefficients g_m of (1 - 2u)(1 - u)^(-1/2) = sum_m g_m u^m, shape (terms + 1,)."""
+    e = np.ones(terms + 1)
+    for m in range(1, terms + 1):
+        e[m] = e[m - 1] * (2 * m - 1) / (2 * m)
+    g = e.copy()
+    g[1:] -= 2.0 * e[:-1]
+    return g
+
+
+_SERIES = _binomial_series(ASYMPTOTIC_TERMS)
+_FOURIER_ORDERS, _FOURIER_COEFFICIENTS = clamped_cosine_fourier(FOURIER_ORDER)
+
+
+def ring_lobe_mass(k: np.ndarray, variances: np.ndarray) -> np.ndarray:
+    """Int over the circle of one unit-weight 1-D Gaussian lobe, up to a common factor: I0e(k)/sqrt(v)."""
+    return i0e(k) / np.sqrt(variances)
+
+
+def first_moment(k: np.ndarray) -> np.ndarray:
+    """I_1(k) / I_0(k): what a von Mises lobe leaves of cos, i.e. D = A1 saturate(N.L) far from the terminator."""
+    return ive(1, k) / ive(0, k)
+
+
+def ring_series_coefficients(k: np.ndarray) -> np.ndarray:
+    """Coefficients of one lobe on :func:`ring_basis`, shape (..., FOURIER_TERMS + 1).
+
+    Lobes with k < SERIES_LIMIT get their Fourier series; the others only A1 on the saturate
+    column (their terminator window is added by :func:`ring_window`).
+    """
+    k = np.asarray(k, dtype=np.float64)
+    small = k < SERIES_LIMIT
+    ratios = bessel_ratios(np.where(small, k, 1.0), FOURIER_ORDER, 0.0)[..., _FOURIER_ORDERS]
+    series = np.where(small[..., None], ratios * _FOURIER_COEFFICIENTS, 0.0)
+    saturate = np.where(small, 0.0, first_moment(np.where(small, SERIES_LIMIT, k)))
+    return np.concatenate([series, saturate[..., None]], axis=-1)
+
+
+def ring_basis(mu: np.ndarray) -> np.ndarray:
+    """cos(n theta) for the kept orders n, then saturate(mu): shape (..., FOURIER_TERMS + 1)."""
+    theta = np.arccos(np.clip(mu, -1.0, 1.0))
+    return np.concatenate([np.cos(theta[..., None] * _FOURIER_ORDERS), np.maximum(mu, 0.0)[..., None]], axis=-1)
+
+
+#: Number of columns of :func:`ring_basis` before the saturate column.
+FOURIER_TERMS = _FOURIER_ORDERS.size
+
+
+def window_half_sine(k: np.ndarray) -> np.ndarray:
+    """Largest |sin(b/2)| inside the terminator window of a lobe of concentration k."""
+    return WINDOW_S / np.sqrt(2.0 * k)
+
+
+def _moment_recurrence(terms: int) -> tuple[np.ndarray, np.ndarray]:
+    """J_m(S) = Int_0^S e^{-s^2} s^{2m} ds = c_m J_0(S) - e^{-S^2} sum_{j=1}^{m} d_{m,j} S^{2j-1}.
+
+    From J_m = (m - 1/2) J_{m-1} - S^{2m-1} e^{-S^2} / 2. Returns c (terms + 1,) and
+    d (terms + 1, terms + 1) with d[m, j] for 1 <= j <= m.
+    """
+    c = np.ones(terms + 1)
+    d = np.zeros((terms + 1, terms + 1))
+    for m in range(1, terms + 1):
+        c[m] = (m - 0.5) * c[m - 1]
+        d[m, :m] = (m - 0.5) * d[m - 1, :m]
+        d[m, m] = 0.5
+    return c, d
+
+
+_MOMENT_C, _MOMENT_D = _moment_recurrence(ASYMPTOTIC_TERMS)
+
+
+def lobe_constants(lobe_k: np.ndarray) -> np.ndarray:
+    """Per-lobe constants of :func:`accumulate_windows`, shape (p, 5 + ASYMPTOTIC_TERMS).
+
+    Columns: sqrt(2k); A1; A1 / 2; 2 / (sqrt(2k) N); 1 / (k N) with N = 2 pi I0e(k) the lobe's
+    total; alpha = sum_m g_m c_m (2k)^-m; beta_j = sum_{m >= j} g_m d_{m,j} (2k)^-m, j = 1..M, so
+    that sum_m g_m J_m(S) / (2k)^m = alpha J_0(S) - e^{-S^2} S sum_j beta_j S^{2(j-1)}.
+    """
+    lobe_k = np.asarray(lobe_k, dtype=np.float64)
+    powers = (0.5 / lobe_k)[:, None] ** np.arange(ASYMPTOTIC_TERMS + 1)  # (p, M + 1)
+    root = np.sqrt(2.0 * lobe_k)
+    norm = 2.0 * np.pi * i0e(lobe_k)
+    a1 = first_moment(lobe_k)
+    alpha = powers @ (_SERIES * _MOMENT_C)
+    beta = (powers * _SERIES) @ _MOMENT_D[:, 1:]  # (p, M)
+    columns = [root, a1, 0.5 * a1, 2.0 / (root * norm), 1.0 / (lobe_k * norm), alpha]
+    return np.concatenate([np.stack(columns, axis=-1), beta], axis=-1)
+
+
+@numba.njit(cache=True, nogil=True)
+def accumulate_windows(out, mu, b_half_sine, lobe_row, lobe_lo, lobe_hi, constants, lobe_weight):
+    """Add each lobe's terminator-window correction D_lobe - A1 saturate(mu), times its weight.
+
+    Parameters
+    ----------
+    out : ndarray, shape (R, 3, w), float64
+        Accumulator; lobe p adds to out[lobe_row[p], :, i] for i in [lobe_lo[p], lobe_hi[p]).
+    mu, b_half_sine : ndarray, shape (w,)
+        N.L of each texel and sin(b/2) with b = asin(N.L).
+    lobe_row, lobe_lo, lobe_hi : ndarray of int64, shape (p,)
+        Row and half-open texel range of each lobe's window.
+    constants : ndarray, shape (p, 5 + ASYMPTOTIC_TERMS)
+        :func:`lobe_constants` of the lobes.
+    lobe_weight : ndarray, shape (p, 3)
+        Normalised weight of each lobe per channel.
+    """
+    half_root_pi = 0.5 * np.sqrt(np.pi)
+    terms = constants.shape[1] - 6
+    for p in range(lobe_row.size):
+        root, a1, half_a1 = constants[p, 0], constants[p, 1], constants[p, 2]
+        cos_scale, sin_scale, alpha = constants[p, 3], constants[p, 4], constants[p, 5]
+        row = lobe_row[p]
+        w0, w1, w2 = lobe_weight[p, 0], lobe_weight[p, 1], lobe_weight[p, 2]
+        for i in range(lobe_lo[p], lobe_hi[p]):
+            s = root * b_half_sine[i]
+            s2 = s * s
+            gauss = math.exp(-s2)
+            horner = constants[p, 5 + terms]
+            for j in range(terms - 1, 0, -1):
+                horner = horner * s2 + constants[p, 5 + j]
+            total = alpha * half_root_pi * math.erf(s) - gauss * s * horner
+            cosine = mu[i]
+            lit = cosine * (half_a1 + cos_scale * total)
+            lit += math.sqrt(max(1.0 - cosine * cosine, 0.0)) * gauss * sin_scale
+            correction = lit - a1 * max(cosine, 0.0)
+            out[row, 0, i] += w0 * correction
+            out[row, 1, i] += w1 * correction
+            out[row, 2, i] += w2 * correction

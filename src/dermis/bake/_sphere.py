@@ -17,8 +17,11 @@ resolve profiles that are sharp there.
 from __future__ import annotations
 
 import numpy as np
+from scipy.special import i0e
 
 from dermis.bake._quadrature import composite_rule, graded_breaks
+from dermis.bake._quadrature_series import bessel_ratios, clamped_cosine_legendre, legendre_table
+from dermis.bake._ring import FOURIER_ORDER, SERIES_LIMIT
 
 #: Nodes per panel of the polar rule.
 _ORDER = 10
@@ -62,3 +65,79 @@ def sphere_general(reflectance, support_mm: float, radius_mm: float, theta: np.n
     kernel = reflectance(2.0 * radius_mm * np.sin(0.5 * a)) * (np.sin(a) * weights)[..., None]  # (m, q, 3)
     lit = azimuthal_mean(np.cos(a), np.sin(a), np.cos(theta)[:, None], np.sin(theta)[:, None])
     return np.einsum("mq,mqc->mc", lit, kernel) / kernel.sum(axis=1)
+
+
+# ----------------------------------------------------------------------------- Gaussian sums
+#
+# One 2-D Gaussian of variance v on a sphere of radius r is exp(k (cos a - 1)), k = r^2 / v: a
+# von Mises-Fisher lobe about the normal. Its total is proportional to 1 - e^{-2k}, and by the
+# Funk-Hecke theorem it multiplies the Legendre coefficient a_l of saturate(mu) by
+# I_{l+1/2}(k) / I_{1/2}(k), exact and fast while k is small.
+#
+# For large k, slice the sphere by planes parallel to the plane of N and L: at latitude psi out
+# of that plane the slice is a ring on which the lobe is a von Mises density of concentration
+# k cos(psi) and N_Q.L carries a factor cos(psi). So the sphere is an average of ring answers,
+#   D = k / (1 - e^{-2k}) Int cos^2(psi) I0e(k cos psi) e^{k (cos psi - 1)} D_ring(theta, k cos psi) dpsi,
+# and s = sqrt(2k) sin(psi/2) makes the weight exactly e^{-s^2}: Gauss-Hermite in s with
+# HERMITE_NODES nodes reproduces the sphere to 1e-12 for k >= 64 (checked against adaptive
+# quadrature), and each node is a ring lobe handled by the ring's terminator window.
+
+#: Gauss-Hermite nodes of the latitude average.
+HERMITE_NODES = 8
+
+_LEGENDRE_ORDERS, _LEGENDRE_COEFFICIENTS = clamped_cosine_legendre(FOURIER_ORDER)
+_HERMITE = np.polynomial.hermite.hermgauss(HERMITE_NODES)
+
+
+def sphere_lobe_mass(k: np.ndarray) -> np.ndarray:
+    """Int over the sphere of one unit-weight 2-D Gaussian lobe: 1 - e^{-2k}."""
+    return -np.expm1(-2.0 * k)
+
+
+def sphere_first_moment(k: np.ndarray) -> np.ndarray:
+    """coth(k) - 1/k: the mean of N.N_Q under the lobe, so D = this * saturate(N.L) far from the terminator."""
+    return 1.0 / np.tanh(k) - 1.0 / k
+
+
+def sphere_series_coefficients(k: np.ndarray) -> np.ndarray:
+    """Coefficients of one lobe on :func:`sphere_basis`, shape (..., LEGENDRE_TERMS + 1).
+
+    Lobes with k < SERIES_LIMIT get their Legendre series, the others only their first moment on
+    the saturate column (their terminator window comes from :func:`sphere_window_lobes`).
+    """
+    k = np.asarray(k, dtype=np.float64)
+    small = k < SERIES_LIMIT
+    ratios = bessel_ratios(np.where(small, k, 1.0), FOURIER_ORDER, 0.5)[..., _LEGENDRE_ORDERS]
+    series = np.where(small[..., None], ratios * _LEGENDRE_COEFFICIENTS, 0.0)
+    saturate = np.where(small, 0.0, sphere_first_moment(np.where(small, SERIES_LIMIT, k)))
+    return np.concatenate([series, saturate[..., None]], axis=-1)
+
+
+def sphere_basis(mu: np.ndarray) -> np.ndarray:
+    """P_l(mu) for the kept orders l, then saturate(mu): shape (..., LEGENDRE_TERMS + 1)."""
+    table = legendre_table(mu, FOURIER_ORDER)[..., _LEGENDRE_ORDERS]
+    return np.concatenate([table, np.maximum(mu, 0.0)[..., None]], axis=-1)
+
+
+#: Number of columns of :func:`sphere_basis` before the saturate column.
+LEGENDRE_TERMS = _LEGENDRE_ORDERS.size
+
+
+def sphere_window_lobes(k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Ring lobes whose weighted sum is a sphere lobe of concentration k (meant for k >= SERIES_LIMIT).
+
+    Returns
+    -------
+    ring_k, ring_weight : ndarray, shape (..., HERMITE_NODES)
+        Concentrations k cos(psi_q) and weights such that
+        D_sphere(theta, k) = sum_q ring_weight_q D_ring(theta, ring_k_q).
+    """
+    k = np.asarray(k, dtype=np.float64)[..., None]
+    nodes, weights = _HERMITE
+    psi = 2.0 * np.arcsin(np.minimum(nodes / np.sqrt(2.0 * k), 1.0))
+    ring_k = k * np.cos(psi)
+    jacobian = np.sqrt(2.0 / k) / np.sqrt(1.0 - nodes * nodes / (2.0 * k))
+    ring_weight = (k / sphere_lobe_mass(k)) * jacobian * weights * np.cos(psi) ** 2 * i0e(ring_k)
+    return ring_k, ring_weight
+
+

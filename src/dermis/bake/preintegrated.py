@@ -46,8 +46,23 @@ from __future__ import annotations
 
 import numpy as np
 
-from dermis.bake._ring import ring_general
-from dermis.bake._sphere import sphere_general
+from dermis.bake._ring import (
+    SERIES_LIMIT,
+    ring_basis,
+    ring_general,
+    ring_lobe_mass,
+    accumulate_windows,
+    lobe_constants,
+    ring_series_coefficients,
+    window_half_sine,
+)
+from dermis.bake._sphere import (
+    sphere_basis,
+    sphere_general,
+    sphere_lobe_mass,
+    sphere_series_coefficients,
+    sphere_window_lobes,
+)
 from dermis.errors import DermisError
 from dermis.profiles import Profile, profile as _lookup_profile
 
@@ -101,13 +116,83 @@ def _ring_kernel(profile_: Profile, scale: float = 1.0):
     return lambda chord: profile_.line_integrated(np.asarray(chord) * scale)
 
 
-def _rgb_rows(profile_: Profile, geometry: str, mu: np.ndarray, curvature: np.ndarray) -> np.ndarray:
-    """D for every curvature (h,) at every mu (w,): shape (h, w, 3), float64.
+#: Rows baked at once by the Gaussian fast path (bounds its working memory).
+_ROWS_PER_CHUNK = 128
+
+#: Radii beyond this (mm) are baked as this: D equals saturate(N.L) there to far below float32.
+_RADIUS_CAP_MM = 1e12
+
+
+def _gaussian_lobes(geometry: str, variances: np.ndarray, weights: np.ndarray, radius: np.ndarray):
+    """Series coefficients and terminator-window lobes of a Gaussian sum at each radius.
+
+    Returns
+    -------
+    coefficients : ndarray, shape (R, 3, B)
+        Per radius and channel, the coefficients on the geometry's basis (series + saturate).
+    window_k : ndarray, shape (R, L)
+        Ring-lobe concentrations whose terminator windows still have to be added.
+    window_weight : ndarray, shape (R, L, 3)
+        Their normalised weights (0 for lobes handled entirely by the series).
+    """
+    k = (np.minimum(radius, _RADIUS_CAP_MM)[:, None] / np.sqrt(variances)) ** 2  # (R, n)
+    k = np.maximum(k, 1e-300)
+    large = k >= SERIES_LIMIT
+    if geometry == "ring":
+        mass, coefficients = ring_lobe_mass(k, variances), ring_series_coefficients(k)
+    else:
+        mass, coefficients = sphere_lobe_mass(k), sphere_series_coefficients(k)
+    lobe_weight = mass[..., None] * weights  # (R, n, 3)
+    lobe_weight /= lobe_weight.sum(axis=1, keepdims=True)
+    mixed = np.einsum("rnc,rnb->rcb", lobe_weight, coefficients)
+    lobe_weight = np.where(large[..., None], lobe_weight, 0.0)
+    if geometry == "ring":
+        return mixed, np.where(large, k, SERIES_LIMIT), lobe_weight
+    ring_k, ring_weight = sphere_window_lobes(np.where(large, k, SERIES_LIMIT))  # (R, n, q)
+    window_weight = lobe_weight[:, :, None, :] * ring_weight[..., None]
+    rows = radius.size
+    return mixed, ring_k.reshape(rows, -1), window_weight.reshape(rows, -1, 3)
+
+
+def _gaussian_grid(geometry: str, variances, weights, mu: np.ndarray, radius: np.ndarray, out: np.ndarray) -> None:
+    """Fill ``out`` (R, w, 3) with D of a Gaussian sum on the grid mu (w,) x radius (R,)."""
+    basis_t = np.ascontiguousarray((ring_basis(mu) if geometry == "ring" else sphere_basis(mu)).T)  # (B, w)
+    b_half_sine = np.sin(0.5 * np.arcsin(mu))  # increasing with mu
+    for start in range(0, radius.size, _ROWS_PER_CHUNK):
+        rows = slice(start, min(start + _ROWS_PER_CHUNK, radius.size))
+        mixed, window_k, window_weight = _gaussian_lobes(geometry, variances, weights, radius[rows])
+        count = mixed.shape[0]
+        table = (mixed.reshape(count * 3, -1) @ basis_t).reshape(count, 3, mu.size)
+        row, lobe = np.nonzero(np.any(window_weight > 0.0, axis=-1))
+        lobe_k = window_k[row, lobe]
+        limit = window_half_sine(lobe_k)
+        lo = np.searchsorted(b_half_sine, -limit, side="right")
+        hi = np.searchsorted(b_half_sine, limit, side="left")
+        accumulate_windows(table, mu, b_half_sine, row, lo, hi, lobe_constants(lobe_k), window_weight[row, lobe])
+        out[rows] = table.transpose(0, 2, 1)
+
+
+def _gaussian_points(geometry: str, variances, weights, mu: np.ndarray, radius: np.ndarray) -> np.ndarray:
+    """D of a Gaussian sum at points (mu (m,), radius (m,)), shape (m, 3)."""
+    basis = ring_basis(mu) if geometry == "ring" else sphere_basis(mu)  # (m, B)
+    mixed, window_k, window_weight = _gaussian_lobes(geometry, variances, weights, radius)
+    result = np.einsum("mb,mcb->cm", basis, mixed)[None]  # (1, 3, m)
+    b_half_sine = np.sin(0.5 * np.arcsin(mu))
+    inside = np.any(window_weight > 0.0, axis=-1) & (np.abs(b_half_sine)[:, None] < window_half_sine(window_k))
+    point, lobe = np.nonzero(inside)
+    accumulate_windows(
+        result, mu, b_half_sine, np.zeros_like(point), point, point + 1,
+        lobe_constants(window_k[point, lobe]), window_weight[point, lobe],
+    )
+    return result[0].T
+
+
+def _general_rows(profile_: Profile, geometry: str, mu: np.ndarray, curvature: np.ndarray, out: np.ndarray) -> None:
+    """Fill ``out`` (h, w, 3) with D for every curvature (h,) at every mu (w,) by quadrature.
 
     A zero curvature gives Lambert's saturate(mu) exactly (the kappa -> 0 limit).
     """
     theta = np.arccos(np.clip(mu, -1.0, 1.0))
-    out = np.empty((curvature.size, mu.size, 3))
     support = float(np.max(profile_.support_radius(_SUPPORT_TOLERANCE)))
     if geometry == "penner-book":
         scale = 1.0 / np.sqrt(CONSTANT_PENNER_BOOK_VARIANCE_SCALE)
@@ -121,7 +206,15 @@ def _rgb_rows(profile_: Profile, geometry: str, mu: np.ndarray, curvature: np.nd
             out[row] = sphere_general(profile_.reflectance, support, 1.0 / kappa, theta)
         else:
             out[row] = ring_general(kernel, support, 1.0 / kappa, theta, half_range)
-    return out
+
+
+def _has_fast_path(profile_: Profile, geometry: str) -> bool:
+    return geometry in ("ring", "sphere") and profile_.gaussians is not None
+
+
+def _to_ue4(rgb: np.ndarray, mu: np.ndarray) -> np.ndarray:
+    """Rec.709 luminance of D minus Lambert, with a trailing channel axis of 1."""
+    return (rgb @ CONSTANT_REC709_LUMINANCE - np.maximum(mu, 0.0))[..., None]
 
 
 def evaluate_preintegrated(profile, n_dot_l, curvature, geometry: str = "ring") -> np.ndarray:
@@ -155,12 +248,21 @@ def evaluate_preintegrated(profile, n_dot_l, curvature, geometry: str = "ring") 
     flat_mu, flat_kappa = mu.reshape(-1), kappa.reshape(-1)
     base = "ring" if geometry == "ue4" else geometry
     result = np.empty((flat_mu.size, 3))
-    unique, inverse = np.unique(flat_kappa, return_inverse=True)
-    for index, value in enumerate(unique):
-        members = np.flatnonzero(inverse == index)
-        result[members] = _rgb_rows(profile_, base, flat_mu[members], np.array([value]))[0]
+    if _has_fast_path(profile_, base):
+        curved = flat_kappa > 0.0
+        variances, weights = profile_.gaussians
+        radius = 1.0 / flat_kappa[curved]
+        result[curved] = _gaussian_points(base, variances, weights, flat_mu[curved], radius)
+        result[~curved] = np.maximum(flat_mu[~curved], 0.0)[:, None]
+    else:
+        unique, inverse = np.unique(flat_kappa, return_inverse=True)
+        for index, value in enumerate(unique):
+            members = np.flatnonzero(inverse == index)
+            row = np.empty((1, members.size, 3))
+            _general_rows(profile_, base, flat_mu[members], np.array([value]), row)
+            result[members] = row[0]
     if geometry == "ue4":
-        result = (result @ CONSTANT_REC709_LUMINANCE - np.maximum(flat_mu, 0.0))[:, None]
+        result = _to_ue4(result, flat_mu)
     return result.reshape(mu.shape + (result.shape[-1],))
 
 
@@ -198,7 +300,12 @@ def bake_preintegrated(profile, width: int, height: int, geometry: str = "ring",
     mu = 2.0 * (np.arange(width) + 0.5) / width - 1.0
     curvature = kappa_max * (np.arange(height) + 0.5) / height
     base = "ring" if geometry == "ue4" else geometry
-    table = _rgb_rows(profile_, base, mu, curvature)
+    table = np.empty((height, width, 3))
+    if _has_fast_path(profile_, base):
+        variances, weights = profile_.gaussians
+        _gaussian_grid(base, variances, weights, mu, 1.0 / curvature, table)
+    else:
+        _general_rows(profile_, base, mu, curvature, table)
     if geometry == "ue4":
-        table = (table @ CONSTANT_REC709_LUMINANCE - np.maximum(mu, 0.0))[..., None]
+        table = _to_ue4(table, mu)
     return np.ascontiguousarray(table, dtype=np.float32)

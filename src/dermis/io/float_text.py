@@ -2,9 +2,13 @@
 
 Shader snippets, JSON tables and sidecars all print numbers through this module, so a value has
 one spelling everywhere and parsing it (a GLSL or HLSL compiler, ``json.loads`` followed by a cast
-to float32) gives back the exact float32 that dermis computed. The shortest round-trip digits are
-Steele and White's / Burger and Dybvig's criterion as implemented by NumPy's Dragon4
-(``unique=True``); at most 9 significant digits are ever needed for binary32.
+to float32) gives back the exact float32 that dermis computed. The digits come from NumPy's
+Dragon4 in ``unique`` mode (shortest output that rounds back to the same value); binary32 never
+needs more than 9 significant digits.
+
+References
+----------
+Steele, White (1990), "How to Print Floating-Point Numbers Accurately", PLDI '90 (Dragon4).
 """
 
 from __future__ import annotations

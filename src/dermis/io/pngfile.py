@@ -19,9 +19,9 @@ sRGB, the space that viewers and browsers assume for an untagged PNG.
 
 References
 ----------
-W3C (2003), "Portable Network Graphics (PNG) Specification (Second Edition)", sections 11.3.3.2
-(gAMA), 11.3.3.5 (sRGB: "the gAMA chunk with a value of 45455 should also be written") and 12.2
-(alpha is always linear); IEC 61966-2-1:1999 for the sRGB curve itself.
+W3C (2003), "Portable Network Graphics (PNG) Specification (Second Edition)", sections 6.2
+(alpha representation: alpha is linear), 11.3.3.2 (gAMA) and 11.3.3.5 (sRGB, which recommends a
+gAMA of 45455 beside it); IEC 61966-2-1:1999 for the sRGB curve itself.
 """
 
 from __future__ import annotations

@@ -8,8 +8,9 @@ by decode is the identity to within float rounding.
 References
 ----------
 IEC 61966-2-1:1999, "Multimedia systems and equipment - Colour measurement and management -
-Part 2-1: Colour management - Default RGB colour space - sRGB", equations (5) and (6)/(7)
-in section 5.2 (the encoding) and 5.3 (the decoding).
+Part 2-1: Colour management - Default RGB colour space - sRGB": the non-linear transfer between
+linear R, G, B and R'G'B' (a straight segment of slope 12.92 joined to
+1.055 x^(1/2.4) - 0.055).
 """
 
 from __future__ import annotations

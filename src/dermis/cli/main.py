@@ -14,7 +14,8 @@ import click
 from dermis import __version__
 from dermis.errors import DermisError
 
-#: Command groups and commands, by the module that defines them (attribute ``command``).
+#: Command groups and commands, by the module that defines them (attribute ``command``, or
+#: ``commands``, a sequence, for a module that defines several top-level commands).
 COMMAND_MODULES = (
     "dermis.cli.bake",
     "dermis.cli.profile",
@@ -41,7 +42,8 @@ def _register_commands() -> None:
             if error.name == module_name:
                 continue  # that command group is not part of this build
             raise
-        cli.add_command(module.command)
+        for command in getattr(module, "commands", (module.command,)):
+            cli.add_command(command)
 
 
 _register_commands()

@@ -53,13 +53,18 @@ def parse_modes(modes) -> list[str]:
 
 
 def label_strip(text: str, width: int, height: int = CONSTANT_CAPTION_HEIGHT) -> np.ndarray:
-    """A (height, width, 3) uint8 caption with ``text`` centred in white."""
+    """A (height, width, 3) uint8 caption with ``text`` centred in white, shrunk to fit."""
     from PIL import Image, ImageDraw, ImageFont
 
     strip = Image.new("RGB", (width, height), (CONSTANT_SHEET_GREY,) * 3)
     draw = ImageDraw.Draw(strip)
-    font = ImageFont.load_default(size=max(8, height - 8))
-    left, top, right, bottom = draw.textbbox((0, 0), text, font=font)
+    size = max(6, height - 8)
+    while True:
+        font = ImageFont.load_default(size=size)
+        left, top, right, bottom = draw.textbbox((0, 0), text, font=font)
+        if right - left <= width - 4 or size <= 6:
+            break
+        size -= 1
     draw.text(((width - (right - left)) / 2 - left, (height - (bottom - top)) / 2 - top), text, fill=(235, 235, 235), font=font)
     return np.asarray(strip, dtype=np.uint8)
 

@@ -141,6 +141,16 @@ class Scene:
         data = {**self.settings.__dict__, **changes}
         return replace(self, settings=_settings(data, self.name))
 
+    def with_camera(self, **changes) -> "Scene":
+        """A copy with some camera fields replaced (validated like the scene file's)."""
+        data = {**self.camera.__dict__, **{k: v for k, v in changes.items() if v is not None}}
+        return replace(self, camera=_camera(data, self.name))
+
+    def with_light_scale(self, factor: float) -> "Scene":
+        """A copy with every light's intensity multiplied by ``factor`` (>= 0)."""
+        factor = _number(factor, "light intensity scale", 0.0)
+        return replace(self, lights=tuple(replace(light, intensity=light.intensity * factor) for light in self.lights))
+
     def with_material(self, **overrides) -> "Scene":
         """A copy with some skin material parameters replaced (validated)."""
         from dermis.render.material import material_values

@@ -1,0 +1,166 @@
+"""``dermis render`` and ``dermis compare``: headless frames and labelled comparison sheets.
+
+Thin: options are parsed here, everything else is :mod:`dermis.render`.
+"""
+
+from __future__ import annotations
+
+import click
+
+from dermis.errors import DermisError
+from dermis.render.pipeline import MODES, PROBE_MODES
+from dermis.render.scene import CURVATURE_SOURCES, SSS_TAPS
+
+_LUT_GEOMETRIES = ("ring", "sphere", "penner-book")
+
+
+def _size(text: str) -> tuple[int, int]:
+    parts = text.lower().split("x")
+    try:
+        values = [int(p) for p in parts]
+    except ValueError:
+        raise DermisError(f"--size must be N or WIDTHxHEIGHT in pixels, got {text!r}") from None
+    if len(values) == 1:
+        values = values * 2
+    if len(values) != 2:
+        raise DermisError(f"--size must be N or WIDTHxHEIGHT in pixels, got {text!r}")
+    return values[0], values[1]
+
+
+def _triple(text: str | None, what: str):
+    if text is None:
+        return None
+    try:
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        raise DermisError(f"{what} must be three numbers separated by commas, got {text!r}") from None
+    if len(values) != 3:
+        raise DermisError(f"{what} must be three numbers separated by commas, got {text!r}")
+    return tuple(values)
+
+
+def _material(assignments) -> dict:
+    overrides = {}
+    for item in assignments:
+        name, sep, value = item.partition("=")
+        if not sep:
+            raise DermisError(f"--set takes NAME=VALUE (VALUE a number or r,g,b), got {item!r}")
+        try:
+            numbers = [float(v) for v in value.split(",")]
+        except ValueError:
+            raise DermisError(f"--set {name}: {value!r} is not a number or r,g,b") from None
+        overrides[name.strip()] = numbers[0] if len(numbers) == 1 else numbers
+    return overrides
+
+
+def _scene(scene, exposure, curvature, sss_taps, sss_width, camera_position, camera_target, fov, light_scale, material):
+    from dermis.render.scene import load_scene
+
+    loaded = load_scene(scene)
+    settings = {
+        key: value
+        for key, value in (("exposure", exposure), ("curvature", curvature), ("sss_taps", sss_taps), ("sss_width", sss_width))
+        if value is not None
+    }
+    if settings:
+        loaded = loaded.with_settings(**settings)
+    loaded = loaded.with_camera(
+        position=_triple(camera_position, "--camera-position"), target=_triple(camera_target, "--camera-target"), fov_y=fov
+    )
+    if light_scale is not None:
+        loaded = loaded.with_light_scale(light_scale)
+    if material:
+        loaded = loaded.with_material(**_material(material))
+    return loaded
+
+
+def _scene_options(function):
+    """Options shared by render and compare."""
+    options = [
+        click.option("--translucency", type=click.Choice(["on", "off"]), default="off", show_default=True,
+                     help="Light transmitted through thin parts (shadow-casting lights)."),
+        click.option("--probe", type=click.Choice(PROBE_MODES), default="none", show_default=True,
+                     help="Diffuse from the scene's SH probe: Lambert or skin zonal harmonics."),
+        click.option("--size", default=None, help="N or WIDTHxHEIGHT, pixels [render: 512, compare: 256 per frame]."),
+        click.option("--profile", "profile_name", default="dEon2007", show_default=True,
+                     help="Diffusion profile: registered name or profile .json file."),
+        click.option("--lut-geometry", type=click.Choice(_LUT_GEOMETRIES), default="ring", show_default=True,
+                     help="Geometry of the pre-integrated LUT."),
+        click.option("--exposure", type=float, default=None, help="Exposure in EV (overrides the scene)."),
+        click.option("--curvature", type=click.Choice(CURVATURE_SOURCES), default=None,
+                     help="Curvature from smoothed mesh vertices or screen-space derivatives."),
+        click.option("--sss-taps", type=click.Choice([str(t) for t in SSS_TAPS]), default=None, help="Separable SSS taps."),
+        click.option("--sss-width", type=float, default=None, help="Scale of the SSS kernel (1 = the profile's mm)."),
+        click.option("--camera-position", default=None, help="x,y,z in mm."),
+        click.option("--camera-target", default=None, help="x,y,z in mm."),
+        click.option("--fov", type=float, default=None, help="Vertical field of view, degrees."),
+        click.option("--light-scale", type=float, default=None, help="Multiply every light's intensity."),
+        click.option("--set", "material", multiple=True, metavar="NAME=VALUE",
+                     help="Skin material parameter (roughness, specular, subsurface_color, normal_blur, bump_amplitude, bump_frequency)."),
+    ]
+    for option in reversed(options):
+        function = option(function)
+    return function
+
+
+def _prepare(scene, options, default_size: str):
+    loaded = _scene(
+        scene, options["exposure"], options["curvature"], int(options["sss_taps"]) if options["sss_taps"] else None,
+        options["sss_width"], options["camera_position"], options["camera_target"], options["fov"],
+        options["light_scale"], options["material"],
+    )
+    return loaded, {
+        "translucency": options["translucency"] == "on",
+        "probe": options["probe"],
+        "size": _size(options["size"] or default_size),
+        "profile": options["profile_name"],
+        "lut_geometry": options["lut_geometry"],
+    }
+
+
+@click.command("render")
+@click.argument("scene")
+@click.option("--mode", type=click.Choice(MODES), default="preintegrated", show_default=True, help="Diffuse shading model.")
+@_scene_options
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
+              help=".exr (linear radiance before tone mapping) or .png (tone-mapped sRGB, 8-bit).")
+def command(scene, mode, output, **options):
+    """Render SCENE headless: a built-in scene (sphere, ear, probe-sphere), a .toml scene file or
+    a .gltf/.glb/.obj mesh. Units: mm."""
+    from pathlib import Path
+
+    from dermis.render.context import renderer_name
+    from dermis.render.output import FRAME_SUFFIXES, write_frame
+    from dermis.render.pipeline import render_scene
+
+    if Path(output).suffix.lower() not in FRAME_SUFFIXES:
+        raise DermisError(f"-o must end in {' or '.join(FRAME_SUFFIXES)}, got {output}")
+    loaded, keywords = _prepare(scene, options, "512")
+    result = render_scene(loaded, mode=mode, **keywords)
+    path = write_frame(result, output, metadata={"texture": f"dermis render {loaded.name} --mode {mode}"})
+    height, width, _ = result.linear.shape
+    click.echo(f"wrote {path} ({width}x{height}, {mode}, {result.timings['total_cpu_ms']:.0f} ms on {renderer_name()})")
+
+
+@click.command("compare")
+@click.argument("scene")
+@click.option("--modes", default="lambert,preintegrated,ssss", show_default=True, help="Comma-separated modes, in sheet order.")
+@_scene_options
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False), help="Sheet .png.")
+def compare_command(scene, modes, output, **options):
+    """Render SCENE in several modes side by side, labelled, as one PNG sheet."""
+    from pathlib import Path
+
+    from dermis.render.compare import compare, parse_modes, write_sheet
+
+    if Path(output).suffix.lower() != ".png":
+        raise DermisError(f"-o must be a .png file, got {output}")
+    modes = parse_modes(modes)
+    loaded, keywords = _prepare(scene, options, "256")
+    keywords.pop("lut_geometry")
+    sheet = compare(loaded, modes, **keywords)
+    path = write_sheet(sheet, output)
+    click.echo(f"wrote {path} ({', '.join(modes)})")
+
+
+commands = (command, compare_command)

@@ -123,3 +123,13 @@ def test_malformed_sidecar(tmp_path):
     sidecar_path(path).write_text("[1, 2")
     with pytest.raises(DermisError, match="malformed sidecar"):
         read_texture(path)
+
+
+def test_sidecar_records_the_file_hash(tmp_path):
+    import hashlib
+
+    for name in ("t.exr", "t.png", "t.ktx2", "t.dds", "t.npy"):
+        path = write_texture(tmp_path / name, lut())
+        assert read_sidecar(path)["file_sha256"] == hashlib.sha256(path.read_bytes()).hexdigest()
+    glsl = write_output(tmp_path / "t.glsl", lut(), "glsl")
+    assert read_sidecar(glsl)["file_sha256"] == hashlib.sha256(glsl.read_bytes()).hexdigest()

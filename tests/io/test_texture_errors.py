@@ -1,5 +1,6 @@
 """Bad input raises DermisError with a useful message and leaves no file behind."""
 
+import json
 import os
 
 import numpy as np
@@ -121,12 +122,22 @@ def test_stale_sidecar_is_detected(tmp_path):
         read_texture(path)
 
 
+def test_rewrite_without_sidecar_cannot_be_misread_through_the_old_one(tmp_path):
+    path = write_texture(tmp_path / "t.ktx2", good(3), format="ktx2-float")
+    four = np.random.default_rng(0).random((4, 4, 4)).astype(np.float32)
+    write_texture(path, four, format="ktx2-float", sidecar=False)
+    # The old sidecar says "3 channels expanded to RGBA"; it must not drop the new fourth channel.
+    with pytest.raises(DermisError, match="sidecar is stale"):
+        read_texture(path)
+
+
 def test_png_tag_contradicting_sidecar(tmp_path):
-    linear = write_texture(tmp_path / "t.png", good())
-    srgb = write_texture(tmp_path / "s.png", good(), encoding="srgb", sidecar=False)
-    os.replace(srgb, linear)
-    with pytest.raises(DermisError, match="tagged srgb but its sidecar says linear"):
-        read_texture(linear)
+    path = write_texture(tmp_path / "t.png", good())
+    sidecar = json.loads((tmp_path / "t.png.json").read_text())
+    sidecar["encoding"] = "srgb"
+    (tmp_path / "t.png.json").write_text(json.dumps(sidecar))
+    with pytest.raises(DermisError, match="tagged linear but its sidecar says srgb"):
+        read_texture(path)
 
 
 def test_failure_mid_write_leaves_old_file_and_no_temporary(tmp_path, monkeypatch):

@@ -1,6 +1,7 @@
 """The JSON sidecar written next to every texture: what the numbers are, in which units and layout.
 
-A texture ``lut.exr`` gets ``lut.exr.json``. It records the dermis version, the file format and its
+A texture ``lut.exr`` gets ``lut.exr.json``. It records the dermis version, the SHA-256 of the
+texture file (so a reader can tell a sidecar left over from other contents), the file format and its
 details, the data's shape, the colour encoding, the meaning of each channel, the per-channel value
 range, how texels map to texture coordinates, and whatever the baker adds (the profile's
 ``to_dict()``, the axes with units, what the texture is). Keys are sorted, floats printed as the
@@ -16,6 +17,7 @@ option of image libraries) turn v into 1 - v.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 from pathlib import Path
@@ -28,7 +30,8 @@ from dermis.io.float_text import float32_json
 
 #: Sidecar keys that dermis fills in itself; ``metadata`` may not replace them.
 RESERVED_KEYS = frozenset(
-    {"dermis_version", "file", "format", "shape", "encoding", "value_range", "texel_mapping"}
+    {"dermis_version", "file", "file_sha256", "format", "shape", "encoding", "value_range",
+     "texel_mapping"}
 )
 
 TEXEL_MAPPING = (
@@ -146,6 +149,7 @@ def build_sidecar(
     file_name: str,
     image: np.ndarray,
     *,
+    file_bytes: bytes | None,
     format_details: dict,
     encoding: str,
     channels: list[str],
@@ -157,6 +161,9 @@ def build_sidecar(
     ----------
     file_name : str
         The texture's file name (no folder: the sidecar sits beside it).
+    file_bytes : bytes or None
+        The texture file's contents; their SHA-256 is recorded so that a reader can tell a
+        sidecar that belongs to other contents (``None``: a file that embeds its own description).
     image : ndarray, shape (H, W, C), float32
         The data as the caller gave it (before any channel expansion a format needs).
     format_details : dict
@@ -200,6 +207,8 @@ def build_sidecar(
         },
         "texel_mapping": TEXEL_MAPPING,
     }
+    if file_bytes is not None:
+        sidecar["file_sha256"] = hashlib.sha256(file_bytes).hexdigest()
     sidecar.update(extra)
     return sidecar
 

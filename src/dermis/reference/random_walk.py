@@ -58,6 +58,9 @@ BATCH_PHOTONS = 65536
 #: skin: a walk of that length has weight below 1e-300 at alpha = 0.999).
 MAX_EVENTS = 1_000_000
 
+#: Number of azimuth sectors about the light axis in which exits are also counted (a symmetry check).
+AZIMUTH_SECTORS = 8
+
 #: Number of angular bins used by default.
 DEFAULT_BINS = 256
 
@@ -76,8 +79,9 @@ def _fresnel_dielectric(cos_i, eta_i, eta_t):
 
 
 @numba.njit(cache=True, fastmath=True)
-def _walk_batch(photons, seed, radius, sigma_t, albedo, eta, bins, max_events, counts, stats):
-    """Trace ``photons`` photons of one channel; add exits to ``counts`` (bins,) and ``stats`` (6,).
+def _walk_batch(photons, seed, radius, sigma_t, albedo, eta, bins, max_events, counts, sectors, stats):
+    """Trace ``photons`` photons of one channel; add exits to ``counts`` (bins,), ``sectors``
+    (azimuth about L, (AZIMUTH_SECTORS,)) and ``stats`` (6,).
 
     Frame: the light travels along -z (L = +z); the sphere is centred at the origin. The batch
     seeds the generator of the thread that runs it, so its result does not depend on scheduling.
@@ -143,6 +147,8 @@ def _walk_batch(photons, seed, radius, sigma_t, albedo, eta, bins, max_events, c
                     theta = np.arccos(min(1.0, max(-1.0, nz)))
                     index = min(bins - 1, int(theta / np.pi * bins))
                     counts[index] += 1
+                    azimuth = np.arctan2(ny, nx) + np.pi
+                    sectors[min(sectors.size - 1, int(azimuth / (2.0 * np.pi) * sectors.size))] += 1
                     stats[2] += 1
                     break
             events += 1
@@ -153,11 +159,11 @@ def _walk_batch(photons, seed, radius, sigma_t, albedo, eta, bins, max_events, c
 
 
 @numba.njit(cache=True, parallel=True)
-def _walk_batches(sizes, seeds, radius, sigma_t, albedo, eta, bins, max_events, counts, stats):
-    """Run independent batches in parallel: row b of ``counts`` (b, bins) and ``stats`` (b, 6)."""
+def _walk_batches(sizes, seeds, radius, sigma_t, albedo, eta, bins, max_events, counts, sectors, stats):
+    """Run independent batches in parallel: row b of ``counts``, ``sectors`` and ``stats``."""
     for batch in numba.prange(sizes.size):
         _walk_batch(sizes[batch], seeds[batch], radius, sigma_t, albedo, eta, bins, max_events,
-                    counts[batch], stats[batch])
+                    counts[batch], sectors[batch], stats[batch])
 
 
 @dataclass(frozen=True)
@@ -179,6 +185,9 @@ class RandomWalkResult:
         Overall diffuse reflectance of the sphere: exiting power over incident power pi rho^2.
     counts : ndarray, shape (bins, 3), int64
         Photons leaving through each bin.
+    azimuth_counts : ndarray, shape (AZIMUTH_SECTORS, 3), int64
+        The same exits counted by azimuth about L in equal sectors (uniform if the walk is
+        symmetric about the light axis, as it must be).
     stats : dict
         Photon totals per channel (arrays of shape (3,)): ``photons``, ``reflected`` (specular at
         entry), ``entered``, ``exited``, ``absorbed``, ``lost`` (past :data:`MAX_EVENTS`) and
@@ -191,6 +200,7 @@ class RandomWalkResult:
     stderr: np.ndarray
     reflectance: np.ndarray
     counts: np.ndarray
+    azimuth_counts: np.ndarray
     stats: dict
 
     @property
@@ -294,15 +304,18 @@ def random_walk_sphere(medium, radius_mm, photons: int = 200_000, seed: int = 0,
     batches = -(-photons // BATCH_PHOTONS)
     sizes = np.minimum(BATCH_PHOTONS, photons - BATCH_PHOTONS * np.arange(batches)).astype(np.int64)
     counts = np.zeros((3, bins), dtype=np.int64)
+    sectors = np.zeros((3, AZIMUTH_SECTORS), dtype=np.int64)
     stats = np.zeros((3, 6), dtype=np.int64)
     for channel in range(3):
         seeds = np.array([_batch_seed(seed, channel, batch) for batch in range(batches)], dtype=np.int64)
         batch_counts = np.zeros((batches, bins), dtype=np.int64)
+        batch_sectors = np.zeros((batches, AZIMUTH_SECTORS), dtype=np.int64)
         batch_stats = np.zeros((batches, 6), dtype=np.int64)
         _walk_batches(sizes, seeds, radius, float(medium.sigma_t[channel]),
                       float(medium.single_scattering_albedo[channel]), medium.eta, bins, MAX_EVENTS,
-                      batch_counts, batch_stats)
-        counts[channel], stats[channel] = batch_counts.sum(axis=0), batch_stats.sum(axis=0)
+                      batch_counts, batch_sectors, batch_stats)
+        counts[channel], sectors[channel] = batch_counts.sum(axis=0), batch_sectors.sum(axis=0)
+        stats[channel] = batch_stats.sum(axis=0)
         if progress is not None:
             progress(channel + 1, 3)
     edges = np.linspace(0.0, np.pi, bins + 1)
@@ -316,4 +329,5 @@ def random_walk_sphere(medium, radius_mm, photons: int = 200_000, seed: int = 0,
     summary = {"photons": np.full(3, photons, dtype=np.int64)}
     summary.update({name: stats[:, index].copy() for index, name in enumerate(names)})
     return RandomWalkResult(radius_mm=radius, theta_edges=edges, exitance=exitance, stderr=stderr,
-                            reflectance=summary["exited"] / photons, counts=counts, stats=summary)
+                            reflectance=summary["exited"] / photons, counts=counts,
+                            azimuth_counts=sectors.T.copy(), stats=summary)

@@ -31,6 +31,7 @@ import json
 import math
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -84,7 +85,9 @@ class RenderResult:
     display : ndarray, shape (H, W, 3), uint8
         Exposed, tone-mapped (ACES fitted), sRGB-encoded frame (what the PNG holds).
     timings : dict
-        Pass name -> GPU milliseconds (GL timer queries), plus ``"total_cpu_ms"``.
+        Pass name -> GPU milliseconds (GL_TIME_ELAPSED queries; NaN where the driver could not
+        time a pass), plus ``"total_cpu_ms"`` (wall time of the whole call, read-back included).
+        The first frame of a process includes the driver's shader compilation.
     aovs : dict
         Only with ``aovs=True``: ``"albedo"``, ``"normal"``, ``"position"``, ``"blurred"`` (the
         G-buffer, (H, W, 4) float32 each, see gbuffer.frag), ``"diffuse"`` and ``"specular"``
@@ -121,6 +124,23 @@ def transmittance_table(profile_: Profile, texels: int = CONSTANT_TRANSMITTANCE_
     return np.asarray(profile_.transmittance(d), dtype=np.float32), d_max
 
 
+def _build_meshes(item, folder) -> list[Mesh]:
+    """The meshes of one scene object (built-in shape or file)."""
+    shape = dict(item.shape)
+    if item.mesh == "sphere":
+        return [sphere_mesh(**shape)]
+    if item.mesh == "plane":
+        return [plane_mesh(shape.pop("width", 50.0), shape.pop("height", 50.0), **shape)]
+    if item.mesh == "slab":
+        thickness = shape.pop("thickness", 2.0)
+        thickness = tuple(thickness) if isinstance(thickness, list) else thickness
+        return [slab_mesh(shape.pop("width", 30.0), shape.pop("height", 30.0), thickness, **shape)]
+    path = Path(item.mesh)
+    if folder is not None and not path.is_absolute():
+        path = Path(folder) / path
+    return load_mesh_file(path, shape.get("scale"))
+
+
 class Renderer:
     """Owns GL objects (programs, buffers, textures, targets) and renders scenes.
 
@@ -152,16 +172,6 @@ class Renderer:
     def fullscreen(self, program) -> None:
         """Draw the full-screen triangle with ``program``."""
         self.ctx.vertex_array(program, []).render(vertices=3)
-
-    def mesh_buffers(self, key, mesh: Mesh):
-        """(vertex buffer, index buffer) of a mesh, cached under ``key``."""
-        if key not in self._meshes:
-            self._meshes[key] = (
-                self.ctx.buffer(mesh.interleaved().tobytes()),
-                self.ctx.buffer(mesh.indices.tobytes()),
-                mesh,
-            )
-        return self._meshes[key]
 
     def float_texture(self, key, array: np.ndarray, linear: bool = True):
         """An RGB(A) float32 texture from an (H, W, C) array with row 0 at v = 0, cached."""
@@ -221,28 +231,21 @@ class Renderer:
 
     # ------------------------------------------------------------------ scene geometry
     def scene_meshes(self, scene: Scene) -> list:
-        """(object, mesh buffers, model matrix) for every drawable mesh of the scene."""
+        """(object, mesh buffers, model matrix, object index) for every drawable mesh of the scene.
+
+        Meshes are built (or loaded) once per distinct description and kept on the GPU.
+        """
         drawables = []
         for index, item in enumerate(scene.objects):
-            shape = dict(item.shape)
-            if item.mesh == "sphere":
-                meshes = [sphere_mesh(**shape)]
-            elif item.mesh == "plane":
-                meshes = [plane_mesh(shape.pop("width", 50.0), shape.pop("height", 50.0), **shape)]
-            elif item.mesh == "slab":
-                thickness = shape.pop("thickness", 2.0)
-                thickness = tuple(thickness) if isinstance(thickness, list) else thickness
-                meshes = [slab_mesh(shape.pop("width", 30.0), shape.pop("height", 30.0), thickness, **shape)]
-            else:
-                path = item.mesh
-                if scene.folder is not None and not path.startswith("/"):
-                    path = str(scene.folder / path)
-                meshes = load_mesh_file(path, shape.get("scale"))
-            key_base = (item.mesh, json.dumps(item.shape, sort_keys=True), str(scene.folder))
-            for part, mesh in enumerate(meshes):
-                buffers = self.mesh_buffers((*key_base, part), mesh)
+            key = (item.mesh, json.dumps(item.shape, sort_keys=True), str(scene.folder))
+            if key not in self._meshes:
+                self._meshes[key] = [self._upload(mesh) for mesh in _build_meshes(item, scene.folder)]
+            for buffers in self._meshes[key]:
                 drawables.append((item, buffers, translation(item.position), index))
         return drawables
+
+    def _upload(self, mesh: Mesh):
+        return (self.ctx.buffer(mesh.interleaved().tobytes()), self.ctx.buffer(mesh.indices.tobytes()), mesh)
 
     @staticmethod
     def scene_bounds(drawables) -> tuple[np.ndarray, float]:
@@ -322,6 +325,9 @@ class Renderer:
                 uniform.value = value
 
 
+_INVALID_QUERY_NS = 2**32 - 1
+
+
 def _timed(ctx, timings: dict, name: str):
     """A GL_TIME_ELAPSED query whose result is added to ``timings[name]`` (ms) on exit."""
 
@@ -333,7 +339,11 @@ def _timed(ctx, timings: dict, name: str):
 
         def __exit__(self, *exc):
             self.query.__exit__(*exc)
-            timings[name] = timings.get(name, 0.0) + self.query.elapsed / 1e6
+            elapsed = self.query.elapsed
+            # Some drivers (llvmpipe, on a process's first draws) report 2^32 - 1 ns for a
+            # query they could not time: keep that out of the numbers.
+            value = float("nan") if elapsed >= _INVALID_QUERY_NS else elapsed / 1e6
+            timings[name] = timings.get(name, 0.0) + value
             return False
 
     return _Timer()

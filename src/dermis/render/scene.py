@@ -250,6 +250,17 @@ def _object(data: dict, where: str) -> SceneObject:
         "slab": {"width", "height", "thickness", "bend_radius", "divisions"},
     }.get(mesh, {"scale"})
     _check_keys(shape, allowed_shape, f"{where} object {mesh!r}")
+    for key, value in shape.items():
+        what = f"{where} object.{key}"
+        if key in ("segments", "rings", "divisions"):
+            if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= 1024:
+                raise DermisError(f"{what} must be an integer in 1..1024, got {value!r}")
+        elif key == "thickness" and isinstance(value, list):
+            if len(value) != 2:
+                raise DermisError(f"{what} must be a number or [left, right] in mm")
+            shape[key] = [_number(v, what, 0.0, strict=True) for v in value]
+        else:
+            shape[key] = _number(value, what, 0.0, strict=True)
     albedo = _vector(data.get("albedo", SceneObject.albedo), f"{where} object.albedo")
     if min(albedo) < 0:
         raise DermisError(f"{where}: object.albedo must be >= 0")

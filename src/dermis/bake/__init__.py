@@ -7,3 +7,5 @@ module; integrals run in float64.
 
 from dermis.bake.preintegrated import bake_preintegrated, evaluate_preintegrated
 from dermis.bake.kernel import bake_kernel, burley_disk_samples, burley_disk_weights, kernel_from_profile
+from dermis.bake.penumbra import bake_penumbra, evaluate_penumbra
+from dermis.bake.transmittance import bake_transmittance

@@ -148,13 +148,15 @@ def test_generic_cdf_and_inverse_match_closed_forms(name):
     np.testing.assert_allclose(Profile.inverse_cdf(item, u), item.inverse_cdf(u), rtol=1e-9)
 
 
-def test_default_transmittance_is_the_light_beyond_the_thickness():
-    item = dermis.profile("jensen-skin1")
-    t = np.array([0.0, 0.5, 2.0, 6.0])
-    total = item.total_reflectance()
-    expected = [[total[ch] - _radial_quad(item, ch, 0.0, ti) for ch in range(3)] for ti in t]
-    np.testing.assert_allclose(item.transmittance(t), expected, rtol=1e-9, atol=1e-15)
-    assert isinstance(item, Dipole)
+@pytest.mark.parametrize("name", ["jensen-skin1", "burley-hdrp"])
+def test_transmittance_is_the_light_beyond_the_thickness(name):
+    item = dermis.profile(name)
+    t = np.array([0.0, 0.5, 2.0, 6.0, 15.0])
+    reach = float(np.max(item.support_radius(1e-30)))
+    expected = [[_radial_quad(item, ch, ti, reach) for ch in range(3)] for ti in t]
+    np.testing.assert_allclose(item.transmittance(t), expected, rtol=1e-9)
+    # The generic default (summed from the far end of the table) agrees with the closed forms.
+    np.testing.assert_allclose(Profile.transmittance(item, t), item.transmittance(t), rtol=1e-10)
 
 
 def test_burley_closed_forms():
@@ -220,3 +222,45 @@ def test_invalid_parameters_raise(build):
 def test_support_radius_rejects_bad_tolerance(name, tolerance):
     with pytest.raises(dermis.DermisError, match="tolerance"):
         dermis.profile(name).support_radius(tolerance)
+
+
+class _Exponential(Profile):
+    """A user's profile with only the required methods: R(r) = A e^{-r/d} / (2 pi d^2)."""
+
+    kind = "exponential-test"
+
+    def __init__(self, albedo, distance):
+        self.albedo, self.distance = np.asarray(albedo, float), np.asarray(distance, float)
+
+    def reflectance(self, r):
+        r = np.asarray(r, float)[..., None]
+        return self.albedo * np.exp(-r / self.distance) / (2 * np.pi * self.distance**2)
+
+    def total_reflectance(self):
+        return self.albedo.copy()
+
+    def support_radius(self, tolerance=1e-9):
+        # (1 + x) e^{-x} <= e^{-x/2} 2/e^{...}: x = 2 ln(2/tol) is safely past the tolerance.
+        return 2.0 * np.log(2.0 / tolerance) * self.distance
+
+    def to_dict(self):
+        return {"kind": self.kind}
+
+
+def test_generic_numerics_on_a_user_profile():
+    from scipy.special import k1
+
+    item = _Exponential([0.9, 0.6, 0.3], [1.2, 0.35, 0.05])
+    d, a = item.distance, item.albedo
+    r = np.geomspace(1e-3, 5.0, 40)[:, None]
+    # CDF of the exponential disc: 1 - (1 + r/d) e^{-r/d}.
+    np.testing.assert_allclose(item.cdf(r[:, 0]), 1 - (1 + r / d) * np.exp(-r / d), rtol=1e-10, atol=1e-15)
+    # Line integral: Int e^{-sqrt(c^2 + y^2)/d} dy = 2 c K1(c/d).
+    c = r
+    expected = a * 2 * c * k1(c / d) / (2 * np.pi * d**2)
+    np.testing.assert_allclose(item.line_integrated(c[:, 0]), expected, rtol=1e-9)
+    u = np.linspace(0.0, 0.9999, 30)
+    radius = item.inverse_cdf(u)
+    np.testing.assert_allclose(1 - (1 + radius / d) * np.exp(-radius / d), np.repeat(u[:, None], 3, axis=1), atol=1e-12)
+    t = np.array([0.0, 1.0, 3.0])[:, None]
+    np.testing.assert_allclose(item.transmittance(t[:, 0]), a * (1 + t / d) * np.exp(-t / d), rtol=1e-10)

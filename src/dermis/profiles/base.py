@@ -13,8 +13,9 @@ Notes
 The numerical defaults are composite Gauss-Legendre rules, accurate to about 1e-12 relative for
 profiles that are smooth between their :meth:`Profile.breakpoints`:
 
-* radial integrals (:meth:`cdf`) use geometric panels (ratio 1.25) from 1e-9 of the support radius
-  up to it, so a lobe of any width between those scales is resolved;
+* radial integrals (:meth:`cdf`, :meth:`transmittance`) use geometric panels (ratio 1.25) from
+  1e-9 of the support radius for 1e-30 up to it, so a lobe of any width between those scales is
+  resolved;
 * the line integral substitutes y = c sinh(u) and splits u into panels no wider than 1, which
   follow the profile's exponential or Gaussian fall-off on a logarithmic scale in r;
 * the inverse CDF is a safeguarded Newton iteration inside the panel that brackets the root.
@@ -39,8 +40,12 @@ _RADIAL_START = 1e-9
 #: Widest panel (in u, where y = c sinh u) of the numerical line integral.
 _LINE_PANEL_WIDTH = 1.0
 
-#: Fraction of the total reflectance that the numerical defaults may leave beyond their range.
+#: Fraction of the total reflectance that the line integral may leave beyond its range.
 _TAIL_TOLERANCE = 1e-15
+
+#: The same for the radial table, smaller so that thick-slab transmittances keep their relative
+#: accuracy down to about 1e-25 of A.
+_TABLE_TOLERANCE = 1e-30
 
 #: Points evaluated per vectorised block (bounds the memory of the defaults to a few tens of MB).
 _BLOCK = 256
@@ -187,7 +192,7 @@ class Profile(ABC):
         """Fraction of the total reflectance that exits within distance ``r`` mm, shape (..., 3)."""
         r = np.maximum(np.asarray(r, dtype=np.float64), 0.0)
         flat = r.reshape(-1)
-        edges, cumulative = self._radial_table
+        edges, cumulative, _ = self._radial_table
         panel = np.clip(np.searchsorted(edges, flat, side="right") - 1, 0, edges.size - 1)
         start = edges[panel]
         mass = cumulative[panel] + self._panel_mass(start, flat)
@@ -201,7 +206,7 @@ class Profile(ABC):
         """
         u = np.clip(np.asarray(u, dtype=np.float64), 0.0, 1.0 - 1e-15)
         flat = u.reshape(-1)
-        edges, _ = self._radial_table
+        edges = self._radial_table[0]
         total = self.total_reflectance()
         table = self.cdf(edges)  # (k + 1, 3), through any closed form the subclass has
         channels = np.arange(3)
@@ -231,9 +236,21 @@ class Profile(ABC):
 
         The default is the light that travels further than the thickness, A (1 - CDF(t)), which is
         Christensen & Burley's (2015) transmission for their profile; families with a published
-        form of their own override it.
+        form of their own override it. It is summed from the far end of the radial table, so thick
+        slabs keep their relative accuracy (no 1 - CDF cancellation); it is zero beyond the
+        support radius for 1e-30.
         """
-        return self.total_reflectance() * (1.0 - self.cdf(thickness))
+        t = np.maximum(np.asarray(thickness, dtype=np.float64), 0.0)
+        flat = t.reshape(-1)
+        edges, cumulative, beyond = self._radial_table
+        panel = np.clip(np.searchsorted(edges, flat, side="right"), 1, edges.size - 1)  # next edge up
+        stop = edges[panel]
+        inside = flat < edges[-1]
+        mass = np.where(
+            inside[:, None], beyond[panel] + self._panel_mass(np.minimum(flat, stop), stop), 0.0
+        )
+        scale = self.total_reflectance() / cumulative[-1]  # the table's total misses <= 1e-30 A
+        return (mass * scale).reshape(t.shape + (3,))
 
     # ----------------------------------------------------------------------------- helpers
     def _channel_cdf(self, radius: np.ndarray) -> np.ndarray:
@@ -256,19 +273,21 @@ class Profile(ABC):
         return out
 
     @cached_property
-    def _radial_table(self) -> tuple[np.ndarray, np.ndarray]:
-        """Panel edges (k + 1,) in mm from 0 to the support radius and the mass (k + 1, 3) within.
+    def _radial_table(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Panel edges (k + 1,) in mm from 0 to the support radius, the mass (k + 1, 3) within each
+        edge, and the mass (k + 1, 3) beyond it (summed from the far end, without cancellation).
 
         Profiles are immutable once built, so the table is computed once per instance.
         """
-        reach = float(np.max(self.support_radius(_TAIL_TOLERANCE)))
+        reach = float(np.max(self.support_radius(_TABLE_TOLERANCE)))
         count = int(np.ceil(np.log(1.0 / _RADIAL_START) / np.log(_RADIAL_RATIO))) + 1
         geometric = reach * np.geomspace(_RADIAL_START, 1.0, count)
         breaks = self.breakpoints()
         edges = np.unique(np.concatenate([[0.0], geometric, breaks[(breaks > 0) & (breaks < reach)]]))
         mass = self._panel_mass(edges[:-1], edges[1:])
         cumulative = np.concatenate([np.zeros((1, 3)), np.cumsum(mass, axis=0)])
-        return edges, cumulative
+        beyond = np.concatenate([np.cumsum(mass[::-1], axis=0)[::-1], np.zeros((1, 3))])
+        return edges, cumulative, beyond
 
     def __repr__(self) -> str:
         label = f" {self.name!r}" if self.name else ""

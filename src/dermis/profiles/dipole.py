@@ -99,7 +99,8 @@ class Dipole(Profile):
 
     Notes
     -----
-    Transmittance uses the default A (1 - CDF(t)): the dipole describes a semi-infinite medium and
+    Transmittance is A (1 - CDF(t)), the light that exits beyond t, as for Burley's profile in
+    closed form: the dipole describes a semi-infinite medium and
     has no slab transmission of its own (that needs the multipole of Donner & Jensen 2005).
     """
 
@@ -171,6 +172,10 @@ class Dipole(Profile):
             d = np.sqrt(r * r + z * z)
             out = out + z / d * np.exp(-sigma * d)
         return 0.5 * self.reduced_albedo * out
+
+    def transmittance(self, thickness) -> np.ndarray:
+        """A (1 - CDF(t)) from the closed-form tail, shape (..., 3) (see the class notes)."""
+        return self._tail(np.maximum(np.asarray(thickness, dtype=np.float64), 0.0))
 
     def cdf(self, r) -> np.ndarray:
         """Closed form; each source's share e^{-s z} - (z/d) e^{-s d} is taken without cancellation."""

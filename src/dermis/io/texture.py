@@ -11,7 +11,8 @@ sRGB variant, and .npy is raw data).
 
 Every write builds the file's bytes in memory and hands them to
 :func:`dermis.io.atomic.atomic_write_bytes`; the sidecar is built (and so validated) before the
-texture is written and written after it.
+texture is written and written after it. Identical input gives identical bytes (no time stamps
+anywhere; the compressed formats depend only on the data and the zlib/libdeflate version).
 """
 
 from __future__ import annotations

@@ -5,7 +5,7 @@ import pytest
 from scipy.integrate import quad
 
 import dermis
-from dermis.profiles import Burley, Dipole, GaussianSum, Profile, Tabulated
+from dermis.profiles import Burley, GaussianSum, Profile, Tabulated
 
 ANALYTIC = ["dEon2007", "burley-hdrp", "burley-ue4", "jensen-skin1", "jensen-skin2"]
 

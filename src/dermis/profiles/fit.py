@@ -28,10 +28,14 @@ On [0, r_max], per channel c, integrals by Gauss-Legendre quadrature:
 * ``total_error[c]`` = (A_fit - A) / A, the relative error of the total reflectance over the whole
   plane (the light beyond r_max included).
 
+What to expect (relative_l1, worst channel): the d'Eon profile is recovered exactly (1e-14) by 6
+Gaussians; Jensen's measured skin dipoles fit to under 1% with 6; Burley's HDRP skin over
+[0, 3 d_max] needs more because of its 1/r core: about 3.7% with 6, 1.4% with 8, 0.6% with 10.
+
 References
 ----------
 .. [1] d'Eon, E., Luebke, D. (2007). Advanced techniques for realistic real-time skin rendering.
-   GPU Gems 3, chapter 14, section 14.4.2 (fitting sums of Gaussians to a profile).
+   GPU Gems 3, chapter 14 (sums of Gaussians with shared variances fitted to skin profiles).
 .. [2] Golub, G., Pereyra, V. (2003). Separable nonlinear least squares: the variable projection
    method and its applications. Inverse Problems 19(2).
 """

@@ -48,8 +48,9 @@ DATA_JENSEN2001_SKIN2_SIGMA_S_PRIME = np.array([1.09, 1.59, 1.79])
 #: Jensen et al. (2001, figure 5) measured skin, "Skin2": absorption sigma_a (1/mm, RGB).
 DATA_JENSEN2001_SKIN2_SIGMA_A = np.array([0.013, 0.070, 0.145])
 
-#: Relative index of refraction dermis uses with the measured skin presets: 1.3, the value Jensen
-#: et al. (2001) assumed for their measured materials (skin is usually quoted as 1.3 to 1.4).
+#: Relative index of refraction of the measured skin presets: 1.3, the value Jensen et al. (2001)
+#: pair with their measured materials and the low end of the 1.3 to 1.4 usually quoted for skin;
+#: build ``Dipole(sigma_a, sigma_s_prime, 1.4)`` for the other end.
 CONSTANT_JENSEN2001_SKIN_ETA = 1.3
 
 #: Range of eta over which the polynomial fit of F_dr [2]_ is meaningful.

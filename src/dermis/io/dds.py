@@ -94,7 +94,9 @@ def encode_dds(rgba: np.ndarray, pixel_type: str, alpha_is_opaque: bool) -> byte
     """
     height, width, _ = rgba.shape
     if width > MAX_DIMENSION or height > MAX_DIMENSION:
-        raise DermisError(f"DDS textures are at most {MAX_DIMENSION} texels a side, not {width}x{height}")
+        raise DermisError(
+            f"DDS textures are at most {MAX_DIMENSION} texels a side, not {width}x{height}"
+        )
     dxgi_format, component = PIXEL_TYPES[pixel_type]
     bits_per_pixel = 4 * 8 * component.itemsize
     pitch = (width * bits_per_pixel + 7) // 8
@@ -145,7 +147,8 @@ def decode_dds(data: bytes) -> tuple[np.ndarray, dict]:
     fourcc = fields[9]
     if size != 124 or fourcc != int.from_bytes(b"DX10", "little"):
         raise DermisError("dermis reads DDS files with the DX10 extended header only")
-    dxgi_format, dimension, _, array_size, alpha_mode = _DXT10.unpack_from(data, len(MAGIC) + _HEADER.size)
+    dxt10 = _DXT10.unpack_from(data, len(MAGIC) + _HEADER.size)
+    dxgi_format, dimension, _, array_size, alpha_mode = dxt10
     by_format = {number: (name, dtype) for name, (number, dtype) in PIXEL_TYPES.items()}
     if dxgi_format not in by_format:
         raise DermisError(

@@ -37,21 +37,23 @@ class FileFormat:
     kind: str
 
 
+_TEXTURE, _TABLE, _SHADER = "texture", "table", "shader"
+
 FORMATS: dict[str, FileFormat] = {
     fmt.name: fmt
     for fmt in (
-        FileFormat("exr-float", ".exr", "OpenEXR, 32-bit float, ZIP compressed (lossless)", "texture"),
-        FileFormat("exr-half", ".exr", "OpenEXR, 16-bit half float, ZIP compressed", "texture"),
-        FileFormat("png16", ".png", "PNG, 16 bits per channel, linear or sRGB, values in [0, 1]", "texture"),
-        FileFormat("png8", ".png", "PNG, 8 bits per channel (only when asked: too coarse for LUTs)", "texture"),
-        FileFormat("ktx2-half", ".ktx2", "KTX 2.0, VK_FORMAT_R16G16B16A16_SFLOAT (RGBA half)", "texture"),
-        FileFormat("ktx2-float", ".ktx2", "KTX 2.0, VK_FORMAT_R32G32B32A32_SFLOAT (RGBA float)", "texture"),
-        FileFormat("dds-half", ".dds", "DDS with DX10 header, DXGI_FORMAT_R16G16B16A16_FLOAT", "texture"),
-        FileFormat("dds-float", ".dds", "DDS with DX10 header, DXGI_FORMAT_R32G32B32A32_FLOAT", "texture"),
-        FileFormat("npy", ".npy", "NumPy array, float32, shape (H, W, C)", "texture"),
-        FileFormat("json", ".json", "JSON numbers with shape, axes and metadata", "table"),
-        FileFormat("glsl", ".glsl", "GLSL constant array (at most 4096 texels)", "shader"),
-        FileFormat("hlsl", ".hlsl", "HLSL static const array (at most 4096 texels)", "shader"),
+        FileFormat("exr-float", ".exr", "OpenEXR, 32-bit float, ZIP compressed (lossless)", _TEXTURE),
+        FileFormat("exr-half", ".exr", "OpenEXR, 16-bit half float, ZIP compressed", _TEXTURE),
+        FileFormat("png16", ".png", "PNG, 16 bits per channel, linear or sRGB, in [0, 1]", _TEXTURE),
+        FileFormat("png8", ".png", "PNG, 8 bits per channel (only when asked: coarse)", _TEXTURE),
+        FileFormat("ktx2-half", ".ktx2", "KTX 2.0, VK_FORMAT_R16G16B16A16_SFLOAT", _TEXTURE),
+        FileFormat("ktx2-float", ".ktx2", "KTX 2.0, VK_FORMAT_R32G32B32A32_SFLOAT", _TEXTURE),
+        FileFormat("dds-half", ".dds", "DDS (DX10 header), DXGI_FORMAT_R16G16B16A16_FLOAT", _TEXTURE),
+        FileFormat("dds-float", ".dds", "DDS (DX10 header), DXGI_FORMAT_R32G32B32A32_FLOAT", _TEXTURE),
+        FileFormat("npy", ".npy", "NumPy array, float32, shape (H, W, C)", _TEXTURE),
+        FileFormat("json", ".json", "JSON numbers with shape, axes and metadata", _TABLE),
+        FileFormat("glsl", ".glsl", "GLSL constant array (at most 4096 texels)", _SHADER),
+        FileFormat("hlsl", ".hlsl", "HLSL static const array (at most 4096 texels)", _SHADER),
     )
 }
 

@@ -34,7 +34,9 @@ def encode_json_table(image: np.ndarray, description: dict) -> str:
         Deterministic text: description keys sorted, ``"data"`` last, final newline.
     """
     if DATA_KEY in description:
-        raise DermisError(f"metadata key {DATA_KEY!r} is where a JSON table keeps its numbers; rename it")
+        raise DermisError(
+            f"metadata key {DATA_KEY!r} is where a JSON table keeps its numbers; rename it"
+        )
     head = json.dumps(description, indent=2, sort_keys=True, allow_nan=False, ensure_ascii=False)
     channels = image.shape[2]
     rows = []
@@ -77,5 +79,7 @@ def decode_json_table(text: str) -> tuple[np.ndarray, dict]:
         isinstance(shape, dict)
         and [shape.get("height"), shape.get("width"), shape.get("channels")] != list(image.shape)
     ):
-        raise DermisError(f"JSON table data has shape {image.shape}, which its 'shape' entry contradicts")
+        raise DermisError(
+            f"JSON table data has shape {image.shape}, which its 'shape' entry contradicts"
+        )
     return image, table

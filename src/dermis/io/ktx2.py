@@ -139,7 +139,9 @@ def encode_ktx2(rgba: np.ndarray, pixel_type: str, writer: str) -> bytes:
     """
     height, width, _ = rgba.shape
     if width > MAX_DIMENSION or height > MAX_DIMENSION:
-        raise DermisError(f"KTX2 textures are at most {MAX_DIMENSION} texels a side, not {width}x{height}")
+        raise DermisError(
+            f"KTX2 textures are at most {MAX_DIMENSION} texels a side, not {width}x{height}"
+        )
     vk_format, component = PIXEL_TYPES[pixel_type]
     texels = np.ascontiguousarray(rgba, dtype=component).tobytes()
     dfd = data_format_descriptor(component)
@@ -188,10 +190,12 @@ def decode_ktx2(data: bytes) -> tuple[np.ndarray, dict]:
         raise DermisError("dermis reads plain 2-D KTX2 textures (no supercompression, cube or array)")
     pixel_type, component = by_format[vk_format]
     _, _, kvd_offset, kvd_length, _, _ = _INDEX.unpack_from(data, len(IDENTIFIER) + _HEADER.size)
-    level_offset, level_length, _ = _LEVEL.unpack_from(data, len(IDENTIFIER) + _HEADER.size + _INDEX.size)
+    level_index_start = len(IDENTIFIER) + _HEADER.size + _INDEX.size
+    level_offset, level_length, _ = _LEVEL.unpack_from(data, level_index_start)
     rows = max(height, 1)
     expected = rows * width * 4 * component.itemsize
-    if level_length != expected or level_offset + level_length > len(data) or type_size != component.itemsize:
+    truncated = level_offset + level_length > len(data)
+    if level_length != expected or truncated or type_size != component.itemsize:
         raise DermisError("KTX2 level 0 does not match its header (truncated or malformed file)")
     texels = np.frombuffer(data, dtype=component, count=rows * width * 4, offset=level_offset)
     key_value = {}

@@ -76,7 +76,9 @@ def _values(values, width: int, *, array: bool, type_: str) -> np.ndarray:
     else:
         data = data.reshape(-1)
         if data.shape != (width,):
-            raise DermisError(f"a {type_} constant needs {width} value(s), not shape {np.shape(values)}")
+            raise DermisError(
+                f"a {type_} constant needs {width} value(s), not shape {np.shape(values)}"
+            )
     if not np.isfinite(data).all():
         raise DermisError(f"{type_} constant values contain NaN or infinity")
     return data
@@ -205,7 +207,9 @@ def constant_name_for(stem: str) -> str:
     return re.sub(r"_+", "_", name)
 
 
-def texture_constants(name: str, image: np.ndarray, language: str, *, comment: str | None = None) -> str:
+def texture_constants(
+    name: str, image: np.ndarray, language: str, *, comment: str | None = None
+) -> str:
     """A small texture as shader constants: its width, height and texels in row-major order.
 
     Parameters

@@ -1,12 +1,13 @@
 """The JSON sidecar written next to every texture: what the numbers are, in which units and layout.
 
 A texture ``lut.exr`` gets ``lut.exr.json``. It records the dermis version, the SHA-256 of the
-texture file (so a reader can tell a sidecar left over from other contents), the file format and its
-details, the data's shape, the colour encoding, the meaning of each channel, the per-channel value
-range (of the linear data as given, before a format rounds it to half or to 16 bits), how texels map to texture coordinates, and whatever the baker adds (the profile's
-``to_dict()``, the axes with units, what the texture is). Keys are sorted, floats printed as the
-shortest text that reads back as the same float32, and nothing depends on the clock, so the same
-bake gives the same bytes.
+texture file (so a reader can tell a sidecar left over from other contents), the file format and
+its details, the data's shape, the colour encoding, the meaning of each channel, the per-channel
+value range (of the linear data as given, before a format rounds it to half or to 16 bits), how
+texels map to texture coordinates, and whatever the baker adds (the profile's ``to_dict()``, the
+axes with units, what the texture is). Keys are sorted, floats printed as the shortest text that
+reads back as the same float32, and nothing depends on the clock, so the same bake gives the same
+bytes.
 
 Texel mapping (the same for every format dermis writes): row 0 is the first row stored in the file,
 which viewers show at the top. Uploading the rows in stored order, as ``glTexImage2D`` and D3D11

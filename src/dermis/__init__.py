@@ -30,6 +30,7 @@ _LAZY_ATTRIBUTES = {
     "write_texture": "dermis.io",
     "sh_project": "dermis.sh",
     "sh_irradiance": "dermis.sh",
+    "render_scene": "dermis.render",
 }
 
 

@@ -9,7 +9,7 @@ import click
 
 from dermis.errors import DermisError
 from dermis.render.pipeline import MODES, PROBE_MODES
-from dermis.render.scene import CURVATURE_SOURCES, SSS_TAPS
+from dermis.render.scene import CURVATURE_SOURCES, SSS_KERNELS, SSS_TAPS
 
 _LUT_GEOMETRIES = ("ring", "sphere", "penner-book")
 
@@ -53,13 +53,15 @@ def _material(assignments) -> dict:
     return overrides
 
 
-def _scene(scene, exposure, curvature, sss_taps, sss_width, camera_position, camera_target, fov, light_scale, material):
+def _scene(scene, exposure, curvature, sss_taps, sss_kernel, sss_width, camera_position, camera_target, fov, light_scale, material):
     from dermis.render.scene import load_scene
 
     loaded = load_scene(scene)
     settings = {
         key: value
-        for key, value in (("exposure", exposure), ("curvature", curvature), ("sss_taps", sss_taps), ("sss_width", sss_width))
+        for key, value in (
+            ("exposure", exposure), ("curvature", curvature), ("sss_taps", sss_taps), ("sss_kernel", sss_kernel), ("sss_width", sss_width),
+        )
         if value is not None
     }
     if settings:
@@ -90,6 +92,8 @@ def _scene_options(function):
         click.option("--curvature", type=click.Choice(CURVATURE_SOURCES), default=None,
                      help="Curvature from smoothed mesh vertices or screen-space derivatives."),
         click.option("--sss-taps", type=click.Choice([str(t) for t in SSS_TAPS]), default=None, help="Separable SSS taps."),
+        click.option("--sss-kernel", type=click.Choice(SSS_KERNELS), default=None,
+                     help="SSS kernel: the profile's own, or SeparableSSS.h's reference kernel."),
         click.option("--sss-width", type=float, default=None, help="Scale of the SSS kernel (1 = the profile's mm)."),
         click.option("--camera-position", default=None, help="x,y,z in mm."),
         click.option("--camera-target", default=None, help="x,y,z in mm."),
@@ -106,7 +110,7 @@ def _scene_options(function):
 def _prepare(scene, options, default_size: str):
     loaded = _scene(
         scene, options["exposure"], options["curvature"], int(options["sss_taps"]) if options["sss_taps"] else None,
-        options["sss_width"], options["camera_position"], options["camera_target"], options["fov"],
+        options["sss_kernel"], options["sss_width"], options["camera_position"], options["camera_target"], options["fov"],
         options["light_scale"], options["material"],
     )
     return loaded, {

@@ -152,11 +152,11 @@ class Renderer:
         self.ctx = ctx or gl_context()
         self._programs: dict = {}
         self._meshes: dict = {}
-        self._textures: dict = {}
+        self._cache: dict = {}
         self._targets: dict = {}
         self._shadow_targets: dict = {}
-        self._empty_vao = self.ctx.vertex_array(self.program("fullscreen.vert", "post_composite.frag"), [])
-        self._dummy = self.ctx.texture((1, 1), 4, np.zeros(4, np.float32).tobytes(), dtype="f4")
+        self._fullscreen_arrays: dict = {}
+        self.blank_texture = self.ctx.texture((1, 1), 4, np.zeros(4, np.float32).tobytes(), dtype="f4")
 
     # ------------------------------------------------------------------ resources
     def program(self, vertex: str, fragment: str, defines: dict | None = None, slots: dict | None = None):
@@ -170,23 +170,29 @@ class Renderer:
         return self._programs[key]
 
     def fullscreen(self, program) -> None:
-        """Draw the full-screen triangle with ``program``."""
-        self.ctx.vertex_array(program, []).render(vertices=3)
+        """Draw the full-screen triangle with ``program`` (no vertex buffer: fullscreen.vert)."""
+        if program.glo not in self._fullscreen_arrays:
+            self._fullscreen_arrays[program.glo] = self.ctx.vertex_array(program, [])
+        self._fullscreen_arrays[program.glo].render(vertices=3)
 
-    def float_texture(self, key, array: np.ndarray, linear: bool = True):
-        """An RGB(A) float32 texture from an (H, W, C) array with row 0 at v = 0, cached."""
-        if key not in self._textures:
-            array = np.ascontiguousarray(array, dtype=np.float32)
-            if array.ndim == 2:
-                array = array[None]
-            height, width, channels = array.shape
-            texture = self.ctx.texture((width, height), channels, array.tobytes(), dtype="f4")
-            texture.repeat_x = texture.repeat_y = False
-            import moderngl
+    def cached(self, key, factory):
+        """``factory()`` the first time ``key`` is asked for, the same object afterwards."""
+        if key not in self._cache:
+            self._cache[key] = factory()
+        return self._cache[key]
 
-            texture.filter = (moderngl.LINEAR, moderngl.LINEAR) if linear else (moderngl.NEAREST, moderngl.NEAREST)
-            self._textures[key] = texture
-        return self._textures[key]
+    def float_texture(self, array: np.ndarray, linear: bool = True):
+        """A float32 texture from an (H, W, C) array with row 0 at v = 0, clamped to edge."""
+        import moderngl
+
+        array = np.ascontiguousarray(array, dtype=np.float32)
+        if array.ndim == 2:
+            array = array[None]
+        height, width, channels = array.shape
+        texture = self.ctx.texture((width, height), channels, array.tobytes(), dtype="f4")
+        texture.repeat_x = texture.repeat_y = False
+        texture.filter = (moderngl.LINEAR, moderngl.LINEAR) if linear else (moderngl.NEAREST, moderngl.NEAREST)
+        return texture
 
     def targets(self, width: int, height: int) -> dict:
         """The frame's render targets at this size (cached)."""
@@ -282,7 +288,7 @@ class Renderer:
         program = self.program("shadow.vert", "shadow.frag")
         framebuffer.use()
         framebuffer.clear(CONSTANT_SHADOW_CLEAR, 0.0, 0.0, 1.0, depth=1.0)
-        self._set_light_uniforms(program, light, matrices, origin)
+        self.set_light_uniforms(program, light, matrices, origin)
         for face, matrix in enumerate(matrices):
             framebuffer.viewport = (face * size, 0, size, size)
             program["u_light_view_projection"].write(gl_bytes(matrix))
@@ -290,10 +296,11 @@ class Renderer:
                 if item.kind == "emitter":
                     continue
                 program["u_model"].write(gl_bytes(model))
-                self._draw(program, vbo, ibo, ("in_position",))
+                self.draw_mesh(program, vbo, ibo, ("in_position",))
         return texture, matrices, origin, (1.0 / (size * faces), 1.0 / size)
 
-    def _draw(self, program, vbo, ibo, attributes):
+    def draw_mesh(self, program, vbo, ibo, attributes):
+        """Draw an indexed mesh buffer with the given vertex attributes bound (others skipped)."""
         layout = {"in_position": "3f", "in_normal": "3f", "in_uv": "2f", "in_curvature": "1f"}
         names = ("in_position", "in_normal", "in_uv", "in_curvature")
         fmt = " ".join(layout[n] if n in attributes and n in program else layout[n].replace("f", "x4") for n in names)
@@ -303,7 +310,8 @@ class Renderer:
         vao.release()
 
     @staticmethod
-    def _set_light_uniforms(program, light, matrices, origin):
+    def set_light_uniforms(program, light, matrices, origin):
+        """Light type, position, axis and shadow-map matrices (common_shadow.glsl)."""
         if "u_light_type" in program:
             program["u_light_type"].value = _LIGHT_TYPE_CODE[light.type]
         if "u_light_position" in program:
@@ -315,7 +323,7 @@ class Renderer:
             program["u_light_matrix"].write(b"".join(gl_bytes(m) for m in padded))
 
     @staticmethod
-    def _set(program, name, value):
+    def set_uniform(program, name, value):
         """Set a uniform if the compiler kept it (unused uniforms are optimised away)."""
         if name in program:
             uniform = program[name]
@@ -353,13 +361,13 @@ def _frame_uniforms(renderer: Renderer, program, targets, camera_position):
     """Bind the G-buffer to texture units 0..3 and set the camera position."""
     for unit, name in enumerate(_GBUFFER):
         targets[name].use(location=unit)
-        Renderer._set(program, f"u_gbuffer_{name}", unit)
-    Renderer._set(program, "u_camera_position", tuple(float(v) for v in camera_position))
+        Renderer.set_uniform(program, f"u_gbuffer_{name}", unit)
+    Renderer.set_uniform(program, "u_camera_position", tuple(float(v) for v in camera_position))
 
 
 def _material_uniforms(program, material: dict):
     for name, value in material.items():
-        Renderer._set(program, f"u_{name}", value[0] if len(value) == 1 else value)
+        Renderer.set_uniform(program, f"u_{name}", value[0] if len(value) == 1 else value)
 
 
 def _check_options(mode, translucency, probe, size):
@@ -384,29 +392,38 @@ def _lut_texture(renderer: Renderer, profile_: Profile, mode: str, geometry: str
     from dermis.bake.preintegrated import bake_preintegrated
 
     lut_geometry = "ue4" if mode == "ue4_preintegrated" else geometry
-    key = ("lut", _profile_key(profile_), lut_geometry)
-    if key not in renderer._textures:
-        lut = bake_preintegrated(
-            profile_, CONSTANT_LUT_WIDTH, CONSTANT_LUT_HEIGHT, geometry=lut_geometry, kappa_max=CONSTANT_CURVATURE_MAX
-        )
-        renderer.float_texture(key, lut)
-    return renderer._textures[key]
+    return renderer.cached(
+        ("lut", _profile_key(profile_), lut_geometry),
+        lambda: renderer.float_texture(
+            bake_preintegrated(
+                profile_, CONSTANT_LUT_WIDTH, CONSTANT_LUT_HEIGHT, geometry=lut_geometry, kappa_max=CONSTANT_CURVATURE_MAX
+            )
+        ),
+    )
 
 
 def _transmittance_texture(renderer: Renderer, profile_: Profile):
-    key = ("transmittance", _profile_key(profile_))
-    if key not in renderer._textures:
+    """(texture, d_max in mm) of the profile's T(d) table."""
+
+    def build():
         table, d_max = transmittance_table(profile_)
-        renderer.float_texture(key, table[None])
-        renderer._textures[key + ("d_max",)] = d_max
-    return renderer._textures[key], renderer._textures[key + ("d_max",)]
+        return renderer.float_texture(table[None]), d_max
+
+    return renderer.cached(("transmittance", _profile_key(profile_)), build)
 
 
-def kernel_from_profile_bytes(profile_: Profile, taps: int) -> bytes:
-    """The profile's separable kernel (dermis.bake.kernel.kernel_from_profile) as uniform bytes."""
-    from dermis.bake.kernel import kernel_from_profile
+def separable_kernel(profile_: Profile, taps: int, kind: str = "profile") -> np.ndarray:
+    """The SSS kernel rows (taps, 4) the blur uses.
 
-    return kernel_bytes(kernel_from_profile(profile_, taps))
+    ``"profile"``: :func:`dermis.bake.kernel.kernel_from_profile` of the render's profile (all of
+    the light blurred by the profile). ``"jimenez2015"``: :func:`dermis.bake.kernel.bake_kernel`,
+    the reference kernel with its default strength and falloff, whatever the profile.
+    """
+    from dermis.bake.kernel import bake_kernel, kernel_from_profile
+
+    if kind == "jimenez2015":
+        return bake_kernel(taps)
+    return kernel_from_profile(profile_, taps)
 
 
 def kernel_bytes(kernel) -> bytes:
@@ -541,28 +558,28 @@ def render(
         targets["fb_gbuffer"].viewport = (0, 0, width, height)
         targets["fb_gbuffer"].clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         gbuffer["u_view_projection"].write(gl_bytes(projection @ view))
-        Renderer._set(gbuffer, "u_camera_position", tuple(float(v) for v in camera.position))
-        Renderer._set(gbuffer, "u_camera_forward", tuple(float(v) for v in forward))
+        Renderer.set_uniform(gbuffer, "u_camera_position", tuple(float(v) for v in camera.position))
+        Renderer.set_uniform(gbuffer, "u_camera_forward", tuple(float(v) for v in forward))
         _material_uniforms(gbuffer, scene.material)
         for item, (vbo, ibo, mesh), model, index in drawables:
             gbuffer["u_model"].write(gl_bytes(model))
             gbuffer["u_normal_matrix"].write(gl_bytes(np.linalg.inv(model[:3, :3]).T))
-            Renderer._set(gbuffer, "u_albedo", tuple(float(v) for v in item.albedo))
-            Renderer._set(gbuffer, "u_material_class", _OBJECT_CLASS[item.kind])
+            Renderer.set_uniform(gbuffer, "u_albedo", tuple(float(v) for v in item.albedo))
+            Renderer.set_uniform(gbuffer, "u_material_class", _OBJECT_CLASS[item.kind])
             for unit, (flag, name, image) in enumerate(
                 (("u_has_albedo_map", "u_albedo_map", mesh.albedo_map), ("u_has_normal_map", "u_normal_map", mesh.normal_map))
             ):
                 if image is not None:
-                    renderer.float_texture(("map", name, id(mesh)), image).use(location=unit)
+                    renderer.cached(("map", name, id(mesh)), lambda image=image: renderer.float_texture(image)).use(location=unit)
                 else:
-                    renderer._dummy.use(location=unit)
-                Renderer._set(gbuffer, flag, int(image is not None))
-                Renderer._set(gbuffer, name, unit)
+                    renderer.blank_texture.use(location=unit)
+                Renderer.set_uniform(gbuffer, flag, int(image is not None))
+                Renderer.set_uniform(gbuffer, name, unit)
             if item.kind == "emitter":
-                Renderer._set(gbuffer, "u_bump_amplitude", 0.0)
-            renderer._draw(gbuffer, vbo, ibo, ("in_position", "in_normal", "in_uv", "in_curvature"))
+                Renderer.set_uniform(gbuffer, "u_bump_amplitude", 0.0)
+            renderer.draw_mesh(gbuffer, vbo, ibo, ("in_position", "in_normal", "in_uv", "in_curvature"))
             if item.kind == "emitter":
-                Renderer._set(gbuffer, "u_bump_amplitude", scene.material["bump_amplitude"][0])
+                Renderer.set_uniform(gbuffer, "u_bump_amplitude", scene.material["bump_amplitude"][0])
 
     ctx.disable(moderngl.DEPTH_TEST)
     lighting = renderer.program(
@@ -578,31 +595,31 @@ def render(
         _material_uniforms(lighting, scene.material)
         if mode in ("ue4_preintegrated", "preintegrated", "preintegrated_normal_blur"):
             _lut_texture(renderer, profile_, mode, lut_geometry).use(location=4)
-            Renderer._set(lighting, "u_preintegrated_lut", 4)
-            Renderer._set(lighting, "u_curvature_max", CONSTANT_CURVATURE_MAX)
+            Renderer.set_uniform(lighting, "u_preintegrated_lut", 4)
+            Renderer.set_uniform(lighting, "u_curvature_max", CONSTANT_CURVATURE_MAX)
         if translucency:
             table, d_max = _transmittance_texture(renderer, profile_)
             table.use(location=6)
-            Renderer._set(lighting, "u_transmittance_lut", 6)
-            Renderer._set(lighting, "u_transmittance_max", d_max)
-            Renderer._set(lighting, "u_translucency_scale", settings.translucency_scale)
-            Renderer._set(lighting, "u_translucency_shrink", CONSTANT_TRANSLUCENCY_SHRINK)
+            Renderer.set_uniform(lighting, "u_transmittance_lut", 6)
+            Renderer.set_uniform(lighting, "u_transmittance_max", d_max)
+            Renderer.set_uniform(lighting, "u_translucency_scale", settings.translucency_scale)
+            Renderer.set_uniform(lighting, "u_translucency_shrink", CONSTANT_TRANSLUCENCY_SHRINK)
         for index, light in enumerate(scene.lights):
             radiance = tuple(float(c) * light.intensity for c in light.color)
-            Renderer._set(lighting, "u_light_radiance", radiance)
+            Renderer.set_uniform(lighting, "u_light_radiance", radiance)
             cosines = (math.cos(math.radians(light.cone[1])), math.cos(math.radians(light.cone[0])))
-            Renderer._set(lighting, "u_spot_cos", cosines)
-            Renderer._set(lighting, "u_shadow_bias", CONSTANT_SHADOW_BIAS)
+            Renderer.set_uniform(lighting, "u_spot_cos", cosines)
+            Renderer.set_uniform(lighting, "u_shadow_bias", CONSTANT_SHADOW_BIAS)
             if index in shadows:
                 texture, matrices, origin, texel = shadows[index]
                 texture.use(location=5)
-                Renderer._set(lighting, "u_shadow_texel", texel)
+                Renderer.set_uniform(lighting, "u_shadow_texel", texel)
             else:
                 matrices, origin = [np.eye(4)], np.asarray(light.position)
-                renderer._dummy.use(location=5)
-            Renderer._set(lighting, "u_shadow_map", 5)
-            Renderer._set(lighting, "u_casts_shadow", int(index in shadows))
-            Renderer._set_light_uniforms(lighting, light, matrices, origin)
+                renderer.blank_texture.use(location=5)
+            Renderer.set_uniform(lighting, "u_shadow_map", 5)
+            Renderer.set_uniform(lighting, "u_casts_shadow", int(index in shadows))
+            Renderer.set_light_uniforms(lighting, light, matrices, origin)
             renderer.fullscreen(lighting)
 
     indirect = renderer.program(
@@ -622,7 +639,7 @@ def render(
     if mode == "ssss":
         with _timed(ctx, timings, "sss"):
             diffuse = sss_pass(
-                renderer, targets, kernel_from_profile_bytes(profile_, settings.sss_taps), settings.sss_taps,
+                renderer, targets, kernel_bytes(separable_kernel(profile_, settings.sss_taps, settings.sss_kernel)), settings.sss_taps,
                 camera.fov_y, settings.sss_width, settings.follow_surface,
             )
 

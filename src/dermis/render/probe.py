@@ -43,11 +43,11 @@ def probe_uniforms(renderer, program, scene, probe: str, profile_, kappa_max: fl
     from dermis.render.pipeline import _profile_key
 
     sh = probe_sh(scene).astype(np.float32)
-    renderer._set(program, "u_probe_sh", sh.tobytes())
+    renderer.set_uniform(program, "u_probe_sh", sh.tobytes())
     if probe == "skin-zh":
-        key = ("zh", _profile_key(profile_), kappa_max)
-        if key not in renderer._textures:
-            renderer.float_texture(key, zh_texture_image(profile_, kappa_max))
-        renderer._textures[key].use(location=7)
-        renderer._set(program, "u_skin_zh_lut", 7)
-        renderer._set(program, "u_curvature_max", kappa_max)
+        texture = renderer.cached(
+            ("zh", _profile_key(profile_), kappa_max), lambda: renderer.float_texture(zh_texture_image(profile_, kappa_max))
+        )
+        texture.use(location=7)
+        renderer.set_uniform(program, "u_skin_zh_lut", 7)
+        renderer.set_uniform(program, "u_curvature_max", kappa_max)

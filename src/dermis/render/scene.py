@@ -38,6 +38,7 @@ Units are millimetres for every length and degrees for every angle. A scene file
     background = [0.0, 0.0, 0.0]    # linear radiance
     curvature = "vertex"            # or "derivatives"
     sss_taps = 17                   # 11, 17 or 25
+    sss_kernel = "profile"          # "profile" (the chosen profile's 1-D marginal) or "jimenez2015"
     sss_width = 1.0                 # kernel offset scale, 1 = the profile's own mm
     follow_surface = 1.0            # 1/mm
     translucency_scale = 1.0
@@ -65,6 +66,9 @@ LIGHT_TYPES = ("directional", "spot", "point")
 OBJECT_KINDS = ("skin", "emitter", "opaque")
 CURVATURE_SOURCES = ("vertex", "derivatives")
 SSS_TAPS = (11, 17, 25)
+#: Separable kernels: the profile's own (dermis.bake.kernel.kernel_from_profile) or the reference
+#: SeparableSSS.h kernel with its strength and falloff (dermis.bake.kernel.bake_kernel).
+SSS_KERNELS = ("profile", "jimenez2015")
 
 
 @dataclass(frozen=True)
@@ -117,6 +121,7 @@ class RenderSettings:
     background: tuple = (0.0, 0.0, 0.0)
     curvature: str = "vertex"
     sss_taps: int = 17
+    sss_kernel: str = "profile"
     sss_width: float = 1.0
     follow_surface: float = 1.0
     translucency_scale: float = 1.0
@@ -276,6 +281,9 @@ def _settings(data: dict, where: str) -> RenderSettings:
     taps = data.get("sss_taps", defaults.sss_taps)
     if taps not in SSS_TAPS:
         raise DermisError(f"{where}: render.sss_taps must be one of {', '.join(map(str, SSS_TAPS))}")
+    kernel = data.get("sss_kernel", defaults.sss_kernel)
+    if kernel not in SSS_KERNELS:
+        raise DermisError(f"{where}: render.sss_kernel must be one of {', '.join(SSS_KERNELS)}")
     shadow_size = data.get("shadow_map_size", defaults.shadow_map_size)
     if not isinstance(shadow_size, int) or not 16 <= shadow_size <= 8192:
         raise DermisError(f"{where}: render.shadow_map_size must be an integer in 16..8192")
@@ -284,6 +292,7 @@ def _settings(data: dict, where: str) -> RenderSettings:
         background=_vector(data.get("background", defaults.background), f"{where} render.background"),
         curvature=curvature,
         sss_taps=taps,
+        sss_kernel=kernel,
         sss_width=_number(data.get("sss_width", defaults.sss_width), f"{where} render.sss_width", 0.0),
         follow_surface=_number(data.get("follow_surface", defaults.follow_surface), f"{where} render.follow_surface", 0.0),
         translucency_scale=_number(

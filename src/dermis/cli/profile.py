@@ -61,7 +61,10 @@ def show(source: str) -> None:
         if key in ("kind", "name"):
             continue
         array = np.asarray(value, dtype=np.float64)
-        text = np.array2string(array, precision=6, separator=", ", max_line_width=10**6) if array.ndim else f"{float(array):.6g}"
+        if array.ndim:
+            text = np.array2string(array, precision=6, separator=", ", max_line_width=10**6)
+        else:
+            text = f"{float(array):.6g}"
         parameters.add_row(key, text)
     parameters.add_row("total reflectance (RGB)", _rgb(item.total_reflectance()))
     parameters.add_row("support radius, 1e-3 left (mm, RGB)", _rgb(item.support_radius(1e-3)))

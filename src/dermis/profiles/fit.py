@@ -92,11 +92,13 @@ class FitReport:
     evaluations: int
 
 
-def _quadrature(r_max: float, breaks: np.ndarray, order: int = _REPORT_ORDER) -> tuple[np.ndarray, np.ndarray]:
+def _quadrature(
+    r_max: float, breaks: np.ndarray, order: int = _REPORT_ORDER
+) -> tuple[np.ndarray, np.ndarray]:
     """Gauss-Legendre nodes (k,) and weights (k,) on [0, r_max], panels geometric and at breaks."""
     count = int(np.ceil(np.log(1.0 / _FIT_START) / np.log(_FIT_RATIO))) + 1
-    edges = np.concatenate([[0.0], r_max * np.geomspace(_FIT_START, 1.0, count), breaks[(breaks > 0) & (breaks < r_max)]])
-    edges = np.unique(edges)
+    inside = breaks[(breaks > 0) & (breaks < r_max)]
+    edges = np.unique(np.concatenate([[0.0], r_max * np.geomspace(_FIT_START, 1.0, count), inside]))
     nodes, weights = _gauss_legendre(order)
     width = np.diff(edges)
     points = (edges[:-1, None] + width[:, None] * nodes).reshape(-1)

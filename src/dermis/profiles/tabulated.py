@@ -108,10 +108,10 @@ class Tabulated(Profile):
         ratio = np.divide(stop, start, out=np.ones_like(start), where=self._exponential)
         self._rate = np.log(ratio) / width  # 0 on the linear segments, where the ratio is 1
         self._slope = (stop - start) / width
-        self._segment_mass = self._mass_from_start(np.arange(radius.size - 1)[:, None], width)
-        self._cumulative = np.concatenate(
-            [[np.pi * values[0] * radius[0] ** 2], np.pi * values[0] * radius[0] ** 2 + np.cumsum(self._segment_mass, axis=0)]
-        )  # (n, 3): mass within radius[i]
+        segment_mass = self._mass_from_start(np.arange(radius.size - 1)[:, None], width)
+        core = np.pi * values[0] * radius[0] ** 2  # the constant disc inside the first radius
+        # (n, 3): mass within radius[i]
+        self._cumulative = np.concatenate([[core], core + np.cumsum(segment_mass, axis=0)])
         total = self._cumulative[-1]
         if np.any(total > _MAX_TOTAL):
             raise DermisError(
@@ -136,7 +136,8 @@ class Tabulated(Profile):
     def to_csv(self) -> str:
         """The table as CSV text in the format :meth:`from_csv` reads."""
         lines = [",".join(CSV_HEADER)]
-        lines += [f"{r!r},{v[0]!r},{v[1]!r},{v[2]!r}" for r, v in zip(self.radius.tolist(), self.values.tolist())]
+        rows = zip(self.radius.tolist(), self.values.tolist())
+        lines += [f"{r!r},{v[0]!r},{v[1]!r},{v[2]!r}" for r, v in rows]
         return "\n".join(lines) + "\n"
 
     def to_dict(self) -> dict:
@@ -187,7 +188,8 @@ class Tabulated(Profile):
         index = self._segment(r)
         span = np.clip(r - self.radius[index], 0.0, None)
         core = np.pi * self.values[0] * np.minimum(r, self.radius[0]) ** 2
-        before = np.where(r > self.radius[0], self._cumulative[index, np.arange(3)] - self._cumulative[0], 0.0)
+        ring = self._cumulative[index, np.arange(3)] - self._cumulative[0]
+        before = np.where(r > self.radius[0], ring, 0.0)
         return core + before + np.where(r > self.radius[0], self._mass_from_start(index, span), 0.0)
 
     def total_reflectance(self) -> np.ndarray:
@@ -225,12 +227,15 @@ def parse_csv(text: str, source: str = "profile CSV") -> tuple[np.ndarray, np.nd
         if not header_seen:
             if tuple(cell.lower() for cell in cells) != CSV_HEADER:
                 raise DermisError(
-                    f"{source}: line {number} must be the header {','.join(CSV_HEADER)}, got {','.join(cells)!r}"
+                    f"{source}: line {number} must be the header {','.join(CSV_HEADER)}, "
+                    f"got {','.join(cells)!r}"
                 )
             header_seen = True
             continue
         if len(cells) != 4:
-            raise DermisError(f"{source}: line {number} needs 4 numbers (radius_mm,r,g,b), got {len(cells)} fields")
+            raise DermisError(
+                f"{source}: line {number} needs 4 numbers (radius_mm,r,g,b), got {len(cells)} fields"
+            )
         try:
             rows.append([float(cell) for cell in cells])
         except ValueError:
@@ -242,5 +247,6 @@ def parse_csv(text: str, source: str = "profile CSV") -> tuple[np.ndarray, np.nd
     table = np.array(rows)
     bad = ~np.all(np.isfinite(table), axis=1) | np.any(table[:, 1:] < 0, axis=1)
     if np.any(bad):
-        raise DermisError(f"{source}: data row {int(np.argmax(bad)) + 1} has a value that is not finite or is negative")
+        row = int(np.argmax(bad)) + 1
+        raise DermisError(f"{source}: data row {row} has a value that is not finite or is negative")
     return table[:, 0], table[:, 1:]

@@ -92,3 +92,24 @@ def test_scene_file_errors(tmp_path):
         load_scene(bad)
     with pytest.raises(DermisError, match="not found"):
         load_scene(tmp_path / "missing.toml")
+
+
+@pytest.mark.parametrize(
+    "keywords, message",
+    [
+        ({"mode": "phong"}, "unknown mode"),
+        ({"probe": "sh9"}, "unknown probe mode"),
+        ({"translucency": "yes"}, "True or False"),
+        ({"size": (0, 16)}, "1..8192"),
+        ({"size": "big"}, "size must be"),
+        ({"profile": "nobody"}, "unknown profile"),
+        ({"scene": "castle"}, "unknown scene"),
+    ],
+)
+def test_api_rejects_bad_options(renderer, keywords, message):
+    from dermis.errors import DermisError
+    from dermis.render import render_scene
+
+    arguments = {"scene": "sphere", "size": 16, **keywords}
+    with pytest.raises(DermisError, match=message):
+        render_scene(**arguments)

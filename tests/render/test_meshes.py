@@ -101,3 +101,30 @@ def test_a_mesh_file_renders_as_a_scene(renderer, tmp_path):
     skin = np.abs(result.aovs["albedo"][..., 3] - 1.0) < 0.5
     assert 0.2 < skin.mean() < 0.9, "the framing camera sees the whole mesh"
     assert result.linear[skin].max() > 0.1
+
+
+def test_normal_map_tilts_the_detail_normal_only(renderer, tmp_path):
+    """A constant tangent-space normal (sin a, 0, cos a) on a quad whose u runs along +x tilts the
+    detail normal by a towards +x; the blurred normal stays the geometric one."""
+    import trimesh
+    from PIL import Image
+
+    from dermis.render import render_scene
+
+    angle = np.radians(30.0)
+    encoded = np.round((np.array([np.sin(angle), 0.0, np.cos(angle)]) * 0.5 + 0.5) * 255).astype(np.uint8)
+    texture = Image.fromarray(np.broadcast_to(encoded, (4, 4, 3)).copy())
+    vertices = np.array([[-0.01, -0.01, 0.0], [0.01, -0.01, 0.0], [0.01, 0.01, 0.0], [-0.01, 0.01, 0.0]])
+    faces = np.array([[0, 1, 2], [0, 2, 3]])
+    uv = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    material = trimesh.visual.material.PBRMaterial(normalTexture=texture)
+    quad = trimesh.Trimesh(vertices, faces, visual=trimesh.visual.TextureVisuals(uv=uv, material=material), process=False)
+    path = tmp_path / "quad.glb"
+    quad.export(path)
+    result = render_scene(path, mode="lambert", size=32, aovs=True)
+    skin = np.abs(result.aovs["albedo"][..., 3] - 1.0) < 0.5
+    assert skin.sum() > 100
+    decoded = (encoded / 255.0) * 2.0 - 1.0
+    expected = decoded / np.linalg.norm(decoded)
+    np.testing.assert_allclose(result.aovs["normal"][..., :3][skin], np.broadcast_to(expected, (skin.sum(), 3)), atol=2e-3)
+    np.testing.assert_allclose(result.aovs["blurred"][..., :3][skin], np.broadcast_to([0.0, 0.0, 1.0], (skin.sum(), 3)), atol=1e-5)

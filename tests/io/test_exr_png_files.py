@@ -37,6 +37,9 @@ def test_exr_channels_and_pixel_types(tmp_path, fmt, dtype, channels, names):
     assert header["compression"] == OpenEXR.ZIP_COMPRESSION
     assert header["lineOrder"] == OpenEXR.INCREASING_Y
     assert not {"capDate", "utcOffset"} & set(header)  # no time stamp in the file
+    # BT.709 primaries and D65 white (ITU-R BT.709-6 items 1.3 and 1.4).
+    expected = (0.64, 0.33, 0.30, 0.60, 0.15, 0.06, 0.3127, 0.3290)
+    assert header["chromaticities"] == pytest.approx(expected, abs=1e-7)
 
 
 def test_exr_bytes_do_not_depend_on_the_time_of_writing(tmp_path):
@@ -81,6 +84,12 @@ def test_png_samples_and_colour_tags(tmp_path, encoding, fmt, bits, channels, co
         assert b"sRGB" not in kinds
         assert gamma == 100000
     assert b"tIME" not in kinds
+    if channels == 1:
+        assert b"cHRM" not in kinds
+    else:  # the sRGB / BT.709 values listed in the PNG specification, section 11.3.3.5
+        chrm = struct.unpack(">8I", dict(chunks)[b"cHRM"])
+        assert chrm == (31270, 32900, 64000, 33000, 30000, 60000, 15000, 6000)
+        assert kinds.index(b"cHRM") < kinds.index(b"IDAT")
 
     _, _, rows, info = png.Reader(bytes=raw).read()
     samples = np.array([list(row) for row in rows]).reshape(5, 6, channels)

@@ -133,3 +133,50 @@ def test_sidecar_records_the_file_hash(tmp_path):
         assert read_sidecar(path)["file_sha256"] == hashlib.sha256(path.read_bytes()).hexdigest()
     glsl = write_output(tmp_path / "t.glsl", lut(), "glsl")
     assert read_sidecar(glsl)["file_sha256"] == hashlib.sha256(glsl.read_bytes()).hexdigest()
+
+
+def test_texel_mapping_statement_holds_in_opengl(tmp_path):
+    """Upload a written texture's rows in stored order and sample at the documented centres."""
+    moderngl = pytest.importorskip("moderngl")
+    try:
+        context = moderngl.create_context(standalone=True, backend="egl")
+    except Exception as error:  # no EGL driver on this machine
+        pytest.skip(f"no headless OpenGL context: {error}")
+    height, width = 3, 5
+    data = np.random.default_rng(8).random((height, width, 4)).astype(np.float32)
+    raw = write_texture(tmp_path / "t.dds", data, format="dds-float").read_bytes()
+    stored = raw[148:]  # texels after the DX10 DDS header, rows in file order
+    try:
+        texture = context.texture((width, height), 4, stored, dtype="f4")
+        texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        program = context.program(
+            vertex_shader=(
+                "#version 330 core\n"
+                "void main() {\n"
+                "    vec2 corner = vec2(float(gl_VertexID % 2), float(gl_VertexID / 2));\n"
+                "    gl_Position = vec4(corner * 4.0 - 1.0, 0.0, 1.0);\n"
+                "}\n"
+            ),
+            fragment_shader=(
+                "#version 330 core\n"
+                "uniform sampler2D lut;\n"
+                "uniform vec2 size;\n"
+                "out vec4 colour;\n"
+                "void main() {\n"
+                "    ivec2 texel = ivec2(gl_FragCoord.xy);\n"
+                "    vec2 uv = (vec2(texel) + 0.5) / size;\n"  # the sidecar's centre formula
+                "    colour = texture(lut, uv);\n"
+                "}\n"
+            ),
+        )
+        program["size"].value = (float(width), float(height))
+        target = context.framebuffer([context.renderbuffer((width, height), components=4, dtype="f4")])
+        target.use()
+        texture.use(0)
+        context.vertex_array(program, []).render(moderngl.TRIANGLES, vertices=3)
+        pixels = np.frombuffer(target.read(components=4, dtype="f4"), dtype=np.float32)
+    finally:
+        context.release()
+    # Framebuffer row j (from the bottom, gl_FragCoord.y = j + 0.5) sampled v = (j + 0.5) / H,
+    # which the sidecar says is texel row j of the file.
+    np.testing.assert_array_equal(pixels.reshape(height, width, 4), data)

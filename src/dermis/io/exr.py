@@ -3,13 +3,16 @@
 Channels are named R, G, B, A for 3 and 4 channels and Y for one (the OpenEXR convention for a
 single luminance-like channel). The file is a single-part scanline image with ZIP compression
 (lossless; one 16-row block per chunk), increasing-y line order, so row 0 of the array is the top
-row of the image. Bytes are built in memory: the writer embeds no time stamp, so the same array
+row of the image, and a ``chromaticities`` attribute with the BT.709 primaries and D65 white
+(dermis colours are linear Rec.709). Bytes are built in memory: the writer embeds no time stamp, so the same array
 gives the same bytes.
 
 References
 ----------
 Kainz, Bogart, Stanczyk, Hillman (2013), "Technical Introduction to OpenEXR", Industrial Light &
-Magic (channel naming, half/float pixel types, line order).
+Magic (channel naming, half/float pixel types, line order, the chromaticities attribute).
+ITU-R Recommendation BT.709-6 (2015), "Parameter values for the HDTV standards for production and
+international programme exchange", items 1.3 (primaries) and 1.4 (white point D65).
 """
 
 from __future__ import annotations
@@ -25,6 +28,10 @@ from dermis.errors import DermisError
 PIXEL_TYPES = {"half": np.float16, "float": np.float32}
 
 _CHANNEL_NAMES = {1: ("Y",), 3: ("R", "G", "B"), 4: ("R", "G", "B", "A")}
+
+#: CIE xy of the red, green, blue primaries and the D65 white point of ITU-R BT.709 (also sRGB's),
+#: in the order of the OpenEXR ``chromaticities`` attribute: the space dermis colours live in.
+DATA_BT709_CHROMATICITIES = (0.64, 0.33, 0.30, 0.60, 0.15, 0.06, 0.3127, 0.3290)
 
 
 def channel_names(channels: int) -> tuple[str, ...]:
@@ -54,6 +61,7 @@ def encode_exr(image: np.ndarray, pixel_type: str) -> bytes:
         "compression": OpenEXR.ZIP_COMPRESSION,
         "type": OpenEXR.scanlineimage,
         "lineOrder": OpenEXR.INCREASING_Y,
+        "chromaticities": DATA_BT709_CHROMATICITIES,
     }
     stream = io.BytesIO()
     with OpenEXR.File(header, channels) as exr_file:

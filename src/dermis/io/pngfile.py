@@ -10,7 +10,8 @@ Every file says its own encoding, so that the pixels never travel without it:
 * sRGB: an sRGB chunk (rendering intent 0, perceptual) with the gAMA 45455 that the PNG
   specification recommends writing beside it for decoders that do not know sRGB.
 
-Alpha is never encoded: PNG defines the alpha sample as linear coverage in every colour space, so
+RGB and RGBA files also carry a cHRM chunk with the BT.709 primaries and D65 white (the primaries
+of dermis's linear colours and of sRGB). Alpha is never encoded: PNG defines the alpha sample as linear coverage in every colour space, so
 with ``encoding="srgb"`` only R, G, B (or Y) pass through the sRGB curve.
 
 Reading decides the encoding from the file itself: an sRGB chunk, or gAMA 45455, means sRGB; gAMA
@@ -20,8 +21,8 @@ sRGB, the space that viewers and browsers assume for an untagged PNG.
 References
 ----------
 W3C (2003), "Portable Network Graphics (PNG) Specification (Second Edition)", sections 6.2
-(alpha representation: alpha is linear), 11.3.3.2 (gAMA) and 11.3.3.5 (sRGB, which recommends a
-gAMA of 45455 beside it); IEC 61966-2-1:1999 for the sRGB curve itself.
+(alpha representation: alpha is linear), 11.3.3.1 (cHRM), 11.3.3.2 (gAMA) and 11.3.3.5 (sRGB,
+which recommends gAMA 45455 and the sRGB cHRM values beside it); IEC 61966-2-1:1999 for the sRGB curve itself.
 """
 
 from __future__ import annotations
@@ -38,6 +39,10 @@ from dermis.io.srgb import srgb_decode, srgb_encode
 #: gAMA chunk values (file gamma times 100000) that dermis writes and recognises.
 GAMA_LINEAR = 100000
 GAMA_SRGB = 45455
+
+#: cHRM chunk of BT.709 / sRGB (white x, y, red x, y, green x, y, blue x, y, times 100000), the
+#: values the PNG specification lists for sRGB images.
+CHRM_BT709 = (31270, 32900, 64000, 33000, 30000, 60000, 15000, 6000)
 
 
 def encode_png(image: np.ndarray, bitdepth: int, encoding: str) -> bytes:
@@ -78,6 +83,8 @@ def encode_png(image: np.ndarray, bitdepth: int, encoding: str) -> bytes:
         tags = [(b"sRGB", struct.pack(">B", 0)), (b"gAMA", struct.pack(">I", GAMA_SRGB))]
     else:
         tags = [(b"gAMA", struct.pack(">I", GAMA_LINEAR))]
+    if channels != 1:
+        tags.append((b"cHRM", struct.pack(">8I", *CHRM_BT709)))
     # The colour-space chunks must come before IDAT; right after IHDR is the usual place.
     chunks = chunks[:1] + tags + chunks[1:]
     output = io.BytesIO()

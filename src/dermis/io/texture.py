@@ -175,6 +175,7 @@ def encode_texture(image: np.ndarray, fmt: FileFormat, encoding: str) -> tuple[b
             "container": "OpenEXR",
             "pixel_type": pixel_type,
             "compression": "zip",
+            "chromaticities": "ITU-R BT.709 primaries, D65 white",
             "channels_in_file": list(channel_names(channels)),
         }
         return encode_exr(image, pixel_type), details

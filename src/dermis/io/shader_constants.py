@@ -13,8 +13,8 @@ core and GLSL ES 3.00; the HLSL forms (``static const T NAME = ...;`` and
 References
 ----------
 Kessenich, Baldwin, Rost (2010), "The OpenGL Shading Language, version 3.30", sections 4.1.4
-(floating-point literals), 4.1.9 (arrays and array constructors), 4.3.2 (const).
-Simpson, Kessenich (2012), "The OpenGL ES Shading Language, version 3.00", same sections.
+(floating-point literals), 4.1.9 (arrays), 4.3.2 (const) and 5.4.4 (array constructors).
+Simpson, Kessenich (2012), "The OpenGL ES Shading Language, version 3.00", the same sections.
 Microsoft, "Variable Syntax (HLSL)" (``static const`` globals and initializer lists).
 """
 

@@ -23,8 +23,13 @@ EXPECTED_TEXTURES = {
     "preintegrated_sphere.png": (16, 32, 3),
     "preintegrated_ue4.exr": (16, 32, 1),
     "preintegrated_ue4.png": (16, 32, 1),
+    "penumbra.exr": (16, 32, 3),
+    "penumbra.png": (16, 32, 3),
+    "transmittance.exr": (1, 32, 3),
+    "transmittance.png": (1, 32, 3),
 }
 EXPECTED_TABLES = {
+    "transmittance.json": (1, 32, 3),
     **{f"kernel_jimenez2015_{n}.json": (1, n, 4) for n in (11, 17, 25)},
     **{f"kernel_profile_{n}.json": (1, n, 4) for n in (11, 17, 25)},
     **{f"burley_disk_{n}.json": (1, n, 4) for n in (20, 40, 80)},

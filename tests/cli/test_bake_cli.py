@@ -58,6 +58,35 @@ def test_format_adds_a_missing_suffix(tmp_path, capsys):
     assert read_texture(tmp_path / "lut.png").shape == (8, 8, 3)
 
 
+@pytest.mark.parametrize("name", ["pen.exr", "pen.png", "pen.dds", "pen.json"])
+def test_penumbra_writes_a_lut(tmp_path, capsys, name):
+    target = tmp_path / name
+    code, _, err = run(capsys, "penumbra", "--size", "16x8", "--sharpening", "4", "--max-inverse-width", "3", "-o", target)
+    assert code == 0, err
+    lut = read_texture(target)
+    assert lut.shape == (8, 16, 3)
+    # The scattered shadow rises from shadowed (p = 0) to lit (p = 1).
+    assert np.all(np.diff(lut, axis=1) >= -1e-6)
+    assert np.all(lut[:, 0] < 0.5) and np.all(lut[:, -1] > 0.5)
+    if not name.endswith(".json"):
+        sidecar = read_sidecar(target)
+        assert sidecar["sharpening"] == 4 and sidecar["max_inverse_width_per_mm"] == 3
+
+
+@pytest.mark.parametrize("size", ["32", "32x1"])
+def test_transmittance_writes_a_1d_lut(tmp_path, capsys, size):
+    target = tmp_path / "t.exr"
+    code, _, err = run(capsys, "transmittance", "--profile", "burley-hdrp", "--size", size,
+                       "--max-thickness-mm", "4", "-o", target)
+    assert code == 0, err
+    lut = read_texture(target)
+    assert lut.shape == (1, 32, 3)
+    # Burley transmission (Christensen & Burley 2015) with A = 1 and HDRP's d, at the texel centres.
+    d = np.array([0.7569, 0.3216, 0.2])
+    t = 4 * (np.arange(32) + 0.5)[:, None] / 32
+    np.testing.assert_allclose(lut[0], 0.25 * (np.exp(-t / d) + 3 * np.exp(-t / (3 * d))), rtol=2e-3)
+
+
 @pytest.mark.parametrize("name", ["kernel.json", "kernel.npy", "kernel.exr"])
 def test_kernel_default_is_the_separable_sss_kernel(tmp_path, capsys, name):
     target = tmp_path / name
@@ -134,6 +163,12 @@ ERROR_CASES = {
     "unknown geometry": ["preintegrated", "--geometry", "cube", "-o", "{out}/a.exr"],
     "too many texels for glsl": ["preintegrated", "--size", "128x64", "-o", "{out}/a.glsl"],
     "png of signed ue4 LUT": ["preintegrated", "--geometry", "ue4", "--size", "8x8", "-o", "{out}/a.png"],
+    "penumbra bad sharpening": ["penumbra", "--size", "8x8", "--sharpening", "0", "-o", "{out}/p.exr"],
+    "penumbra bad width": ["penumbra", "--size", "8x8", "--max-inverse-width", "0", "-o", "{out}/p.exr"],
+    "penumbra size": ["penumbra", "--size", "8x0", "-o", "{out}/p.exr"],
+    "transmittance 2-D size": ["transmittance", "--size", "32x2", "-o", "{out}/t.exr"],
+    "transmittance zero size": ["transmittance", "--size", "0", "-o", "{out}/t.exr"],
+    "transmittance thickness": ["transmittance", "--max-thickness-mm", "-1", "-o", "{out}/t.exr"],
     "negative samples": ["kernel", "--samples", "-3", "-o", "{out}/k.json"],
     "even samples": ["kernel", "--samples", "16", "-o", "{out}/k.json"],
     "absurd samples": ["kernel", "--samples", "100001", "-o", "{out}/k.json"],

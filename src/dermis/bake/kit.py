@@ -30,7 +30,9 @@ from dermis.bake.kernel import (
     burley_disk_weights,
     kernel_from_profile,
 )
+from dermis.bake.penumbra import CONSTANT_FACEWORKS_SHARPENING, DEFAULT_MAX_INVERSE_WIDTH, bake_penumbra
 from dermis.bake.preintegrated import MAXIMUM_SIZE, bake_preintegrated
+from dermis.bake.transmittance import DEFAULT_MAX_THICKNESS_MM, bake_transmittance
 from dermis.bake.zh import bake_zh, zh_lut_metadata, zh_texture_image
 from dermis.errors import DermisError
 from dermis.io import find_format, sidecar_path, texture_axis, write_output
@@ -108,6 +110,52 @@ def preintegrated_metadata(profile_, width: int, height: int, geometry: str, kap
             "luminance of the ring LUT minus saturate(N.L)"
         )
     return meta
+
+
+def penumbra_metadata(profile_, width: int, height: int, max_inverse_width: float, sharpening: float) -> dict:
+    """Sidecar entries of a penumbra LUT from :func:`dermis.bake.penumbra.bake_penumbra`.
+
+    Parameters
+    ----------
+    profile_ : Profile
+    width, height : int
+        Texels along the penumbra position p (u) and the inverse penumbra width 1/w (v).
+    max_inverse_width : float
+        1/w at the far edge of the last row, 1/mm.
+    sharpening : float
+        FaceWorks' slope multiplier of the sharpened penumbra.
+    """
+    return {
+        "texture": "pre-integrated penumbra S(p, 1/w): scattered shadow edge (Penner 2011, FaceWorks sharpening)",
+        "max_inverse_width_per_mm": float(max_inverse_width),
+        "sharpening": float(sharpening),
+        "axes": [
+            texture_axis("penumbra_position", "1", 0.5 / width, 1.0 - 0.5 / width, width, along="u"),
+            texture_axis(
+                "inverse_penumbra_width", "1/mm", 0.5 * max_inverse_width / height,
+                max_inverse_width * (1.0 - 0.5 / height), height, along="v",
+            ),
+        ],
+        "lookup": (
+            "u = filtered shadow value p (0 shadowed, 1 lit), v = (1 / penumbra width in mm) / "
+            "max_inverse_width; the result replaces the shadow term per channel"
+        ),
+        "profile": profile_,
+    }
+
+
+def transmittance_metadata(profile_, size: int, max_thickness_mm: float) -> dict:
+    """Sidecar entries of a 1-D transmittance LUT from :func:`dermis.bake.transmittance.bake_transmittance`."""
+    return {
+        "texture": "transmittance T(thickness) through a slab of skin (Jimenez 2010 / Christensen & Burley 2015)",
+        "max_thickness_mm": float(max_thickness_mm),
+        "axes": [
+            texture_axis("thickness", "mm", 0.5 * max_thickness_mm / size,
+                         max_thickness_mm * (1.0 - 0.5 / size), size, along="u"),
+        ],
+        "lookup": "u = thickness_mm / max_thickness_mm (clamped), v = 0.5; RGB = T, linear",
+        "profile": profile_,
+    }
 
 
 def kernel_metadata(kernel: np.ndarray, method: str, parameters: dict) -> dict:
@@ -240,6 +288,18 @@ def _bake_ue4(kit: Kit):
     kit.write("preintegrated_ue4", np.clip(lut, 0.0, 1.0), ["png16"], clamped)
 
 
+def _bake_penumbra(kit: Kit):
+    lut = bake_penumbra(kit.profile, kit.width, kit.height)
+    meta = penumbra_metadata(kit.profile, kit.width, kit.height, DEFAULT_MAX_INVERSE_WIDTH, CONSTANT_FACEWORKS_SHARPENING)
+    kit.write("penumbra", lut, ["exr-half", "png16"], meta)
+
+
+def _bake_transmittance(kit: Kit):
+    lut = bake_transmittance(kit.profile, kit.width, DEFAULT_MAX_THICKNESS_MM)
+    meta = transmittance_metadata(kit.profile, kit.width, DEFAULT_MAX_THICKNESS_MM)
+    kit.write("transmittance", lut, ["exr-half", "png16", "json"], meta)
+
+
 def _bake_jimenez_kernels(kit: Kit):
     for samples in KIT_KERNEL_SAMPLES:
         kernel = bake_kernel(samples)
@@ -305,6 +365,30 @@ UE4 PREINTEGRATED SKIN LUT
 """
 
 
+def _readme_penumbra(kit: Kit) -> str:
+    return f"""\
+PENUMBRA LUT (Penner & Borshukov 2011, sharpened as in NVIDIA FaceWorks)
+  penumbra.{{exr,png}}  {kit.width} x {kit.height}, RGB, linear: the shadow edge after scattering.
+  Texel [j, i] holds S at p = (i + 0.5) / {kit.width} and 1/w = {DEFAULT_MAX_INVERSE_WIDTH:g} (j + 0.5) / {kit.height} 1/mm,
+  p the filtered shadow value (0 shadowed, 1 lit), w the penumbra's width on the skin in mm;
+  sharpening {CONSTANT_FACEWORKS_SHARPENING:g}.
+    GLSL: vec3 shadow = texture(penumbraLut, vec2(p, (1.0 / widthMm) / {DEFAULT_MAX_INVERSE_WIDTH:g})).rgb;
+  shadow replaces the scalar shadow factor of the diffuse term (keep p for specular).
+"""
+
+
+def _readme_transmittance(kit: Kit) -> str:
+    return f"""\
+TRANSMITTANCE LUT (Jimenez et al. 2010; Christensen & Burley 2015 for Burley profiles)
+  transmittance.{{exr,png,json}}  {kit.width} x 1, RGB, linear: light through a slab of skin.
+  Texel i holds T at thickness = {DEFAULT_MAX_THICKNESS_MM:g} (i + 0.5) / {kit.width} mm.
+    GLSL: vec3 t = texture(transmittanceLut, vec2(thicknessMm / {DEFAULT_MAX_THICKNESS_MM:g}, 0.5)).rgb;
+          diffuse += albedo * lightColour * t * clamp(0.3 + dot(L, -N), 0.0, 1.0);
+  thicknessMm from the shadow map (light-space distance of the occluder to the shrunk receiver),
+  added without the shadow term (the light arrives through the occluder).
+"""
+
+
 def _readme_kernels(kit: Kit) -> str:
     counts = ", ".join(str(n) for n in KIT_KERNEL_SAMPLES)
     return f"""\
@@ -365,6 +449,8 @@ KIT_STEPS: tuple[KitStep, ...] = (
     KitStep("pre-integrated LUT, ring", _preintegrated("ring", "preintegrated_ring", ["exr-half", "png16", "ktx2-half", "dds-half"]), _readme_preintegrated),
     KitStep("pre-integrated LUT, sphere", _preintegrated("sphere", "preintegrated_sphere", ["exr-half", "png16"]), lambda kit: ""),
     KitStep("UE4 grey LUT", _bake_ue4, _readme_ue4),
+    KitStep("penumbra LUT", _bake_penumbra, _readme_penumbra),
+    KitStep("transmittance LUT", _bake_transmittance, _readme_transmittance),
     KitStep("separable kernels (Jimenez 2015)", _bake_jimenez_kernels, _readme_kernels),
     KitStep("separable kernels (profile)", _bake_profile_kernels, lambda kit: ""),
     KitStep("Burley disk samples", _bake_disks, _readme_disks),

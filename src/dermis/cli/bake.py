@@ -249,6 +249,50 @@ def preintegrated(profile_name, size, geometry, kappa_max, format_name, output) 
     report(write_baked(path, fmt, lut, preintegrated_metadata(profile_, width, height, geometry, kappa_max)))
 
 
+@command.command("penumbra")
+@profile_option()
+@size_option()
+@click.option("--max-inverse-width", type=float, default=2.0, show_default=True,
+              help="1/w (1/mm) at the far edge of the last row; 2 means penumbras down to 0.5 mm.")
+@click.option("--sharpening", type=float, default=10.0, show_default=True,
+              help="Slope multiplier of FaceWorks' sharpened penumbra, 1..1000 (1 keeps the filter's ramp).")
+@format_option
+@output_option
+def penumbra(profile_name, size, max_inverse_width, sharpening, format_name, output) -> None:
+    """Penner's penumbra LUT: u = filtered shadow p, v = (1 / penumbra width mm) / max-inverse-width."""
+    from dermis.bake.kit import penumbra_metadata
+    from dermis.bake.penumbra import bake_penumbra
+
+    width, height = parse_size(size)
+    profile_ = load_profile_option(profile_name)
+    path, fmt = resolve_output(output, format_name, texels=width * height)
+    with working(f"baking {width}x{height} penumbra LUT"):
+        lut = bake_penumbra(profile_, width, height, max_inverse_width=max_inverse_width, sharpening=sharpening)
+    meta = penumbra_metadata(profile_, width, height, max_inverse_width, sharpening)
+    report(write_baked(path, fmt, lut, meta))
+
+
+@command.command("transmittance")
+@profile_option()
+@size_option(default="256x1")
+@click.option("--max-thickness-mm", type=float, default=8.15, show_default=True,
+              help="Thickness (mm) at the far edge of the last texel.")
+@format_option
+@output_option
+def transmittance(profile_name, size, max_thickness_mm, format_name, output) -> None:
+    """1-D transmittance LUT (--size N or Nx1): u = thickness mm / max-thickness-mm."""
+    from dermis.bake.kit import transmittance_metadata
+    from dermis.bake.transmittance import bake_transmittance
+
+    width, height = parse_size(size if "x" in size.lower() else f"{size}x1")
+    if height != 1:
+        raise DermisError(f"the transmittance LUT is 1-D: use --size {width}x1 or --size {width}")
+    profile_ = load_profile_option(profile_name)
+    path, fmt = resolve_output(output, format_name, texels=width)
+    lut = bake_transmittance(profile_, width, max_thickness_mm)
+    report(write_baked(path, fmt, lut, transmittance_metadata(profile_, width, max_thickness_mm)))
+
+
 @command.command("kernel")
 @profile_option(default=None)
 @click.option("--samples", type=int, default=17, show_default=True,

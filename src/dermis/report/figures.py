@@ -170,6 +170,8 @@ def plot_error_against_radius(path, radii: Sequence[float], errors: dict[str, Se
     for name, values in errors.items():
         axis.plot(radii, values, "o-", ms=4, label=name)
     axis.set_xscale("log")
+    axis.set_xticks(list(radii), [f"{radius:g}" for radius in radii])
+    axis.minorticks_off()
     axis.set_xlabel("sphere radius (mm)")
     axis.set_ylabel(metric)
     axis.grid(alpha=0.3, which="both")

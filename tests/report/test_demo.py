@@ -1,0 +1,91 @@
+"""The demo report: it builds at small sizes, every picture it names exists, and it opens cleanly in
+headless Chromium (Debian's package, driven by Playwright with its executable path: no download)."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+from dermis.cli.main import main
+from dermis.report import DemoSettings, run_demo
+
+CHROMIUM = "/usr/bin/chromium"
+CHROMIUM_FLAGS = [
+    "--headless", "--no-sandbox", "--disable-background-networking", "--disable-component-update",
+    "--disable-sync", "--no-first-run", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+]
+
+
+@pytest.fixture(scope="module")
+def quick_report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("demo")
+    steps = []
+    run = run_demo(out, DemoSettings.quick(), progress=lambda step, done, total: steps.append(step))
+    return out, run, steps
+
+
+def test_report_names_only_files_that_exist(quick_report):
+    out, run, _ = quick_report
+    page = (out / "report.html").read_text(encoding="utf-8")
+    images = run.document.image_paths()
+    assert len(images) >= 12
+    for relative in images:
+        assert f'src="{relative}"' in page
+        assert (out / relative).stat().st_size > 1000, relative
+
+
+def test_report_covers_every_model_and_step(quick_report):
+    out, run, steps = quick_report
+    page = (out / "report.html").read_text(encoding="utf-8")
+    for model in ("lambert", "ue4_preintegrated", "preintegrated_ring", "preintegrated_sphere",
+                  "ssss_11", "ssss_17", "ssss_25", "sh_lambert", "sh_skin_zh"):
+        assert f">{model}<" in page, model
+    for title in ("Skin kit", "Diffusion profiles", "Pre-integrated skin", "Skin under light probes", "Renders",
+                  "Accuracy against ground truth", "Settings"):
+        assert f">{title}</h2>" in page
+    assert {"kit", "profiles", "renders", "accuracy against ground truth"} <= set(steps)
+    assert (out / "kit" / "README.txt").is_file()
+    references = {row["reference"] for row in run.error_rows}
+    radii = {row["radius_mm"] for row in run.error_rows}
+    assert references == {"diffusion", "random_walk"} and radii == set(DemoSettings.quick().radii_mm)
+
+
+@pytest.mark.skipif(not Path(CHROMIUM).exists(), reason="Debian's chromium package is not installed")
+def test_report_opens_in_chromium_without_errors_or_broken_images(quick_report):
+    from playwright.sync_api import sync_playwright
+
+    out, run, _ = quick_report
+    with sync_playwright() as playwright:
+        browser = playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_FLAGS)
+        try:
+            page = browser.new_page()
+            messages, failures = [], []
+            page.on("console", lambda message: messages.append((message.type, message.text)))
+            page.on("pageerror", lambda error: messages.append(("pageerror", str(error))))
+            page.on("requestfailed", lambda request: failures.append(request.url))
+            page.goto((out / "report.html").resolve().as_uri(), wait_until="load")
+            images = page.evaluate("Array.from(document.images).map(i => [i.getAttribute('src'), i.complete, i.naturalWidth])")
+        finally:
+            browser.close()
+    assert [m for m in messages if m[0] in ("error", "pageerror", "warning")] == []
+    assert failures == []
+    assert len(images) == len(run.document.image_paths())
+    assert [image for image in images if not image[1] or image[2] == 0] == []
+
+
+def test_demo_command_rejects_an_unknown_profile(tmp_path, capsys):
+    code = main(["demo", "--quick", "--profile", "no-such-skin", "-o", str(tmp_path / "out")])
+    captured = capsys.readouterr()
+    assert code == 2
+    assert captured.err.count("\n") == 1 and "no-such-skin" in captured.err
+    assert not (tmp_path / "out" / "report.html").exists()
+
+
+def test_demo_command_rejects_an_unwritable_folder(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    code = main(["demo", "--quick", "-o", str(blocker / "out")])
+    assert code == 2
+    assert capsys.readouterr().err.startswith("dermis: error:")

@@ -27,6 +27,8 @@ EXPECTED_TEXTURES = {
     "penumbra.png": (16, 32, 3),
     "transmittance.exr": (1, 32, 3),
     "transmittance.png": (1, 32, 3),
+    "skin_zh.exr": (3, 16, 3),
+    "skin_zh.ktx2": (3, 16, 3),
 }
 EXPECTED_TABLES = {
     "transmittance.json": (1, 32, 3),

@@ -281,7 +281,11 @@ class Renderer:
         return [perspective(90.0, 1.0, near, far) @ look_at(position, position + np.asarray(d), up) for d, up in CUBE_FACES], position
 
     def render_shadow(self, index, light, drawables, centre, radius, size):
-        """Fill one light's shadow map; returns (texture, matrices, light position, texel size)."""
+        """Fill one light's shadow map.
+
+        Returns (texture, matrices, light position, (1/width, 1/height), texel size), the texel
+        size in mm (directional) or mm per mm of distance (spot, point), for the bias.
+        """
         matrices, origin = self.light_matrices(light, centre, radius)
         faces = len(matrices)
         texture, framebuffer = self.shadow_target(index, size * faces, size)
@@ -297,7 +301,13 @@ class Renderer:
                     continue
                 program["u_model"].write(gl_bytes(model))
                 self.draw_mesh(program, vbo, ibo, ("in_position",))
-        return texture, matrices, origin, (1.0 / (size * faces), 1.0 / size)
+        if light.type == "directional":
+            texel_size = 2.0 * radius / size
+        elif light.type == "spot":
+            texel_size = 2.0 * math.tan(math.radians(light.cone[1])) / size
+        else:
+            texel_size = 2.0 / size
+        return texture, matrices, origin, (1.0 / (size * faces), 1.0 / size), texel_size
 
     def draw_mesh(self, program, vbo, ibo, attributes):
         """Draw an indexed mesh buffer with the given vertex attributes bound (others skipped)."""
@@ -611,9 +621,10 @@ def render(
             Renderer.set_uniform(lighting, "u_spot_cos", cosines)
             Renderer.set_uniform(lighting, "u_shadow_bias", CONSTANT_SHADOW_BIAS)
             if index in shadows:
-                texture, matrices, origin, texel = shadows[index]
+                texture, matrices, origin, texel, texel_size = shadows[index]
                 texture.use(location=5)
                 Renderer.set_uniform(lighting, "u_shadow_texel", texel)
+                Renderer.set_uniform(lighting, "u_shadow_texel_size", texel_size)
             else:
                 matrices, origin = [np.eye(4)], np.asarray(light.position)
                 renderer.blank_texture.use(location=5)

@@ -9,7 +9,9 @@
 // (+X, -X, +Y, -Y, +Z, -Z, OpenGL cube-map order) in one 2-D texture, which keeps one sampler type
 // for every light and works the same in WebGL 2. Linear distances make the translucency
 // thickness |d_receiver - d_map| a length in mm for every light type (Jimenez et al. 2010).
-// Visibility: 3x3 percentage-closer filtering (Reeves et al. 1987), kept inside a cube face.
+// Visibility: 3x3 percentage-closer filtering (Reeves et al. 1987), kept inside a cube face, with
+// a normal offset of one texel and a slope-scaled bias (1.5 texels x tan of the light's incidence
+// angle: the PCF taps reach one texel out, quantisation half a texel) against self-shadowing.
 
 #ifndef DERMIS_COMMON_SHADOW
 #define DERMIS_COMMON_SHADOW
@@ -24,6 +26,7 @@ uniform vec3 u_light_axis;         // unit vector the light points along (direct
 uniform mat4 u_light_matrix[6];    // world -> clip of the map; six cube faces for a point light
 uniform sampler2D u_shadow_map;    // R = linear light distance, mm; nearest filtering
 uniform vec2 u_shadow_texel;       // 1 / texture size in texels
+uniform float u_shadow_texel_size; // mm per texel (directional) or mm per texel per mm of distance
 
 float light_distance(vec3 p) {
     if (u_light_type == LIGHT_DIRECTIONAL) {
@@ -91,12 +94,22 @@ float shadow_map_distance(vec3 p) {
     return weight > 0.0 ? sum / weight : light_distance(p);
 }
 
-float shadow_visibility(vec3 p, float bias) {
-    vec4 c = shadow_coordinates(p);
+// World size (mm) of one shadow-map texel at p.
+float shadow_footprint(vec3 p) {
+    return u_light_type == LIGHT_DIRECTIONAL ? u_shadow_texel_size : light_distance(p) * u_shadow_texel_size;
+}
+
+// n: geometric normal, l: unit vector towards the light, bias: constant bias in mm.
+float shadow_visibility(vec3 p, vec3 n, vec3 l, float bias) {
+    float footprint = shadow_footprint(p);
+    float cos_incidence = clamp(dot(n, l), 0.05, 1.0);
+    float tan_incidence = sqrt(1.0 - cos_incidence * cos_incidence) / cos_incidence;
+    vec3 q = p + n * footprint;
+    vec4 c = shadow_coordinates(q);
     if (c.w == 0.0) {
         return 1.0;
     }
-    float receiver = light_distance(p) - bias;
+    float receiver = light_distance(q) - bias - 1.5 * footprint * tan_incidence;
     vec2 face_texel = u_light_type == LIGHT_POINT ? u_shadow_texel * vec2(6.0, 1.0) : u_shadow_texel;
     float lit = 0.0;
     for (int y = -1; y <= 1; ++y) {

@@ -69,7 +69,7 @@ void main() {
         }
     }
     l.radiance = radiance;
-    l.shadow = u_casts_shadow != 0 ? shadow_visibility(s.position + s.normal_blurred * u_shadow_bias, u_shadow_bias) : 1.0;
+    l.shadow = u_casts_shadow != 0 ? shadow_visibility(s.position, s.normal_blurred, l.direction, u_shadow_bias) : 1.0;
 
     vec3 diffuse = skin_diffuse(s, l);
 #if TRANSLUCENCY

@@ -304,7 +304,9 @@ def _cell_masses(profile_: Profile, edges: np.ndarray) -> np.ndarray:
     return np.concatenate([first_mass[None, :], first_mass + np.cumsum(panel, axis=0)], axis=0)
 
 
-def kernel_from_profile(profile_, samples: int, radius_mm: float | None = None, strength=(1.0, 1.0, 1.0)) -> np.ndarray:
+def kernel_from_profile(
+    profile_, samples: int, radius_mm: float | None = None, strength=(1.0, 1.0, 1.0)
+) -> np.ndarray:
     """A separable kernel for any diffusion profile: the reference's tap layout, offsets in mm.
 
     Parameters
@@ -413,7 +415,8 @@ def burley_disk_samples(profile_, count: int, channel: int | None = None) -> np.
     radius = profile_.inverse_cdf(u)[:, channel]
     azimuth = np.arange(count) * CONSTANT_GOLDEN_ANGLE
     area_density = profile_.reflectance(radius)[:, channel] / profile_.total_reflectance()[channel]
-    samples = np.stack([radius * np.cos(azimuth), radius * np.sin(azimuth), radius, 1.0 / area_density], axis=1)
+    x, y = radius * np.cos(azimuth), radius * np.sin(azimuth)
+    samples = np.stack([x, y, radius, 1.0 / area_density], axis=1)
     return samples.astype(np.float32)
 
 

@@ -96,7 +96,8 @@ def preintegrated_metadata(profile_, width: int, height: int, geometry: str, kap
         "axes": [
             texture_axis("n_dot_l", "1", 1.0 / width - 1.0, 1.0 - 1.0 / width, width, along="u"),
             texture_axis(
-                "curvature", "1/mm", 0.5 * kappa_max / height, kappa_max * (1.0 - 0.5 / height), height, along="v"
+                "curvature", "1/mm", 0.5 * kappa_max / height, kappa_max * (1.0 - 0.5 / height), height,
+                along="v",
             ),
         ],
         "lookup": "u = N.L * 0.5 + 0.5, v = curvature / kappa_max (curvature = 1 / radius in 1/mm)",
@@ -126,7 +127,8 @@ def penumbra_metadata(profile_, width: int, height: int, max_inverse_width: floa
         FaceWorks' slope multiplier of the sharpened penumbra.
     """
     return {
-        "texture": "pre-integrated penumbra S(p, 1/w): scattered shadow edge (Penner 2011, FaceWorks sharpening)",
+        "texture": "pre-integrated penumbra S(p, 1/w): the scattered shadow edge "
+        "(Penner 2011, FaceWorks sharpening)",
         "max_inverse_width_per_mm": float(max_inverse_width),
         "sharpening": float(sharpening),
         "axes": [
@@ -145,9 +147,10 @@ def penumbra_metadata(profile_, width: int, height: int, max_inverse_width: floa
 
 
 def transmittance_metadata(profile_, size: int, max_thickness_mm: float) -> dict:
-    """Sidecar entries of a 1-D transmittance LUT from :func:`dermis.bake.transmittance.bake_transmittance`."""
+    """Sidecar entries of a 1-D transmittance LUT (:func:`dermis.bake.transmittance.bake_transmittance`)."""
     return {
-        "texture": "transmittance T(thickness) through a slab of skin (Jimenez 2010 / Christensen & Burley 2015)",
+        "texture": "transmittance T(thickness) through a slab of skin "
+        "(Jimenez 2010 / Christensen & Burley 2015)",
         "max_thickness_mm": float(max_thickness_mm),
         "axes": [
             texture_axis("thickness", "mm", 0.5 * max_thickness_mm / size,
@@ -226,7 +229,7 @@ class Kit:
     written: list[Path] = field(default_factory=list)
 
     def write(self, stem: str, array, formats, metadata: dict) -> list[Path]:
-        """Write ``array`` as ``<stem><ext>`` in each of ``formats`` (names for :func:`dermis.io.write_output`).
+        """Write ``array`` as ``<stem><ext>`` in each of ``formats`` (format names).
 
         Returns the files written, sidecars included; they are appended to :attr:`written`.
         """
@@ -274,8 +277,9 @@ def clip_rounding(array) -> np.ndarray:
 
 def _preintegrated(geometry: str, stem: str, formats):
     def bake(kit: Kit):
-        lut = bake_preintegrated(kit.profile, kit.width, kit.height, geometry=geometry, kappa_max=kit.kappa_max)
-        kit.write(stem, lut, formats, preintegrated_metadata(kit.profile, kit.width, kit.height, geometry, kit.kappa_max))
+        lut = bake_preintegrated(kit.profile, kit.width, kit.height, geometry, kit.kappa_max)
+        meta = preintegrated_metadata(kit.profile, kit.width, kit.height, geometry, kit.kappa_max)
+        kit.write(stem, lut, formats, meta)
 
     return bake
 
@@ -290,7 +294,9 @@ def _bake_ue4(kit: Kit):
 
 def _bake_penumbra(kit: Kit):
     lut = bake_penumbra(kit.profile, kit.width, kit.height)
-    meta = penumbra_metadata(kit.profile, kit.width, kit.height, DEFAULT_MAX_INVERSE_WIDTH, CONSTANT_FACEWORKS_SHARPENING)
+    meta = penumbra_metadata(
+        kit.profile, kit.width, kit.height, DEFAULT_MAX_INVERSE_WIDTH, CONSTANT_FACEWORKS_SHARPENING
+    )
     kit.write("penumbra", lut, ["exr-half", "png16"], meta)
 
 
@@ -303,7 +309,10 @@ def _bake_transmittance(kit: Kit):
 def _bake_jimenez_kernels(kit: Kit):
     for samples in KIT_KERNEL_SAMPLES:
         kernel = bake_kernel(samples)
-        parameters = {"strength": list(CONSTANT_SEPARABLE_SSS_STRENGTH), "falloff": list(CONSTANT_SEPARABLE_SSS_FALLOFF)}
+        parameters = {
+            "strength": list(CONSTANT_SEPARABLE_SSS_STRENGTH),
+            "falloff": list(CONSTANT_SEPARABLE_SSS_FALLOFF),
+        }
         kit.write(f"kernel_jimenez2015_{samples}", kernel, ["json", "glsl", "hlsl"],
                   kernel_metadata(kernel, "Jimenez2015", parameters))
 
@@ -320,7 +329,8 @@ def _bake_profile_kernels(kit: Kit):
 def _bake_disks(kit: Kit):
     for count in KIT_DISK_SAMPLES:
         samples = burley_disk_samples(kit.profile, count)
-        kit.write(f"burley_disk_{count}", samples, ["json", "glsl", "hlsl"], disk_metadata(kit.profile, count, "samples"))
+        kit.write(f"burley_disk_{count}", samples, ["json", "glsl", "hlsl"],
+                  disk_metadata(kit.profile, count, "samples"))
         weights = burley_disk_weights(kit.profile, samples)
         kit.write(f"burley_disk_{count}_weights", weights, ["json", "glsl", "hlsl"],
                   disk_metadata(kit.profile, count, "weights"))
@@ -369,9 +379,9 @@ def _readme_penumbra(kit: Kit) -> str:
     return f"""\
 PENUMBRA LUT (Penner & Borshukov 2011, sharpened as in NVIDIA FaceWorks)
   penumbra.{{exr,png}}  {kit.width} x {kit.height}, RGB, linear: the shadow edge after scattering.
-  Texel [j, i] holds S at p = (i + 0.5) / {kit.width} and 1/w = {DEFAULT_MAX_INVERSE_WIDTH:g} (j + 0.5) / {kit.height} 1/mm,
-  p the filtered shadow value (0 shadowed, 1 lit), w the penumbra's width on the skin in mm;
-  sharpening {CONSTANT_FACEWORKS_SHARPENING:g}.
+  Texel [j, i] holds S at p = (i + 0.5) / {kit.width} and
+  1/w = {DEFAULT_MAX_INVERSE_WIDTH:g} (j + 0.5) / {kit.height} 1/mm, p the filtered shadow value (0 shadowed,
+  1 lit), w the penumbra's width on the skin in mm; sharpening {CONSTANT_FACEWORKS_SHARPENING:g}.
     GLSL: vec3 shadow = texture(penumbraLut, vec2(p, (1.0 / widthMm) / {DEFAULT_MAX_INVERSE_WIDTH:g})).rgb;
   shadow replaces the scalar shadow factor of the diffuse term (keep p for specular).
 """
@@ -403,8 +413,10 @@ SEPARABLE SSS KERNELS (Jimenez et al. 2015)
   Each pass: {KERNEL_USAGE}.
     GLSL (#include "kernel_jimenez2015_17.glsl"):
           vec3 sum = KERNEL_JIMENEZ2015_17[0].rgb * texture(colour, uv).rgb;
-          for (int i = 1; i < KERNEL_JIMENEZ2015_17_WIDTH; ++i)
-              sum += KERNEL_JIMENEZ2015_17[i].rgb * texture(colour, uv + KERNEL_JIMENEZ2015_17[i].a * step).rgb;
+          for (int i = 1; i < KERNEL_JIMENEZ2015_17_WIDTH; ++i) {{
+              vec4 k = KERNEL_JIMENEZ2015_17[i];
+              sum += k.rgb * texture(colour, uv + k.a * step).rgb;
+          }}
   Each .glsl/.hlsl file declares <STEM>_WIDTH, <STEM>_HEIGHT and the array <STEM> (the file stem in
   upper case).
 """
@@ -446,8 +458,16 @@ PROFILE
 
 #: The kit, step by step (extend by appending a :class:`KitStep`).
 KIT_STEPS: tuple[KitStep, ...] = (
-    KitStep("pre-integrated LUT, ring", _preintegrated("ring", "preintegrated_ring", ["exr-half", "png16", "ktx2-half", "dds-half"]), _readme_preintegrated),
-    KitStep("pre-integrated LUT, sphere", _preintegrated("sphere", "preintegrated_sphere", ["exr-half", "png16"]), lambda kit: ""),
+    KitStep(
+        "pre-integrated LUT, ring",
+        _preintegrated("ring", "preintegrated_ring", ["exr-half", "png16", "ktx2-half", "dds-half"]),
+        _readme_preintegrated,
+    ),
+    KitStep(
+        "pre-integrated LUT, sphere",
+        _preintegrated("sphere", "preintegrated_sphere", ["exr-half", "png16"]),
+        lambda kit: "",
+    ),
     KitStep("UE4 grey LUT", _bake_ue4, _readme_ue4),
     KitStep("penumbra LUT", _bake_penumbra, _readme_penumbra),
     KitStep("transmittance LUT", _bake_transmittance, _readme_transmittance),

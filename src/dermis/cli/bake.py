@@ -70,7 +70,7 @@ def load_profile_option(name_or_path: str):
     return profile(name_or_path)
 
 
-def resolve_output(path, format_name: str | None, *, kinds=("texture", "table", "shader"), texels: int | None = None):
+def resolve_output(path, format_name: str | None, *, texels: int | None = None):
     """The file to write and its format, checked before any baking.
 
     Parameters
@@ -79,8 +79,6 @@ def resolve_output(path, format_name: str | None, *, kinds=("texture", "table", 
         ``-o``; a path without a suffix takes the format's extension.
     format_name : str or None
         ``--format``; None means "from the suffix".
-    kinds : tuple of str
-        Format kinds this subcommand can write.
     texels : int, optional
         Texels of the result, to refuse shader-constant output that would be too large.
 
@@ -110,8 +108,6 @@ def resolve_output(path, format_name: str | None, *, kinds=("texture", "table", 
             )
         if not path.suffix:
             path = path.with_name(path.name + fmt.extension)
-    if fmt.kind not in kinds:
-        raise DermisError(f"this bake cannot be written as {fmt.name}; use one of {', '.join(FORMAT_CHOICES)} that fits")
     if fmt.kind == "shader" and texels is not None and texels > MAX_ARRAY_ELEMENTS:
         raise DermisError(
             f"{texels} texels is too many for a {fmt.name} constant array (at most {MAX_ARRAY_ELEMENTS}); "
@@ -214,7 +210,7 @@ def output_option(func):
 def kappa_max_option(func):
     """``--kappa-max K`` in 1/mm."""
     return click.option("--kappa-max", type=float, default=0.5, show_default=True,
-                        help="Curvature (1/mm) at the far edge of the last row; 0.5 means radius >= 2 mm.")(func)
+                        help="Curvature (1/mm) at the far edge of the last row; 0.5 means r >= 2 mm.")(func)
 
 
 # --------------------------------------------------------------------------------------- commands
@@ -267,7 +263,7 @@ def penumbra(profile_name, size, max_inverse_width, sharpening, format_name, out
     profile_ = load_profile_option(profile_name)
     path, fmt = resolve_output(output, format_name, texels=width * height)
     with working(f"baking {width}x{height} penumbra LUT"):
-        lut = bake_penumbra(profile_, width, height, max_inverse_width=max_inverse_width, sharpening=sharpening)
+        lut = bake_penumbra(profile_, width, height, max_inverse_width, sharpening)
     meta = penumbra_metadata(profile_, width, height, max_inverse_width, sharpening)
     report(write_baked(path, fmt, lut, meta))
 
@@ -327,10 +323,13 @@ def kernel(profile_name, samples, strength, falloff, radius_mm, format_name, out
         strength_rgb = parse_rgb(strength, "--strength") if strength else CONSTANT_SEPARABLE_SSS_STRENGTH
         falloff_rgb = parse_rgb(falloff, "--falloff") if falloff else CONSTANT_SEPARABLE_SSS_FALLOFF
         result = bake_kernel(samples, strength=strength_rgb, falloff=falloff_rgb)
-        meta = kernel_metadata(result, "Jimenez2015", {"strength": list(strength_rgb), "falloff": list(falloff_rgb)})
+        parameters = {"strength": list(strength_rgb), "falloff": list(falloff_rgb)}
+        meta = kernel_metadata(result, "Jimenez2015", parameters)
     else:
         if falloff is not None:
-            raise DermisError("--falloff shapes the Jimenez kernel only; a profile's kernel takes its width from the profile")
+            raise DermisError(
+                "--falloff shapes the Jimenez kernel only; a profile's kernel takes its width from the profile"
+            )
         profile_ = load_profile_option(profile_name)
         strength_rgb = parse_rgb(strength, "--strength") if strength else (1.0, 1.0, 1.0)
         result = kernel_from_profile(profile_, samples, radius_mm=radius_mm, strength=strength_rgb)

@@ -8,10 +8,8 @@ from __future__ import annotations
 import click
 
 from dermis.errors import DermisError
-from dermis.render.pipeline import MODES, PROBE_MODES
+from dermis.render.pipeline import LUT_GEOMETRIES, MODES, PROBE_MODES
 from dermis.render.scene import CURVATURE_SOURCES, SSS_KERNELS, SSS_TAPS
-
-_LUT_GEOMETRIES = ("ring", "sphere", "penner-book")
 
 
 def _size(text: str) -> tuple[int, int]:
@@ -86,7 +84,7 @@ def _scene_options(function):
         click.option("--size", default=None, help="N or WIDTHxHEIGHT, pixels [render: 512, compare: 256 per frame]."),
         click.option("--profile", "profile_name", default="dEon2007", show_default=True,
                      help="Diffusion profile: registered name or profile .json file."),
-        click.option("--lut-geometry", type=click.Choice(_LUT_GEOMETRIES), default="ring", show_default=True,
+        click.option("--lut-geometry", type=click.Choice(LUT_GEOMETRIES), default="ring", show_default=True,
                      help="Geometry of the pre-integrated LUT."),
         click.option("--exposure", type=float, default=None, help="Exposure in EV (overrides the scene)."),
         click.option("--curvature", type=click.Choice(CURVATURE_SOURCES), default=None,
@@ -133,6 +131,7 @@ def command(scene, mode, output, **options):
     a .gltf/.glb/.obj mesh. Units: mm."""
     from pathlib import Path
 
+    from dermis.profiles import profile as resolve_profile
     from dermis.render.context import renderer_name
     from dermis.render.output import FRAME_SUFFIXES, write_frame
     from dermis.render.pipeline import render_scene
@@ -141,7 +140,8 @@ def command(scene, mode, output, **options):
         raise DermisError(f"-o must end in {' or '.join(FRAME_SUFFIXES)}, got {output}")
     loaded, keywords = _prepare(scene, options, "512")
     result = render_scene(loaded, mode=mode, **keywords)
-    path = write_frame(result, output, metadata={"texture": f"dermis render {loaded.name} --mode {mode}"})
+    description = f"dermis render {loaded.name} --mode {mode} (linear scene radiance before exposure and tone map)"
+    path = write_frame(result, output, metadata={"texture": description, "profile": resolve_profile(keywords["profile"])})
     height, width, _ = result.linear.shape
     click.echo(f"wrote {path} ({width}x{height}, {mode}, {result.timings['total_cpu_ms']:.0f} ms on {renderer_name()})")
 

@@ -53,6 +53,8 @@ MODE_SURFACES = {
 }
 MODES = tuple(MODE_SURFACES)
 PROBE_MODES = ("none", "lambert", "skin-zh")
+#: Geometries of dermis.bake.preintegrated a pre-integrated mode can use (UE4's mode bakes "ue4").
+LUT_GEOMETRIES = ("ring", "sphere", "penner-book")
 
 #: Pre-integrated LUT size (width = N.L samples, height = curvature samples) and range.
 CONSTANT_LUT_WIDTH = 256
@@ -380,7 +382,9 @@ def _material_uniforms(program, material: dict):
         Renderer.set_uniform(program, f"u_{name}", value[0] if len(value) == 1 else value)
 
 
-def _check_options(mode, translucency, probe, size):
+def _check_options(mode, translucency, probe, size, lut_geometry="ring"):
+    if lut_geometry not in LUT_GEOMETRIES:
+        raise DermisError(f"unknown LUT geometry {lut_geometry!r}; use one of {', '.join(LUT_GEOMETRIES)}")
     if mode not in MODE_SURFACES:
         raise DermisError(f"unknown mode {mode!r}; use one of {', '.join(MODES)}")
     if probe not in PROBE_MODES:
@@ -534,7 +538,7 @@ def render(
     """Render one frame with a given renderer; see :func:`render_scene` for the parameters."""
     import moderngl
 
-    width, height = _check_options(mode, translucency, probe, size)
+    width, height = _check_options(mode, translucency, probe, size, lut_geometry)
     if probe != "none" and scene.probe is None:
         raise DermisError(f"scene {scene.name} has no [probe]; use --probe none or add a [probe] table")
     ctx = renderer.ctx

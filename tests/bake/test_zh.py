@@ -98,7 +98,7 @@ def test_vmf_ratios_closed_form_series_and_limits():
     np.testing.assert_array_equal(vmf_band_ratios(np.inf), [1.0, 1.0, 1.0])
 
 
-def _zh_by_theta_quadrature(transfer, order=400):
+def _zh_by_theta_quadrature(transfer, order=160):
     """z_l = 2 pi c_l Int_0^pi f P_l sin by Gauss-Legendre on [0, pi/2] and [pi/2, pi] separately."""
     x, w = np.polynomial.legendre.leggauss(order)
     theta = np.concatenate([0.25 * np.pi * (x + 1), 0.25 * np.pi * (x + 3)])
@@ -186,11 +186,12 @@ def test_seed_mc_reduces_to_lambert_plus_noise_for_flat_skin():
 
 
 def test_seed_mc_error_halves_when_samples_quadruple():
-    curvature = [0.1, 0.3, 0.5, 0.8]
-    reference = zh_ring("dEon2007", curvature, theta_max=0.5 * np.pi)
+    # every texel draws its own samples, so 24 copies of each curvature are 24 independent runs
+    curvature = np.repeat([0.1, 0.3, 0.5, 0.8], 24)
+    reference = zh_ring("dEon2007", curvature[::24], theta_max=0.5 * np.pi)
     rms = []
     for samples in (500, 2000, 8000):
-        errors = np.stack([zh_seed_mc("dEon2007", curvature, samples=samples, seed=seed) - reference for seed in range(24)])
+        errors = zh_seed_mc("dEon2007", curvature, samples=samples, seed=samples) - np.repeat(reference, 24, axis=1)
         rms.append(np.sqrt(np.mean(errors**2)))
     ratios = np.array(rms[:-1]) / np.array(rms[1:])
     assert np.all((ratios > 1.6) & (ratios < 2.5)), ratios

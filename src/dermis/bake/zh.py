@@ -242,10 +242,15 @@ def zh_sphere(profile, curvature) -> np.ndarray:
 
 # ----------------------------------------------------------------------------------- ring
 def _ring_transfer(profile_: Profile, cos_theta: np.ndarray, curvature: np.ndarray) -> np.ndarray:
-    """Penner's ring D at cos(theta) (n, q) for curvatures (n,): shape (n, q, 3)."""
+    """Penner's ring D at cos(theta) (q,) for curvatures (n,): shape (n, q, 3).
+
+    Each distinct curvature is integrated once (repeated texels share the result).
+    """
     from dermis.bake.preintegrated import evaluate_preintegrated
 
-    return evaluate_preintegrated(profile_, cos_theta, curvature[:, None], geometry="ring")
+    unique, inverse = np.unique(curvature, return_inverse=True)
+    values = evaluate_preintegrated(profile_, cos_theta[None, :], unique[:, None], geometry="ring")
+    return values[inverse.reshape(-1)]
 
 
 def _terminator_rule(theta_max: float) -> tuple[np.ndarray, np.ndarray]:
@@ -291,7 +296,7 @@ def zh_ring(profile, curvature, theta_max: float = np.pi) -> np.ndarray:
     if not (0.0 < theta_max <= np.pi):
         raise DermisError(f"theta_max must be in (0, pi], got {theta_max}")
     theta, weights = _terminator_rule(float(theta_max))
-    values = _ring_transfer(profile_, np.broadcast_to(np.cos(theta), (curvature.size, theta.size)), curvature)
+    values = _ring_transfer(profile_, np.cos(theta), curvature)
     return _project_zonal(values, theta, weights)
 
 
@@ -315,7 +320,7 @@ def zh_seed_mc(profile, curvature, samples: int = CONSTANT_SEED_MC_SAMPLES, seed
     samples = _check_samples(samples)
     rng = np.random.default_rng(seed)
     grid = np.linspace(0.0, 0.5 * np.pi, _SEED_MC_TABLE)
-    table = _ring_transfer(profile_, np.broadcast_to(np.cos(grid), (curvature.size, grid.size)), curvature)
+    table = _ring_transfer(profile_, np.cos(grid), curvature)
     result = np.empty((3, curvature.size, 3))
     for row in range(curvature.size):
         theta = rng.uniform(0.0, 0.5 * np.pi, samples)

@@ -100,3 +100,22 @@ def test_non_skin_pixels_are_left_alone(renderer):
     blurred = blur_image(renderer, image, np.full((HEIGHT, WIDTH), DEPTH_MM), mask, kernel, FOV_Y)
     assert np.all(blurred[:, : LINE - 1] == 0.0)
     assert blurred[HEIGHT // 2, LINE + 2, 0] > 0.0
+
+
+def test_ssss_mode_blurs_diffuse_only_and_keeps_its_energy(renderer):
+    """On the sphere, the ssss frame's specular equals lambert's, and its diffuse holds the same
+    light, moved: the total changes by under 3 % (follow-surface and the silhouette lose a little)."""
+    from dermis.profiles import profile
+    from dermis.render.pipeline import render
+    from dermis.render.scene import load_scene
+
+    scene = load_scene("sphere")
+    lambert = render(renderer, scene, "lambert", False, "none", 96, profile("dEon2007"), aovs=True)
+    ssss = render(renderer, scene, "ssss", False, "none", 96, profile("dEon2007"), aovs=True)
+    np.testing.assert_array_equal(ssss.aovs["specular"], lambert.aovs["specular"])
+    before = lambert.aovs["diffuse"].sum(axis=(0, 1))
+    after = ssss.aovs["diffuse"].sum(axis=(0, 1))
+    np.testing.assert_allclose(after, before, rtol=0.03)
+    assert np.abs(ssss.aovs["diffuse"] - lambert.aovs["diffuse"]).max() > 0.01, "the blur must move light"
+    skin = np.abs(ssss.aovs["albedo"][..., 3] - 1.0) < 0.5
+    np.testing.assert_allclose(ssss.linear[skin], (ssss.aovs["diffuse"] + ssss.aovs["specular"])[skin], atol=2e-6)

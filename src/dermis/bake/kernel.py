@@ -219,11 +219,16 @@ def normalised_kernel(samples: int, falloff=CONSTANT_SEPARABLE_SSS_FALLOFF) -> n
     ndarray, shape (samples, 4), float32
         Rows (r, g, b weight, offset), centre tap first (see the module docstring).
     """
+    return _as_kernel(*_normalised_weights(samples, falloff))
+
+
+def _normalised_weights(samples: int, falloff) -> tuple[np.ndarray, np.ndarray]:
+    """Centre-first float64 weights (samples, 3), each channel summing to 1, and offsets (samples,)."""
     falloff = _falloff(falloff)
     offsets = kernel_offsets(samples)
     weights = separable_profile_Jimenez2015(offsets, falloff) * _trapezoid_widths(offsets)[:, None]
     weights /= weights.sum(axis=0)
-    return _as_kernel(_centre_first(weights), _centre_first(offsets))
+    return _centre_first(weights), _centre_first(offsets)
 
 
 def bake_kernel(
@@ -266,25 +271,18 @@ def bake_kernel(
     ((11, 4), 0.0)
     """
     strength = _strength(strength)
-    unit = normalised_kernel(samples, falloff).astype(np.float64)
-    return _as_kernel(_apply_strength(unit[:, :3], strength), unit[:, 3])
+    weights, offsets = _normalised_weights(samples, falloff)
+    return _as_kernel(_apply_strength(weights, strength), offsets)
 
 
 # --------------------------------------------------------------------------------------- any profile
-def _resolve(profile_) -> Profile:
-    profile_ = resolve_profile(profile_)
-    if not isinstance(profile_, Profile):
-        raise DermisError(f"expected a diffusion profile, got {type(profile_).__name__}")
-    return profile_
-
-
 def default_radius(profile_) -> float:
     """Default half-width (mm) of :func:`kernel_from_profile`'s kernel.
 
     The radius inside which 99 % of the widest channel's reflectance exits. A disc of that radius
     lies inside the strip |x| < radius, so the 1-D marginal keeps at least as large a share.
     """
-    profile_ = _resolve(profile_)
+    profile_ = resolve_profile(profile_)
     return float(np.max(profile_.inverse_cdf(CONSTANT_DEFAULT_RADIUS_ENERGY)))
 
 
@@ -344,7 +342,7 @@ def kernel_from_profile(
 
     Offsets follow :func:`kernel_offsets` scaled so that the outermost taps sit at ``radius_mm``.
     """
-    profile_ = _resolve(profile_)
+    profile_ = resolve_profile(profile_)
     samples = _kernel_samples(samples)
     strength = _strength(strength)
     if radius_mm is None:
@@ -408,7 +406,7 @@ def burley_disk_samples(profile_, count: int, channel: int | None = None) -> np.
     the summed weights; :func:`burley_disk_weights` gives those weights precomputed. Rotate the
     pattern per pixel (and let TAA average) to turn banding into noise [3]_.
     """
-    profile_ = _resolve(profile_)
+    profile_ = resolve_profile(profile_)
     count = _sample_count(count, 1, CONSTANT_DISK_MAX_SAMPLES, "disk sample count")
     channel = _sampled_channel(profile_, channel)
     u = (np.arange(count) + 0.5) / count
@@ -437,7 +435,7 @@ def burley_disk_weights(profile_, samples) -> np.ndarray:
     -------
     ndarray, shape (count, 3), float32
     """
-    profile_ = _resolve(profile_)
+    profile_ = resolve_profile(profile_)
     samples = np.asarray(samples, dtype=np.float64)
     if samples.ndim != 2 or samples.shape[1] != 4 or samples.shape[0] == 0:
         raise DermisError(f"disk samples must have shape (count, 4), got {samples.shape}")

@@ -142,3 +142,15 @@ def test_rejects_bad_input():
         random_walk_sphere(CHEAP, 1.0, bins=2)
     with pytest.raises(DermisError):
         random_walk_sphere(42, 1.0)
+
+
+def test_ball_jumps_give_the_plain_walk_answer():
+    # High albedo, a sphere 12 mean free paths across: most collisions are deep enough to jump.
+    medium = Medium(sigma_s=[0.995, 0.98, 0.9], sigma_a=[0.005, 0.02, 0.1])
+    plain = random_walk_sphere(medium, 12.0, photons=40_000, seed=1, bins=12, accelerate=False)
+    fast = random_walk_sphere(medium, 12.0, photons=40_000, seed=2, bins=12, accelerate=True)
+    lit = plain.counts > 50
+    z = (fast.exitance - plain.exitance)[lit] / np.hypot(fast.stderr, plain.stderr)[lit]
+    assert np.sqrt(np.mean(z ** 2)) < 1.6 and np.abs(z).max() < 4.5
+    sigma = np.sqrt(plain.reflectance * (1.0 - plain.reflectance) / 40_000)
+    assert np.all(np.abs(fast.reflectance - plain.reflectance) < 4.5 * np.sqrt(2.0) * sigma)

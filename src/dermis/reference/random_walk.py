@@ -25,6 +25,18 @@ reflectance (exiting over incident power), so that it integrates over the sphere
 power, like the normalised diffusion answer and the LUTs: the comparison then measures transport,
 not albedo. Diffuse radiance = albedo / pi * normalised.
 
+Acceleration. Skin albedos near 1 make walks of hundreds of collisions, most of them deep inside.
+After a scattering at depth (distance to the surface) of at least R mean free paths, the rest of
+the walk until it first leaves the ball of radius R around that point does not depend on anything
+outside the ball, so it is replaced by one draw from a table of such exits (recorded once, with
+unit mean free path: exit point uniform on the ball by symmetry, the flight's direction relative to
+the outward normal there, and the number n of scatterings inside, which the photon survives with
+probability alpha^n through its geometric absorption count). The flight continues from the exit
+point (free paths are memoryless). Balls of :data:`JUMP_RADII_MFP` mean free paths are used, the
+largest that fits. The tables are a fixed Monte Carlo sample of :data:`JUMP_TABLE_SIZE` exits per
+radius; their own sampling error is shared by every photon and does not fall with N, but is far
+below the per-bin noise of any practical run (the tests compare with the plain walk).
+
 Photons run in fixed batches of :data:`BATCH_PHOTONS`, each seeded from (seed, channel, batch) by
 NumPy's ``SeedSequence``, so a result depends only on the seed and the photon count.
 
@@ -37,6 +49,8 @@ References
    8.2 (dielectric Fresnel equations, eq. 8.4, 8.5) and 15.2 (sampling free paths).
 .. [3] Marsaglia, G. (1972). Choosing a point from the surface of a sphere. Annals of Mathematical
    Statistics 43(2), 645-646.
+.. [4] Duff, T., Burgess, J., Christensen, P., Hery, C., Kensler, A., Liani, M., Villemin, R.
+   (2017). Building an orthonormal basis, revisited. Journal of Computer Graphics Techniques 6(1).
 """
 
 from __future__ import annotations
@@ -61,6 +75,15 @@ MAX_EVENTS = 1_000_000
 #: Number of azimuth sectors about the light axis in which exits are also counted (a symmetry check).
 AZIMUTH_SECTORS = 8
 
+#: Radii (in mean free paths) of the balls the accelerated walk jumps across.
+JUMP_RADII_MFP = (2.0, 4.0, 8.0, 16.0)
+
+#: Recorded ball exits per radius.
+JUMP_TABLE_SIZE = 32768
+
+#: Seed of the ball-exit tables (fixed, so a result depends only on the walk's own seed).
+JUMP_TABLE_SEED = 20160724
+
 #: Number of angular bins used by default.
 DEFAULT_BINS = 256
 
@@ -78,14 +101,58 @@ def _fresnel_dielectric(cos_i, eta_i, eta_t):
     return 0.5 * (r_s * r_s + r_p * r_p), cos_t
 
 
+@numba.njit(cache=True, fastmath=True, inline="always")
+def _isotropic():
+    """Uniform unit vector by Marsaglia's disc rejection [3]_: no trigonometry."""
+    while True:
+        u = 2.0 * np.random.random() - 1.0
+        v = 2.0 * np.random.random() - 1.0
+        q = u * u + v * v
+        if q < 1.0:
+            break
+    root = 2.0 * np.sqrt(1.0 - q)
+    return u * root, v * root, 1.0 - 2.0 * q
+
+
 @numba.njit(cache=True, fastmath=True)
-def _walk_batch(photons, seed, radius, sigma_t, albedo, eta, bins, max_events, counts, sectors, stats):
+def _ball_exit_table(radius_mfp, samples, seed, collisions, cosines):
+    """First exits of isotropic random flights (unit mean free path) from a ball's centre.
+
+    Fills ``collisions`` (samples,) with the number of scatterings inside the ball and ``cosines``
+    with the cosine between the flight direction at the crossing and the outward normal there.
+    """
+    np.random.seed(seed)
+    for index in range(samples):
+        px, py, pz = 0.0, 0.0, 0.0
+        dx, dy, dz = _isotropic()
+        scatterings = 0
+        while True:
+            free_path = -np.log(1.0 - np.random.random())
+            pd = px * dx + py * dy + pz * dz
+            pp = px * px + py * py + pz * pz
+            s_exit = -pd + np.sqrt(max(0.0, pd * pd - (pp - radius_mfp * radius_mfp)))
+            if free_path >= s_exit:
+                px, py, pz = px + s_exit * dx, py + s_exit * dy, pz + s_exit * dz
+                collisions[index] = scatterings
+                cosines[index] = (px * dx + py * dy + pz * dz) / radius_mfp
+                break
+            px, py, pz = px + free_path * dx, py + free_path * dy, pz + free_path * dz
+            scatterings += 1
+            dx, dy, dz = _isotropic()
+
+
+@numba.njit(cache=True, fastmath=True)
+def _walk_batch(photons, seed, radius, sigma_t, albedo, eta, bins, max_events, jump_radii,
+                jump_collisions, jump_cosines, counts, sectors, stats):
     """Trace ``photons`` photons of one channel; add exits to ``counts`` (bins,), ``sectors``
     (azimuth about L, (AZIMUTH_SECTORS,)) and ``stats`` (6,).
 
     Frame: the light travels along -z (L = +z); the sphere is centred at the origin. The batch
     seeds the generator of the thread that runs it, so its result does not depend on scheduling.
+    ``jump_radii`` (k,) in mean free paths, ascending, with tables (k, m) from
+    :func:`_ball_exit_table`; an empty array turns the jumps off.
     """
+    table_size = jump_collisions.shape[1]
     np.random.seed(seed)
     for _ in range(photons):
         # Uniform on the projected disc, onto the lit hemisphere.
@@ -125,15 +192,39 @@ def _walk_batch(photons, seed, radius, sigma_t, albedo, eta, bins, max_events, c
                     stats[3] += 1
                     break
                 scatterings_left -= 1.0
-                # Uniform direction by Marsaglia's disc rejection [3]_: no trigonometry.
-                while True:
-                    u = 2.0 * np.random.random() - 1.0
-                    v = 2.0 * np.random.random() - 1.0
-                    q = u * u + v * v
-                    if q < 1.0:
+                depth = (radius - np.sqrt(px * px + py * py + pz * pz)) * sigma_t
+                level = jump_radii.size - 1
+                while level >= 0 and jump_radii[level] > depth:
+                    level -= 1
+                if level < 0:
+                    dx, dy, dz = _isotropic()
+                else:
+                    # Jump to where the walk first leaves the largest ball that fits inside.
+                    entry = min(table_size - 1, int(np.random.random() * table_size))
+                    inside = jump_collisions[level, entry]
+                    if inside > scatterings_left:
+                        stats[3] += 1
                         break
-                root = 2.0 * np.sqrt(1.0 - q)
-                dx, dy, dz = u * root, v * root, 1.0 - 2.0 * q
+                    scatterings_left -= inside
+                    events += int(inside)
+                    stats[5] += int(inside)
+                    ux, uy, uz = _isotropic()
+                    step = jump_radii[level] / sigma_t
+                    px, py, pz = px + step * ux, py + step * uy, pz + step * uz
+                    # Direction at angle acos(c) from the normal u; orthonormal basis of
+                    # Duff et al. [4]_.
+                    c = jump_cosines[level, entry]
+                    sine = np.sqrt(max(0.0, 1.0 - c * c))
+                    phi = 2.0 * np.pi * np.random.random()
+                    sign = 1.0 if uz >= 0.0 else -1.0
+                    a = -1.0 / (sign + uz)
+                    b = ux * uy * a
+                    e1x, e1y, e1z = 1.0 + sign * ux * ux * a, sign * b, -sign * ux
+                    e2x, e2y, e2z = b, sign + uy * uy * a, -uy
+                    cp, sp = sine * np.cos(phi), sine * np.sin(phi)
+                    dx = c * ux + cp * e1x + sp * e2x
+                    dy = c * uy + cp * e1y + sp * e2y
+                    dz = c * uz + cp * e1z + sp * e2z
             else:
                 px, py, pz = px + s_exit * dx, py + s_exit * dy, pz + s_exit * dz
                 norm = np.sqrt(px * px + py * py + pz * pz)
@@ -159,11 +250,36 @@ def _walk_batch(photons, seed, radius, sigma_t, albedo, eta, bins, max_events, c
 
 
 @numba.njit(cache=True, parallel=True)
-def _walk_batches(sizes, seeds, radius, sigma_t, albedo, eta, bins, max_events, counts, sectors, stats):
+def _walk_batches(sizes, seeds, radius, sigma_t, albedo, eta, bins, max_events, jump_radii,
+                  jump_collisions, jump_cosines, counts, sectors, stats):
     """Run independent batches in parallel: row b of ``counts``, ``sectors`` and ``stats``."""
     for batch in numba.prange(sizes.size):
         _walk_batch(sizes[batch], seeds[batch], radius, sigma_t, albedo, eta, bins, max_events,
-                    counts[batch], sectors[batch], stats[batch])
+                    jump_radii, jump_collisions, jump_cosines, counts[batch], sectors[batch], stats[batch])
+
+
+_JUMP_TABLES: dict = {}
+
+
+def jump_tables() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Ball-exit tables of the accelerated walk (computed once per process, fixed seed).
+
+    Returns
+    -------
+    radii : ndarray, shape (k,)
+        Ball radii in mean free paths (:data:`JUMP_RADII_MFP`).
+    collisions, cosines : ndarray, shape (k, JUMP_TABLE_SIZE)
+        Scatterings inside the ball and exit cosine of each recorded flight.
+    """
+    if not _JUMP_TABLES:
+        radii = np.array(JUMP_RADII_MFP, dtype=np.float64)
+        collisions = np.zeros((radii.size, JUMP_TABLE_SIZE))
+        cosines = np.zeros((radii.size, JUMP_TABLE_SIZE))
+        for level, radius in enumerate(radii):
+            _ball_exit_table(radius, JUMP_TABLE_SIZE, _batch_seed(JUMP_TABLE_SEED, level, 0),
+                             collisions[level], cosines[level])
+        _JUMP_TABLES["tables"] = (radii, collisions, cosines)
+    return _JUMP_TABLES["tables"]
 
 
 @dataclass(frozen=True)
@@ -259,7 +375,8 @@ def _batch_seed(seed: int, channel: int, batch: int) -> int:
 
 
 def random_walk_sphere(medium, radius_mm, photons: int = 200_000, seed: int = 0, bins: int = DEFAULT_BINS,
-                       eta: float = 1.4, progress: Callable[[int, int], None] | None = None) -> RandomWalkResult:
+                       eta: float = 1.4, accelerate: bool = True,
+                       progress: Callable[[int, int], None] | None = None) -> RandomWalkResult:
     """Random-walk subsurface exitance of a sphere under a directional light of unit irradiance.
 
     Parameters
@@ -277,6 +394,9 @@ def random_walk_sphere(medium, radius_mm, photons: int = 200_000, seed: int = 0,
         Angular bins over theta in [0, pi], 8 .. 65536.
     eta : float
         Relative refractive index used when ``medium`` is a profile (a :class:`Medium` carries its own).
+    accelerate : bool
+        Jump across balls that lie wholly inside the medium (see the module notes); the same
+        answer in distribution, several times faster for albedos near 1.
     progress : callable(step, total), optional
         Called after each RGB channel (total = 3).
 
@@ -301,6 +421,7 @@ def random_walk_sphere(medium, radius_mm, photons: int = 200_000, seed: int = 0,
         raise DermisError(f"bins must lie in 8 .. 65536, got {bins}")
     if seed < 0:
         raise DermisError(f"seed must be >= 0, got {seed}")
+    jumps = jump_tables() if accelerate else (np.zeros(0), np.zeros((0, 1)), np.zeros((0, 1)))
     batches = -(-photons // BATCH_PHOTONS)
     sizes = np.minimum(BATCH_PHOTONS, photons - BATCH_PHOTONS * np.arange(batches)).astype(np.int64)
     counts = np.zeros((3, bins), dtype=np.int64)
@@ -313,7 +434,7 @@ def random_walk_sphere(medium, radius_mm, photons: int = 200_000, seed: int = 0,
         batch_stats = np.zeros((batches, 6), dtype=np.int64)
         _walk_batches(sizes, seeds, radius, float(medium.sigma_t[channel]),
                       float(medium.single_scattering_albedo[channel]), medium.eta, bins, MAX_EVENTS,
-                      batch_counts, batch_sectors, batch_stats)
+                      *jumps, batch_counts, batch_sectors, batch_stats)
         counts[channel], sectors[channel] = batch_counts.sum(axis=0), batch_sectors.sum(axis=0)
         stats[channel] = batch_stats.sum(axis=0)
         if progress is not None:

@@ -1,6 +1,7 @@
 """Tests of ``dermis bake`` (dermis.cli.bake) through the CLI entry point."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -183,6 +184,14 @@ ERROR_CASES = {
     "kit bad size": ["kit", "--size", "0x4", "-o", "{out}/kit"],
     "kit unknown profile": ["kit", "--profile", "nope", "-o", "{out}/kit"],
 }
+
+
+@pytest.mark.skipif(not Path("/proc/self").is_dir(), reason="needs Linux /proc, where nobody can create files")
+@pytest.mark.parametrize("argv", [["kernel", "-o", "/proc/k.json"], ["kit", "--size", "4x4", "-o", "/proc/kit"]])
+def test_unwritable_place_is_one_line_exit_2(capsys, argv):
+    code, out, err = run(capsys, *argv)
+    assert code == 2 and len(err.splitlines()) == 1 and err.startswith("dermis: error: cannot "), err
+    assert not Path(argv[-1]).exists()
 
 
 @pytest.mark.parametrize("case", sorted(ERROR_CASES))

@@ -340,7 +340,9 @@ def kernel_from_profile(
     trapezoid rule's widths do) rather than K at the tap times the width: the same for smooth
     profiles, and finite for Burley's profile, whose K diverges logarithmically at 0.
 
-    Offsets follow :func:`kernel_offsets` scaled so that the outermost taps sit at ``radius_mm``.
+    Offsets follow :func:`kernel_offsets` scaled so that the outermost taps sit at ``radius_mm``;
+    the shader scales them by its width over the linear depth into texture units (see the module
+    notes), with a width of 1 meaning the profile's own millimetres.
     """
     profile_ = resolve_profile(profile_)
     samples = _kernel_samples(samples)

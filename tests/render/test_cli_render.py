@@ -100,7 +100,7 @@ def test_scene_file_errors(tmp_path):
         ({"mode": "phong"}, "unknown mode"),
         ({"probe": "sh9"}, "unknown probe mode"),
         ({"translucency": "yes"}, "True or False"),
-        ({"size": (0, 16)}, "1..8192"),
+        ({"size": (0, 16)}, "1..4096"),
         ({"size": "big"}, "size must be"),
         ({"profile": "nobody"}, "unknown profile"),
         ({"scene": "castle"}, "unknown scene"),

@@ -13,8 +13,8 @@ from dermis.render.material import MATERIAL_PARAMETERS, material_uniform_block, 
 from dermis.render.pipeline import MODE_SURFACES
 from dermis.render.shader_source import assemble, hlsl_names, assemble_hlsl, read_shader, resolve_includes, shader_names
 
-VALIDATOR = shutil.which("glslangValidator")
-needs_validator = pytest.mark.skipif(VALIDATOR is None, reason="glslangValidator is not installed")
+#: glslangValidator comes with Debian's glslang-tools, which scripts/setup.sh installs.
+VALIDATOR = shutil.which("glslangValidator") or "glslangValidator"
 
 #: Slot fillings each program is compiled with (every value each slot takes in the pipeline).
 _PROGRAM_VARIANTS = {
@@ -47,7 +47,6 @@ def _units():
             yield name, {}, {}
 
 
-@needs_validator
 @pytest.mark.parametrize("target", ["330", "es300"])
 def test_every_glsl_file_compiles(target, tmp_path):
     compiled = 0
@@ -59,7 +58,6 @@ def test_every_glsl_file_compiles(target, tmp_path):
     assert compiled >= 20
 
 
-@needs_validator
 def test_every_hlsl_file_compiles(tmp_path):
     names = hlsl_names()
     assert {"surface_lambert.hlsl", "surface_preintegrated.hlsl", "common_translucency.hlsl"} <= set(names)
@@ -67,7 +65,6 @@ def test_every_hlsl_file_compiles(tmp_path):
         _validate(assemble_hlsl(name, stub_main=True), "frag", tmp_path, hlsl=True)
 
 
-@needs_validator
 def test_validator_rejects_a_broken_shader(tmp_path):
     """The compile tests can fail: a type error is reported."""
     with pytest.raises(AssertionError):

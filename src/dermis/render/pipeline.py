@@ -56,6 +56,8 @@ PROBE_MODES = ("none", "lambert", "skin-zh")
 #: Geometries of dermis.bake.preintegrated a pre-integrated mode can use (UE4's mode bakes "ue4").
 LUT_GEOMETRIES = ("ring", "sphere", "penner-book")
 
+#: Largest image side, pixels (nine float32 RGBA targets: 2.4 GB at 4096 x 4096).
+CONSTANT_MAX_SIZE = 4096
 #: Pre-integrated LUT size (width = N.L samples, height = curvature samples) and range.
 CONSTANT_LUT_WIDTH = 256
 CONSTANT_LUT_HEIGHT = 128
@@ -197,10 +199,15 @@ class Renderer:
         return texture
 
     def targets(self, width: int, height: int) -> dict:
-        """The frame's render targets at this size (cached)."""
+        """The frame's render targets at this size (only the latest size is kept)."""
         key = (width, height)
         if key not in self._targets:
             import moderngl
+
+            for old in self._targets.values():
+                for resource in old.values():
+                    resource.release()
+            self._targets.clear()
 
             ctx = self.ctx
             size = (width, height)
@@ -397,8 +404,8 @@ def _check_options(mode, translucency, probe, size, lut_geometry="ring"):
         width, height = (int(v) for v in size)
     except (TypeError, ValueError):
         raise DermisError(f"size must be N or (width, height) in pixels, got {size!r}") from None
-    if not (1 <= width <= 8192 and 1 <= height <= 8192):
-        raise DermisError(f"image size must be 1..8192 pixels per side, got {width} x {height}")
+    if not (1 <= width <= CONSTANT_MAX_SIZE and 1 <= height <= CONSTANT_MAX_SIZE):
+        raise DermisError(f"image size must be 1..{CONSTANT_MAX_SIZE} pixels per side, got {width} x {height}")
     return width, height
 
 

@@ -20,7 +20,7 @@ import math
 
 import numba
 import numpy as np
-from scipy.special import i0e, ive
+from scipy.special import i0e, i1e
 
 from dermis.bake._quadrature import ChebyshevCumulative, graded_breaks
 from dermis.bake._quadrature_series import bessel_ratios, clamped_cosine_fourier
@@ -128,7 +128,7 @@ def ring_lobe_mass(k: np.ndarray, variances: np.ndarray) -> np.ndarray:
 
 def first_moment(k: np.ndarray) -> np.ndarray:
     """I_1(k) / I_0(k): what a von Mises lobe leaves of cos, i.e. D = A1 saturate(N.L) far from the terminator."""
-    return ive(1, k) / ive(0, k)
+    return i1e(k) / i0e(k)
 
 
 def ring_series_coefficients(k: np.ndarray) -> np.ndarray:

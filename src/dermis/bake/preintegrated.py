@@ -150,8 +150,8 @@ def _gaussian_lobes(geometry: str, variances: np.ndarray, weights: np.ndarray, r
         return mixed, np.where(large, k, SERIES_LIMIT), lobe_weight
     ring_k, ring_weight = sphere_window_lobes(np.where(large, k, SERIES_LIMIT))  # (R, n, q)
     window_weight = lobe_weight[:, :, None, :] * ring_weight[..., None]
-    rows = radius.size
-    return mixed, ring_k.reshape(rows, -1), window_weight.reshape(rows, -1, 3)
+    lobes = ring_k.shape[1] * ring_k.shape[2]
+    return mixed, ring_k.reshape(radius.size, lobes), window_weight.reshape(radius.size, lobes, 3)
 
 
 def _gaussian_grid(geometry: str, variances, weights, mu: np.ndarray, radius: np.ndarray, out: np.ndarray) -> None:
@@ -261,6 +261,7 @@ def evaluate_preintegrated(profile, n_dot_l, curvature, geometry: str = "ring") 
             row = np.empty((1, members.size, 3))
             _general_rows(profile_, base, flat_mu[members], np.array([value]), row)
             result[members] = row[0]
+    np.clip(result, 0.0, 1.0, out=result)
     if geometry == "ue4":
         result = _to_ue4(result, flat_mu)
     return result.reshape(mu.shape + (result.shape[-1],))
@@ -306,6 +307,10 @@ def bake_preintegrated(profile, width: int, height: int, geometry: str = "ring",
         _gaussian_grid(base, variances, weights, mu, 1.0 / curvature, table)
     else:
         _general_rows(profile_, base, mu, curvature, table)
+    # D lies in [0, 1] and is non-decreasing in N.L for every geometry; make the texture exactly
+    # so against the ~1e-17 rounding of the series in deep shadow.
+    np.clip(table, 0.0, 1.0, out=table)
+    np.maximum.accumulate(table, axis=1, out=table)
     if geometry == "ue4":
         table = _to_ue4(table, mu)
     return np.ascontiguousarray(table, dtype=np.float32)

@@ -112,10 +112,11 @@ NARROW_AND_WIDE = [
 @pytest.mark.parametrize("item", NARROW_AND_WIDE, ids=lambda p: p.name)
 def test_generic_line_integral_matches_gaussian_closed_form(item):
     # The closed form is the sum of 1-D Gaussians exp(-c^2/2v)/sqrt(2 pi v), typed here again.
-    c = np.geomspace(1e-4, 8.0, 120)
+    # Out to 20 mm, deep into the tails (values down to 1e-290), where the integrand is narrow in u.
+    c = np.geomspace(1e-4, 20.0, 160)
     v, w = item.gaussians
     expected = (np.exp(-(c[:, None] ** 2) / (2 * v)) / np.sqrt(2 * np.pi * v)) @ w
-    keep = expected > 1e-200
+    keep = expected > 1e-290
     numeric = Profile.line_integrated(item, c)
     np.testing.assert_allclose(numeric[keep], expected[keep], rtol=1e-9)
 
@@ -135,7 +136,7 @@ def test_generic_cdf_and_inverse_match_gaussian_closed_form(item):
 @pytest.mark.parametrize("name", ["burley-hdrp", "burley-ue4", "jensen-skin1", "jensen-skin2"])
 def test_generic_line_integral_matches_closed_forms(name):
     item = dermis.profile(name)
-    c = np.geomspace(1e-3, 10.0, 60)
+    c = np.geomspace(1e-3, 40.0, 80)
     np.testing.assert_allclose(Profile.line_integrated(item, c), item.line_integrated(c), rtol=1e-9)
 
 

@@ -17,7 +17,8 @@ profiles that are smooth between their :meth:`Profile.breakpoints`:
   1e-9 of the support radius for 1e-30 up to it, so a lobe of any width between those scales is
   resolved;
 * the line integral substitutes y = c sinh(u) and splits u into panels no wider than 1, which
-  follow the profile's exponential or Gaussian fall-off on a logarithmic scale in r;
+  follow the profile's exponential or Gaussian fall-off on a logarithmic scale in r, plus panels
+  graded towards u = 0 for lines far out in the tail;
 * the inverse CDF is a safeguarded Newton iteration inside the panel that brackets the root.
 """
 
@@ -37,8 +38,11 @@ _PANEL_ORDER = 20
 _RADIAL_RATIO = 1.25
 _RADIAL_START = 1e-9
 
-#: Widest panel (in u, where y = c sinh u) of the numerical line integral.
+#: Widest panel (in u, where y = c sinh u) of the numerical line integral, and extra panel edges
+#: near u = 0: far out in a profile's tail (c much larger than its width w) the integrand near u = 0
+#: is about exp(-c u^2 / 2w) or exp(-c^2 u^2 / 2w^2), narrower than a uniform panel.
 _LINE_PANEL_WIDTH = 1.0
+_LINE_GRADED_EDGES = np.array([0.01, 0.02, 0.05, 0.1, 0.2, 0.5])
 
 #: Fraction of the total reflectance that the line integral may leave beyond its range.
 _TAIL_TOLERANCE = 1e-15
@@ -154,7 +158,7 @@ class Profile(ABC):
         The default substitutes y = c sinh(u), which turns the integrand into the smooth
         ``c cosh(u) R(c cosh(u))`` and removes the 1/r singularity some profiles have at r = 0,
         then integrates u from 0 to acosh((c + r_s) / c), r_s the support radius for 1e-15, on
-        panels no wider than 1 that also split at the profile's breakpoints.
+        panels no wider than 1, graded towards u = 0, that also split at the profile's breakpoints.
 
         Parameters
         ----------
@@ -177,10 +181,12 @@ class Profile(ABC):
             u_max = np.arccosh((distance + reach) / distance)  # (m, 1)
             panels = int(np.ceil(float(np.max(u_max)) / _LINE_PANEL_WIDTH))
             uniform = u_max * np.linspace(0.0, 1.0, panels + 1)  # (m, p + 1)
-            # Breakpoints inside the line's reach become panel edges; the rest collapse to empty
-            # panels at u = 0 or u = u_max.
+            # Breakpoints inside the line's reach become panel edges, as do the graded edges; the
+            # rest collapse to empty panels at u = 0 or u = u_max.
             split = np.arccosh(np.maximum(breaks[None, :] / distance, 1.0))
-            edges = np.sort(np.concatenate([uniform, np.minimum(split, u_max)], axis=1), axis=1)
+            graded = np.broadcast_to(_LINE_GRADED_EDGES, (distance.size, _LINE_GRADED_EDGES.size))
+            extra = np.minimum(np.concatenate([split, graded], axis=1), u_max)
+            edges = np.sort(np.concatenate([uniform, extra], axis=1), axis=1)
             lo, width = edges[:, :-1], np.diff(edges, axis=1)  # (m, panels)
             u = lo[..., None] + width[..., None] * nodes  # (m, panels, q)
             radius = distance[..., None] * np.cosh(u)

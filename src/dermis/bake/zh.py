@@ -34,8 +34,9 @@ Methods
     [0, pi/2] per texel, z_l = (pi/2 / N) sum 2 pi D(theta) Y_l0(theta) sin(theta), D the ring
     geometry. It misses the light that wraps past 90 degrees (a bias) and has 1/sqrt(N) noise. One
     set of samples serves the three bands and channels of a texel; D at the samples is read by
-    linear interpolation from 2049 exact values on [0, pi/2] (interpolation error < 1e-6, far below
-    the noise). As kappa -> 0 it tends to Lambert plus noise, Lambert having no part past 90 degrees.
+    linear interpolation from 2049 exact values on [0, pi/2] (pointwise error below 7e-6, largest at
+    the terminator of nearly flat skin; the noise at 30000 samples is about 4e-3 RMS). As
+    kappa -> 0 it tends to Lambert plus noise, Lambert having no part past 90 degrees.
 
 Texture layout (:func:`write_zh_lut`): width x 3 texels, RGB; row l is band l and holds the band
 factor z_l / z_l(Lambert) (1 for flat skin; in [0, 1] for ``"sphere"``, so 16-bit PNG holds it
@@ -83,9 +84,16 @@ _SERIES_TERMS = 16
 #: Kernel tail (fraction of the total reflectance) that the quadrature may ignore.
 _SUPPORT_TOLERANCE = 1e-13
 
-#: Gauss-Legendre nodes per panel and panels per graded interval of the quadratures.
+#: Gauss-Legendre nodes per panel and panels per graded interval of the chord quadrature.
 _NODES_PER_PANEL = 16
 _GRADED_PANELS = 40
+
+#: The theta rule of ``"ring"``: panels per side of the terminator, nodes per panel, and the
+#: smallest panel as a fraction of pi/2 (the terminator bend is >= 8e-6 rad wide for d'Eon's
+#: narrowest lobe at 1e-4/mm; this rule agrees with one of 4x the nodes to 1e-13).
+_TERMINATOR_PANELS = 16
+_TERMINATOR_NODES = 10
+_TERMINATOR_SMALLEST = 1e-6
 
 #: theta samples (on [0, pi/2]) of the exact ring D that ``"seed-mc"`` interpolates.
 _SEED_MC_TABLE = 2049
@@ -117,12 +125,12 @@ def _check_samples(samples) -> int:
     return int(samples)
 
 
-def _gauss_legendre_panels(edges: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _gauss_legendre_panels(edges: np.ndarray, order: int = _NODES_PER_PANEL) -> tuple[np.ndarray, np.ndarray]:
     """Nodes and weights of composite Gauss-Legendre on the panels between ``edges`` (..., p + 1).
 
-    Returns arrays of shape (..., p * _NODES_PER_PANEL).
+    Returns arrays of shape (..., p * order).
     """
-    x, w = np.polynomial.legendre.leggauss(_NODES_PER_PANEL)
+    x, w = np.polynomial.legendre.leggauss(order)
     lo, hi = edges[..., :-1, None], edges[..., 1:, None]
     half = 0.5 * (hi - lo)
     nodes = lo + half * (x + 1.0)
@@ -131,9 +139,9 @@ def _gauss_legendre_panels(edges: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return nodes.reshape(shape), weights.reshape(shape)
 
 
-def _graded_edges(extent: np.ndarray, smallest: float = 1e-9) -> np.ndarray:
+def _graded_edges(extent: np.ndarray, smallest: float = 1e-9, panels: int = _GRADED_PANELS) -> np.ndarray:
     """Panel edges on [0, extent] graded geometrically towards 0, shape extent.shape + (panels + 1,)."""
-    grading = np.concatenate([[0.0], np.geomspace(smallest, 1.0, _GRADED_PANELS)])
+    grading = np.concatenate([[0.0], np.geomspace(smallest, 1.0, panels)])
     return np.asarray(extent)[..., None] * grading
 
 
@@ -259,12 +267,12 @@ def _terminator_rule(theta_max: float) -> tuple[np.ndarray, np.ndarray]:
     The ring D of flat-ish skin bends sharply at the terminator (over about sqrt(v) / r radians),
     so the panels shrink geometrically towards pi/2 from both sides.
     """
-    below = 0.5 * np.pi - _graded_edges(np.array(0.5 * np.pi), smallest=1e-10)[::-1]
-    edges = below
+    grading = dict(smallest=_TERMINATOR_SMALLEST, panels=_TERMINATOR_PANELS)
+    edges = 0.5 * np.pi - _graded_edges(np.array(0.5 * np.pi), **grading)[::-1]
     if theta_max > 0.5 * np.pi:
-        above = 0.5 * np.pi + _graded_edges(np.array(theta_max - 0.5 * np.pi), smallest=1e-10)
-        edges = np.concatenate([below, above[1:]])
-    return _gauss_legendre_panels(edges)
+        above = 0.5 * np.pi + _graded_edges(np.array(theta_max - 0.5 * np.pi), **grading)
+        edges = np.concatenate([edges, above[1:]])
+    return _gauss_legendre_panels(edges, _TERMINATOR_NODES)
 
 
 def _project_zonal(values: np.ndarray, theta: np.ndarray, weights: np.ndarray) -> np.ndarray:

@@ -21,16 +21,9 @@ from pathlib import Path
 
 import click
 
+from dermis.bake.preintegrated import GEOMETRIES, MAXIMUM_SIZE
 from dermis.errors import DermisError
-
-#: Largest texture side accepted by ``--size``, texels.
-MAXIMUM_SIZE = 8192
-
-#: Geometries of ``dermis bake preintegrated``.
-GEOMETRIES = ("ring", "sphere", "penner-book", "ue4")
-
-#: Choices of ``--format`` (short names; ``exr`` is float, ``ktx2`` and ``dds`` half).
-FORMAT_CHOICES = ("exr", "png16", "png8", "ktx2", "dds", "npy", "json", "glsl", "hlsl")
+from dermis.io.formats import CLI_FORMATS
 
 _SIZE = re.compile(r"^\s*(\d+)\s*[xX]\s*(\d+)\s*$")
 
@@ -128,14 +121,14 @@ def check_writable(path: Path) -> None:
         raise DermisError(f"cannot write {path}: folder {folder} is not writable")
 
 
-def write_baked(path: Path, fmt, array, metadata: dict, *, name: str | None = None) -> Path:
+def write_baked(path: Path, fmt, array, metadata: dict) -> Path:
     """Write a bake's result (atomically, with its sidecar) and return the path."""
     from dermis.bake.kit import clip_rounding
     from dermis.io import write_output
 
     if fmt.name in ("png16", "png8"):
         array = clip_rounding(array)
-    return write_output(path, array, fmt.name, metadata, name=name)
+    return write_output(path, array, fmt.name, metadata)
 
 
 # --------------------------------------------------------------------------------------- progress
@@ -194,9 +187,9 @@ def size_option(default: str = "256x256"):
 
 
 def format_option(func):
-    """``--format``: one of :data:`FORMAT_CHOICES`; by default from the suffix of ``-o``."""
+    """``--format``: one of :data:`dermis.io.CLI_FORMATS`; by default from the suffix of ``-o``."""
     return click.option(
-        "--format", "format_name", type=click.Choice(FORMAT_CHOICES, case_sensitive=False), default=None,
+        "--format", "format_name", type=click.Choice(CLI_FORMATS, case_sensitive=False), default=None,
         help="Output format; by default from the suffix of -o (exr = float, ktx2/dds = half).",
     )(func)
 

@@ -88,3 +88,11 @@ def test_malformed_json_gives_exit_2(capsys, tmp_path):
     code, _, err = run(capsys, "profile", "show", str(bad))
     assert_one_line_error(code, err)
     assert "eta" in err
+
+
+@pytest.mark.parametrize("r_max", [0.0, -1.0, float("nan"), float("inf")])
+def test_plot_profile_rejects_bad_range(r_max):
+    from dermis.profiles.plot import plot_profile
+
+    with pytest.raises(dermis.DermisError, match="r_max"):
+        plot_profile(dermis.profile("dEon2007"), r_max=r_max)

@@ -36,6 +36,14 @@ def test_csv_reads_rows_and_name(tmp_path):
     np.testing.assert_array_equal(item.reflectance([3.0001, 10.0]), 0.0)
 
 
+def test_csv_from_a_spreadsheet(tmp_path):
+    # Byte-order mark, CRLF line ends and spaces after the commas, as spreadsheets write them.
+    path = tmp_path / "excel.csv"
+    path.write_bytes(b"\xef\xbb\xbf" + GOOD.replace("\n", "\r\n").replace(",", ", ").encode())
+    item = Tabulated.from_csv(path)
+    np.testing.assert_array_equal(item.values, Tabulated.from_csv(_write(tmp_path, GOOD)).values)
+
+
 def test_dermis_profile_accepts_a_csv_path(tmp_path):
     item = dermis.profile(str(_write(tmp_path, GOOD)))
     assert isinstance(item, Tabulated)

@@ -10,7 +10,7 @@ have no quadrature error. The line integral uses the generic numerics of
 
 CSV format (:meth:`Tabulated.from_csv`)
 ---------------------------------------
-UTF-8 text; the first non-comment line is the header ``radius_mm,r,g,b``; every other line holds
+UTF-8 text (a byte-order mark is allowed); the first non-comment line is the header ``radius_mm,r,g,b``; every other line holds
 four numbers: the radius in mm and R(r) for red, green and blue in 1/mm^2 (exitance per unit area
 for a unit-power input, linear). Lines starting with ``#`` and blank lines are ignored. Radii must
 increase strictly and start at >= 0, values must be finite and >= 0, each channel needs a positive
@@ -125,7 +125,7 @@ class Tabulated(Profile):
         """Read a ``radius_mm,r,g,b`` CSV (see the module docstring); ``name`` defaults to the stem."""
         path = Path(path)
         try:
-            text = path.read_text(encoding="utf-8")
+            text = path.read_text(encoding="utf-8-sig")  # tolerates the BOM spreadsheets write
         except FileNotFoundError:
             raise DermisError(f"profile CSV not found: {path}") from None
         except (OSError, UnicodeDecodeError) as error:

@@ -128,3 +128,21 @@ def test_normal_map_tilts_the_detail_normal_only(renderer, tmp_path):
     expected = decoded / np.linalg.norm(decoded)
     np.testing.assert_allclose(result.aovs["normal"][..., :3][skin], np.broadcast_to(expected, (skin.sum(), 3)), atol=2e-3)
     np.testing.assert_allclose(result.aovs["blurred"][..., :3][skin], np.broadcast_to([0.0, 0.0, 1.0], (skin.sum(), 3)), atol=1e-5)
+
+
+def test_scene_file_places_a_mesh_relative_to_itself(renderer, tmp_path):
+    import trimesh
+
+    from dermis.render import render_scene
+
+    trimesh.creation.icosphere(subdivisions=3, radius=1.0).export(tmp_path / "unit.obj")
+    (tmp_path / "scene.toml").write_text(
+        "[camera]\nposition = [0.0, 0.0, 60.0]\nfov_y = 20.0\n"
+        "[[lights]]\ntype = 'directional'\ndirection = [0.0, 0.0, -1.0]\n"
+        "[[objects]]\nmesh = 'unit.obj'\nscale = 5.0\nposition = [2.0, 0.0, 0.0]\n"
+    )
+    result = render_scene(tmp_path / "scene.toml", mode="lambert", size=64, aovs=True)
+    skin = np.abs(result.aovs["albedo"][..., 3] - 1.0) < 0.5
+    position = result.aovs["position"][..., :3][skin]
+    radius = np.linalg.norm(position - [2.0, 0.0, 0.0], axis=1)
+    assert np.all(np.abs(radius - 5.0) < 0.1), "scaled by 5 and moved by 2 mm along x"

@@ -596,11 +596,10 @@ def render(
                     renderer.blank_texture.use(location=unit)
                 Renderer.set_uniform(gbuffer, flag, int(image is not None))
                 Renderer.set_uniform(gbuffer, name, unit)
-            if item.kind == "emitter":
-                Renderer.set_uniform(gbuffer, "u_bump_amplitude", 0.0)
+            # Emitters are not skin: no pore bump on them.
+            bump = 0.0 if item.kind == "emitter" else scene.material["bump_amplitude"][0]
+            Renderer.set_uniform(gbuffer, "u_bump_amplitude", bump)
             renderer.draw_mesh(gbuffer, vbo, ibo, ("in_position", "in_normal", "in_uv", "in_curvature"))
-            if item.kind == "emitter":
-                Renderer.set_uniform(gbuffer, "u_bump_amplitude", scene.material["bump_amplitude"][0])
 
     ctx.disable(moderngl.DEPTH_TEST)
     lighting = renderer.program(

@@ -15,6 +15,7 @@ the same description.
 
 from __future__ import annotations
 
+import textwrap
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
@@ -36,6 +37,7 @@ from dermis.bake.transmittance import DEFAULT_MAX_THICKNESS_MM, bake_transmittan
 from dermis.bake.zh import bake_zh, zh_lut_metadata, zh_texture_image
 from dermis.errors import DermisError
 from dermis.io import find_format, sidecar_path, texture_axis, write_output
+from dermis.io.float_text import float32_text
 from dermis.profiles import Profile, profile as resolve_profile, save_profile
 
 #: Default size of the kit's 2-D LUTs (width along N.L, height along curvature), texels.
@@ -357,7 +359,7 @@ PRE-INTEGRATED LUTS (Penner & Borshukov 2011)
   Sample with bilinear filtering, clamp to edge:
     GLSL: vec3 d = texture(lut, vec2(NdotL * 0.5 + 0.5, curvature / kappaMax)).rgb;
     HLSL: float3 d = lut.SampleLevel(linearClamp, float2(NdotL * 0.5 + 0.5, curvature / kappaMax), 0).rgb;
-  with kappaMax = {kit.kappa_max:g} and curvature = 1 / radius in 1/mm (baked per vertex or in a
+  with kappaMax = {float32_text(kit.kappa_max)} and curvature = 1 / radius in 1/mm (baked per vertex or in a
   curvature map; length(fwidth(N)) / length(fwidth(P)) works but shows triangle edges).
   d replaces saturate(N.L) in the diffuse term: diffuse = albedo * lightColour * d.
 """
@@ -379,10 +381,10 @@ def _readme_penumbra(kit: Kit) -> str:
     return f"""\
 PENUMBRA LUT (Penner & Borshukov 2011, sharpened as in NVIDIA FaceWorks)
   penumbra.{{exr,png}}  {kit.width} x {kit.height}, RGB, linear: the shadow edge after scattering.
-  Texel [j, i] holds S at p = (i + 0.5) / {kit.width} and
-  1/w = {DEFAULT_MAX_INVERSE_WIDTH:g} (j + 0.5) / {kit.height} 1/mm, p the filtered shadow value (0 shadowed,
-  1 lit), w the penumbra's width on the skin in mm; sharpening {CONSTANT_FACEWORKS_SHARPENING:g}.
-    GLSL: vec3 shadow = texture(penumbraLut, vec2(p, (1.0 / widthMm) / {DEFAULT_MAX_INVERSE_WIDTH:g})).rgb;
+  Texel [j, i] holds S at p = (i + 0.5) / {kit.width} and 1/w = {DEFAULT_MAX_INVERSE_WIDTH:g} (j + 0.5) / {kit.height} 1/mm,
+  p the filtered shadow value (0 shadowed, 1 lit), w the penumbra's width on the skin in mm;
+  sharpening {CONSTANT_FACEWORKS_SHARPENING:g}.
+    GLSL: vec3 shadow = texture(penumbraLut, vec2(p, (1.0 / widthMm) / {float32_text(DEFAULT_MAX_INVERSE_WIDTH)})).rgb;
   shadow replaces the scalar shadow factor of the diffuse term (keep p for specular).
 """
 
@@ -392,11 +394,16 @@ def _readme_transmittance(kit: Kit) -> str:
 TRANSMITTANCE LUT (Jimenez et al. 2010; Christensen & Burley 2015 for Burley profiles)
   transmittance.{{exr,png,json}}  {kit.width} x 1, RGB, linear: light through a slab of skin.
   Texel i holds T at thickness = {DEFAULT_MAX_THICKNESS_MM:g} (i + 0.5) / {kit.width} mm.
-    GLSL: vec3 t = texture(transmittanceLut, vec2(thicknessMm / {DEFAULT_MAX_THICKNESS_MM:g}, 0.5)).rgb;
+    GLSL: vec3 t = texture(transmittanceLut, vec2(thicknessMm / {float32_text(DEFAULT_MAX_THICKNESS_MM)}, 0.5)).rgb;
           diffuse += albedo * lightColour * t * clamp(0.3 + dot(L, -N), 0.0, 1.0);
   thicknessMm from the shadow map (light-space distance of the occluder to the shrunk receiver),
   added without the shadow term (the light arrives through the occluder).
 """
+
+
+def _wrap(text: str) -> str:
+    """A README paragraph: two-space indent, continuation lines indented further, 100 columns."""
+    return textwrap.fill(text, width=100, initial_indent="  ", subsequent_indent="      ")
 
 
 def _readme_kernels(kit: Kit) -> str:
@@ -405,13 +412,12 @@ def _readme_kernels(kit: Kit) -> str:
 SEPARABLE SSS KERNELS (Jimenez et al. 2015)
   kernel_jimenez2015_N.{{json,glsl,hlsl}}  N = {counts}: SeparableSSS.h's own kernel (its d'Eon
       red-channel profile, strength (0.48, 0.41, 0.28), falloff (1, 0.37, 0.3)); the same for every
-      profile, equal to the presets SeparableSSS.h ships (to
-      their 6 printed digits).
+      profile, equal to the presets SeparableSSS.h ships (to their 6 printed digits).
   kernel_profile_N.{{json,glsl,hlsl}}      N = {counts}: this profile's 1-D marginal (line-integrated
       profile) on the same tap layout, strength 1 (a pure blur), offsets in mm of skin.
-  Rows: {KERNEL_LAYOUT}.
-  Each pass: {KERNEL_USAGE}.
-    GLSL (#include "kernel_jimenez2015_17.glsl"):
+{_wrap("Rows: " + KERNEL_LAYOUT + ".")}
+{_wrap("Each pass: " + KERNEL_USAGE + ".")}
+    GLSL (with kernel_jimenez2015_17.glsl pasted above; GLSL has no #include):
           vec3 sum = KERNEL_JIMENEZ2015_17[0].rgb * texture(colour, uv).rgb;
           for (int i = 1; i < KERNEL_JIMENEZ2015_17_WIDTH; ++i) {{
               vec4 k = KERNEL_JIMENEZ2015_17[i];

@@ -24,6 +24,14 @@ def test_project_npy_writes_the_coefficients(tmp_path, capsys):
     assert "L2-2" in out and "wrote" in out
 
 
+def test_project_band_limited_quadrature(tmp_path):
+    np.save(tmp_path / "env.npy", sh_render_equirect(COEFFICIENTS, 32, 64))
+    assert main(["sh", "project", str(tmp_path / "env.npy"), "--quadrature", "band-limited", "-o", str(tmp_path / "p.json")]) == 0
+    document = json.loads((tmp_path / "p.json").read_text())
+    np.testing.assert_allclose(document["coefficients"], COEFFICIENTS, atol=1e-12)
+    assert document["quadrature"].startswith("band-limited")
+
+
 def test_project_exr(tmp_path):
     env = sh_render_equirect(COEFFICIENTS, 128, 256).astype(np.float32)
     dermis.write_texture(tmp_path / "env.exr", env, sidecar=False)

@@ -96,3 +96,26 @@ def test_bad_environments_are_rejected():
         sh_project(np.ones((8, 4, 3)))
     with pytest.raises(DermisError, match="shape"):
         sh_project(np.ones((5, 8, 8, 3)))
+
+
+@pytest.mark.parametrize("height", [5, 12, 100])
+def test_band_limited_quadrature_recovers_coefficients_to_rounding(height):
+    env = sh_render_equirect(RANDOM_SH, height, 2 * height + 1)
+    np.testing.assert_allclose(sh_project(env, quadrature="band-limited"), RANDOM_SH, atol=1e-12)
+
+
+def test_band_limited_weights_stay_close_to_solid_angles():
+    from dermis.sh.projection import equirect_band_limited_weights
+
+    weights = equirect_band_limited_weights(256, 512)
+    omega = equirect_solid_angles(256, 512)
+    assert weights.sum() == pytest.approx(4 * np.pi, rel=1e-14)
+    assert np.abs(weights / omega - 1).max() < 2e-4
+    constant = sh_project(np.ones((64, 128, 3)), quadrature="band-limited")
+    np.testing.assert_allclose(constant[1:], 0.0, atol=1e-14)
+    with pytest.raises(DermisError, match="cubemaps"):
+        sh_project(np.ones((6, 4, 4, 3)), quadrature="band-limited")
+    with pytest.raises(DermisError, match="5 rows"):
+        sh_project(np.ones((4, 8, 3)), quadrature="band-limited")
+    with pytest.raises(DermisError, match="quadrature"):
+        sh_project(np.ones((8, 16, 3)), quadrature="simpson")

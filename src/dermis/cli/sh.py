@@ -43,6 +43,11 @@ BASIS_DESCRIPTION = (
     "sum_k A_l L_k Y_k(n) with A = (pi, 2 pi / 3, pi / 4)"
 )
 
+QUADRATURE_DESCRIPTIONS = {
+    "solid-angle": "solid-angle: sum of texel radiance x basis at the texel centre x exact solid angle",
+    "band-limited": "band-limited: exact solid angles corrected by O(1/H^2) so that band-limited light projects exactly",
+}
+
 AXES_DESCRIPTION = (
     "+Y up. Equirect: row 0 at the top is +Y, theta = pi (row + 0.5) / H from +Y, "
     "phi = 2 pi (col + 0.5) / W, direction (-sin(theta) sin(phi), cos(theta), sin(theta) cos(phi)): "
@@ -51,7 +56,7 @@ AXES_DESCRIPTION = (
 )
 
 
-def probe_document(sh: np.ndarray, source: str, shape) -> dict:
+def probe_document(sh: np.ndarray, source: str, shape, quadrature: str = "solid-angle") -> dict:
     """The JSON object ``dermis sh project`` writes for coefficients ``sh`` (9, 3)."""
     return {
         "format": PROBE_FILE_FORMAT,
@@ -63,6 +68,7 @@ def probe_document(sh: np.ndarray, source: str, shape) -> dict:
         "basis_functions": dict(zip(COEFFICIENT_NAMES, BASIS_FUNCTIONS)),
         "axes": AXES_DESCRIPTION,
         "solid_angles": "exact per texel: equirect (2 pi / W)(cos theta0 - cos theta1), cube atan2 corner formula",
+        "quadrature": QUADRATURE_DESCRIPTIONS[quadrature],
         "coefficient_names": list(COEFFICIENT_NAMES),
         "coefficients": [[float(v) for v in row] for row in sh],
     }
@@ -77,7 +83,10 @@ def command() -> None:
 @click.argument("envmap", type=click.Path(dir_okay=False, path_type=Path))
 @click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="JSON file for the coefficients (with the basis and axes written into it).")
-def project(envmap: Path, output: Path | None) -> None:
+@click.option("--quadrature", type=click.Choice(("solid-angle", "band-limited")), default="solid-angle",
+              show_default=True,
+              help="Texel weights: exact solid angles, or (equirect only) weights exact for band-limited light.")
+def project(envmap: Path, output: Path | None, quadrature: str) -> None:
     """Project ENVMAP (.exr, .hdr, .npy equirect or .npy cubemap) onto 9 RGB SH coefficients."""
     from dermis.io.atomic import atomic_write_text
     from dermis.sh import read_environment, sh_project
@@ -89,7 +98,7 @@ def project(envmap: Path, output: Path | None) -> None:
         if not folder.is_dir():
             raise DermisError(f"cannot write {output}: folder {folder} does not exist")
     env = read_environment(envmap)
-    sh = sh_project(env)
+    sh = sh_project(env, quadrature=quadrature)
     table = Table(title=f"radiance SH of {envmap.name} (linear RGB)")
     for label in ("coefficient", "basis function", "R", "G", "B"):
         table.add_column(label, justify="right" if label in "RGB" else "left")
@@ -97,6 +106,6 @@ def project(envmap: Path, output: Path | None) -> None:
         table.add_row(name, basis, *(f"{v:.6g}" for v in row))
     Console(highlight=False, soft_wrap=True).print(table)
     if output is not None:
-        document = probe_document(sh, envmap.name, np.shape(env))
+        document = probe_document(sh, envmap.name, np.shape(env), quadrature)
         atomic_write_text(output, json.dumps(document, indent=2, sort_keys=True) + "\n")
         click.echo(f"wrote {output}")

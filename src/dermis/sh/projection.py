@@ -23,6 +23,13 @@ environment is the midpoint rule in theta, O(1 / H^2): a band-limited environmen
 coefficients of order 1, sampled at the texel centres, comes back to about 1e-3 at H = 64 and 6e-5
 at H = 256, four times better per doubling of H (``tests/sh/test_projection.py``).
 
+``quadrature="band-limited"`` (equirect only) removes that error: each row's weight is its exact
+solid angle times (1 + p(cos(theta))), p the polynomial of degree 4 closest to 0 (in the
+solid-angle-weighted norm) that makes the rows integrate every polynomial of degree <= 4 in
+cos(theta) exactly. The product of two band-2 functions, summed over phi, is such a polynomial, so
+a band-limited environment comes back to rounding (1e-13) at any H >= 5, and a constant one has
+exactly zero coefficients above band 0. The correction is O(1 / H^2) relative (9e-5 at H = 256).
+
 References
 ----------
 .. [1] Ramamoorthi, R., Hanrahan, P. (2001). An efficient representation for irradiance environment
@@ -70,6 +77,24 @@ def equirect_solid_angles(height: int, width: int) -> np.ndarray:
     half = 0.5 * (edges[1:] - edges[:-1])
     band = 2.0 * np.sin(mid) * np.sin(half) * (2.0 * np.pi / width)
     return np.broadcast_to(band[:, None], (height, width))
+
+
+def equirect_band_limited_weights(height: int, width: int) -> np.ndarray:
+    """Equirect texel weights exact for band-limited (band <= 2) projection, sr, shape (H, W).
+
+    The exact band solid angles with a minimal correction (see the module notes) so that the rows
+    integrate the Legendre polynomials P_0..P_4 of cos(theta) exactly (to 2, 0, 0, 0, 0).
+    """
+    if height < 5:
+        raise DermisError(f"band-limited weights need an equirect of at least 5 rows, got {height}")
+    band = equirect_solid_angles(height, 1)[:, 0] / (2.0 * np.pi)  # cos(theta_0) - cos(theta_1)
+    t = np.cos(np.pi * (np.arange(height) + 0.5) / height)
+    legendre = np.polynomial.legendre.legvander(t, 4)  # (H, 5): P_0..P_4 at the row centres
+    moments = np.array([2.0, 0.0, 0.0, 0.0, 0.0])
+    gram = legendre.T @ (band[:, None] * legendre)
+    correction = legendre @ np.linalg.solve(gram, moments - legendre.T @ band)
+    weights = band * (1.0 + correction) * (2.0 * np.pi / width)
+    return np.broadcast_to(weights[:, None], (height, width))
 
 
 def _face_coordinates(size: int) -> np.ndarray:
@@ -126,7 +151,11 @@ def _as_radiance(env) -> np.ndarray:
     return env
 
 
-def sh_project(env) -> np.ndarray:
+#: Texel weightings :func:`sh_project` offers.
+QUADRATURES = ("solid-angle", "band-limited")
+
+
+def sh_project(env, quadrature: str = "solid-angle") -> np.ndarray:
     """Radiance SH coefficients of an environment map (see the module notes for the axes).
 
     Parameters
@@ -136,6 +165,9 @@ def sh_project(env) -> np.ndarray:
         path to an ``.exr``, ``.hdr`` or ``.npy`` file holding one (read with
         :func:`dermis.sh.environment.read_environment`). Linear radiance; one channel is repeated
         to RGB and a fourth (alpha) channel is ignored.
+    quadrature : {"solid-angle", "band-limited"}
+        Texel weights: the exact solid angles (default), or, for equirect images with H >= 5,
+        :func:`equirect_band_limited_weights` (exact for band-limited environments).
 
     Returns
     -------
@@ -153,15 +185,22 @@ def sh_project(env) -> np.ndarray:
         from dermis.sh.environment import read_environment
 
         env = read_environment(env)
+    if quadrature not in QUADRATURES:
+        raise DermisError(f"unknown quadrature {quadrature!r}: use one of {', '.join(QUADRATURES)}")
     env = _as_radiance(env)
     if env.ndim == 4 and env.shape[0] == 6 and env.shape[1] == env.shape[2]:
+        if quadrature != "solid-angle":
+            raise DermisError("cubemaps are projected with exact solid angles only: use quadrature='solid-angle'")
         size = env.shape[1]
         directions = cubemap_directions(size)
         weights = cubemap_solid_angles(size)
     elif env.ndim == 3 and env.shape[1] >= 5 and env.shape[0] >= 1:
         height, width = env.shape[:2]
         directions = equirect_directions(height, width)
-        weights = equirect_solid_angles(height, width)
+        if quadrature == "band-limited":
+            weights = equirect_band_limited_weights(height, width)
+        else:
+            weights = equirect_solid_angles(height, width)
     else:
         raise DermisError(
             f"an environment must be an equirect image (H, W, 3) with W >= 5 or a cubemap "

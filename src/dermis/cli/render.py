@@ -161,7 +161,6 @@ def compare_command(scene, modes, output, **options):
         raise DermisError(f"-o must be a .png file, got {output}")
     modes = parse_modes(modes)
     loaded, keywords = _prepare(scene, options, "256")
-    keywords.pop("lut_geometry")
     sheet = compare(loaded, modes, **keywords)
     path = write_sheet(sheet, output)
     click.echo(f"wrote {path} ({', '.join(modes)})")

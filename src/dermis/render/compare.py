@@ -84,12 +84,20 @@ def assemble_sheet(frames: list[np.ndarray], labels: list[str]) -> np.ndarray:
     return np.concatenate(pieces, axis=1)
 
 
-def compare(scene="sphere", modes=("lambert", "preintegrated", "ssss"), translucency: bool = False, probe: str = "none", size=192, profile="dEon2007") -> ComparisonSheet:
+def compare(
+    scene="sphere",
+    modes=("lambert", "preintegrated", "ssss"),
+    translucency: bool = False,
+    probe: str = "none",
+    size=192,
+    profile="dEon2007",
+    lut_geometry: str = "ring",
+) -> ComparisonSheet:
     """Render ``scene`` once per mode and lay the frames out side by side, labelled.
 
     Parameters
     ----------
-    scene, translucency, probe, size, profile
+    scene, translucency, probe, size, profile, lut_geometry
         As in :func:`dermis.render.render_scene` (shared by every frame).
     modes : sequence of str or str
         Modes in sheet order, e.g. ``"lambert,preintegrated,ssss"``.
@@ -103,7 +111,10 @@ def compare(scene="sphere", modes=("lambert", "preintegrated", "ssss"), transluc
 
     modes = parse_modes(modes)
     loaded = load_scene(scene)
-    results = {mode: render_scene(loaded, mode=mode, translucency=translucency, probe=probe, size=size, profile=profile) for mode in modes}
+    results = {
+        mode: render_scene(loaded, mode=mode, translucency=translucency, probe=probe, size=size, profile=profile, lut_geometry=lut_geometry)
+        for mode in modes
+    }
     return ComparisonSheet(assemble_sheet([r.display for r in results.values()], modes), results)
 
 

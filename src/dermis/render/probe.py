@@ -1,12 +1,14 @@
-"""The scene's SH light probe: coefficients from its emitters, and the skin ZH table.
+"""The scene's SH light probe: its coefficients, and the skin ZH table.
 
 The probe's order-2 radiance SH is the sum of :func:`dermis.sh.sh_sphere_light` over the scene's
 emissive spheres, seen from the probe's position (the 2017 blog post's "emissive sphere and one
-light probe"). The skin transfer (:func:`dermis.bake.zh.bake_zh`, exact sphere band factors) is
+light probe"), plus an optional environment map and optional explicit coefficients. The skin transfer (:func:`dermis.bake.zh.bake_zh`, exact sphere band factors) is
 uploaded as a width x 3 texture of z_l / z_l(Lambert), the layout ``common_sh.glsl`` reads.
 """
 
 from __future__ import annotations
+
+from functools import lru_cache
 
 import numpy as np
 
@@ -17,16 +19,31 @@ CONSTANT_ZH_TEXELS = 256
 
 
 def probe_sh(scene) -> np.ndarray:
-    """Radiance SH (9, 3) at the scene's probe from its emitter spheres (linear, float64)."""
+    """Radiance SH (9, 3) of the scene's probe (linear, float64).
+
+    The sum of the probe's explicit coefficients, the projection of its environment map
+    (:func:`dermis.sh.sh_project`, once per file) and its emitter spheres seen from its position.
+    """
     from dermis.sh import sh_sphere_light
 
     if scene.probe is None:
         raise DermisError(f"scene {scene.name} has no [probe]")
     sh = np.zeros((9, 3))
+    if scene.probe.sh is not None:
+        sh += np.asarray(scene.probe.sh)
+    if scene.probe.environment is not None:
+        sh += _environment_sh(str(scene.probe.environment))
     for emitter in scene.emitters:
         offset = np.subtract(emitter.position, scene.probe.position)
         sh += sh_sphere_light(offset, emitter.radius, emitter.radiance)
     return sh
+
+
+@lru_cache(maxsize=8)
+def _environment_sh(path: str) -> np.ndarray:
+    from dermis.sh import sh_project
+
+    return sh_project(path)
 
 
 def zh_texture_image(profile_, kappa_max: float) -> np.ndarray:

@@ -30,8 +30,10 @@ Units are millimetres for every length and degrees for every angle. A scene file
     [material]                      # skin material, see dermis.render.material
     roughness = 0.3
 
-    [probe]                         # one SH light probe (order 2) lit by emissive spheres
-    position = [0.0, 0.0, 0.0]
+    [probe]                         # one SH light probe (order 2): the sum of what is given
+    position = [0.0, 0.0, 0.0]      # where it sees the scene's emitter spheres from
+    environment = "sky.exr"         # optional: equirect or cube map (.exr/.hdr/.npy), +Y up
+    sh = [[...], ...]               # optional: 9 x 3 radiance coefficients (dermis.sh order)
 
     [render]
     exposure = 0.0                  # EV
@@ -112,7 +114,12 @@ class Emitter:
 
 @dataclass(frozen=True)
 class Probe:
+    """An order-2 SH probe: emitter spheres seen from ``position``, plus an environment map file
+    and/or explicit radiance coefficients (9 x 3), all added."""
+
     position: tuple = (0.0, 0.0, 0.0)
+    environment: Path | None = None
+    sh: tuple | None = None
 
 
 @dataclass(frozen=True)
@@ -302,6 +309,29 @@ def _settings(data: dict, where: str) -> RenderSettings:
     )
 
 
+def _probe(data: dict, where: str, folder: Path | None) -> Probe:
+    _check_keys(data, {"position", "environment", "sh"}, f"{where} [probe]")
+    environment = data.get("environment")
+    if environment is not None:
+        if not isinstance(environment, str):
+            raise DermisError(f"{where}: probe.environment must be a file path")
+        environment = Path(environment)
+        if folder is not None and not environment.is_absolute():
+            environment = folder / environment
+        if not environment.is_file():
+            raise DermisError(f"{where}: probe environment map not found: {environment}")
+    sh = data.get("sh")
+    if sh is not None:
+        try:
+            array = np.asarray(sh, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise DermisError(f"{where}: probe.sh must be 9 rows of 3 numbers") from None
+        if array.shape != (9, 3) or not np.all(np.isfinite(array)):
+            raise DermisError(f"{where}: probe.sh must be 9 rows of 3 finite numbers, got shape {array.shape}")
+        sh = tuple(tuple(float(v) for v in row) for row in array)
+    return Probe(_vector(data.get("position", (0.0, 0.0, 0.0)), f"{where} probe.position"), environment, sh)
+
+
 def scene_from_dict(data: dict, name: str = "scene", folder: Path | None = None) -> Scene:
     """Build a :class:`Scene` from the parsed TOML tables (see the module docstring)."""
     from dermis.render.material import material_values
@@ -315,8 +345,7 @@ def scene_from_dict(data: dict, name: str = "scene", folder: Path | None = None)
         raise DermisError(f"{name}: a scene needs [[objects]] (at least one) and [[lights]] as arrays of tables")
     probe = data.get("probe")
     if probe is not None:
-        _check_keys(probe, {"position"}, f"{name} [probe]")
-        probe = Probe(_vector(probe.get("position", (0.0, 0.0, 0.0)), f"{name} probe.position"))
+        probe = _probe(probe, name, folder)
     return Scene(
         name=name,
         camera=_camera(data.get("camera", {}), name),

@@ -32,7 +32,11 @@ def _console() -> Console:
 
 @click.group(name="profile")
 def command() -> None:
-    """Diffusion profiles: list, show, fit Gaussians, plot (distances in mm)."""
+    """Diffusion profiles: list, show, fit Gaussians, plot (distances in mm).
+
+    SOURCE is a registered name (see `dermis profile list`), a profile .json file (as `fit`
+    writes) or a measured table in a .csv file with the header radius_mm,r,g,b (R in 1/mm^2).
+    """
 
 
 @command.command(name="list")

@@ -59,6 +59,7 @@ def test_burley_from_mean_free_path_dict():
         ('{"kind": "tabulated", "radius_mm": [0, 1], "reflectance_rgb_per_mm2": [[0, 0, 0], [0, 0, 0]]}', "rows"),
         ('{"format": "other", "kind": "burley"}', "not a dermis profile"),
         ('{"format": "dermis-profile", "version": 99, "kind": "burley"}', "newer"),
+        ('{"format": "dermis-profile", "version": "1", "kind": "burley"}', "positive integer"),
     ],
 )
 def test_malformed_files_raise(tmp_path, text, message):

@@ -57,8 +57,10 @@ def from_dict(data: dict) -> Profile:
     if data.get("format", FILE_FORMAT) != FILE_FORMAT:
         raise DermisError(f"not a dermis profile: format is {data.get('format')!r}, expected {FILE_FORMAT!r}")
     version = data.get("version", FILE_VERSION)
-    if not isinstance(version, int) or version > FILE_VERSION:
-        raise DermisError(f"profile file version {version!r} is newer than this dermis reads ({FILE_VERSION})")
+    if isinstance(version, bool) or not isinstance(version, int) or version < 1:
+        raise DermisError(f"profile file version must be a positive integer, got {version!r}")
+    if version > FILE_VERSION:
+        raise DermisError(f"profile file version {version} is newer than this dermis reads ({FILE_VERSION})")
     kind = data.get("kind")
     if kind not in FAMILIES:
         raise DermisError(f"unknown profile kind {kind!r}; expected one of {', '.join(FAMILIES)}")

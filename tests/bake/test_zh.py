@@ -205,6 +205,22 @@ def test_seed_mc_is_reproducible_and_seeded():
     assert not np.array_equal(a, c)
 
 
+def test_sphere_transfer_conserves_energy_under_any_probe():
+    # s_0 = 1: averaged over all normals, skin reflects as much probe light as Lambert
+    from dermis.sh import sh_irradiance, sh_irradiance_zonal
+
+    sh = np.random.default_rng(8).normal(size=(9, 3))
+    z, w = np.polynomial.legendre.leggauss(16)
+    phi = 2 * np.pi * np.arange(16) / 16
+    r = np.sqrt(1 - z**2)
+    normals = np.stack([r[:, None] * np.cos(phi), r[:, None] * np.sin(phi), np.broadcast_to(z[:, None], (16, 16))], -1).reshape(-1, 3)
+    weights = np.repeat(w, 16) * 2 * np.pi / 16
+    skin = sh_irradiance_zonal(sh, normals, zh_sphere("dEon2007", [0.8])[:, 0])
+    lambert = sh_irradiance(sh, normals)
+    np.testing.assert_allclose(weights @ skin, weights @ lambert, rtol=1e-12)
+    assert np.abs(skin - lambert).max() > 0.05  # but distributes it differently
+
+
 def test_bake_zh_layout_and_curvatures():
     lut = bake_zh("dEon2007", 8, kappa_max=0.4)
     assert lut.shape == (3, 8, 3) and lut.dtype == np.float32

@@ -119,3 +119,21 @@ def test_band_limited_weights_stay_close_to_solid_angles():
         sh_project(np.ones((4, 8, 3)), quadrature="band-limited")
     with pytest.raises(DermisError, match="quadrature"):
         sh_project(np.ones((8, 16, 3)), quadrature="simpson")
+
+
+def test_bright_regions_land_on_the_documented_axes():
+    h = 32
+    top = np.zeros((h, 2 * h, 3))
+    top[:4] = 1.0  # rows at the top: +Y
+    assert sh_project(top)[1, 0] > 0.1 and abs(sh_project(top)[2, 0]) < 1e-12
+    centre = np.zeros((h, 2 * h, 3))
+    centre[h // 2 - 2:h // 2 + 2, h - 2:h + 2] = 1.0  # image centre: -Z
+    sh = sh_project(centre)
+    assert sh[2, 0] < 0 and abs(sh[3, 0]) < 1e-12 and abs(sh[1, 0]) < 1e-12
+    right = np.zeros((h, 2 * h, 3))
+    right[h // 2 - 2:h // 2 + 2, 3 * h // 2 - 2:3 * h // 2 + 2] = 1.0  # u = 0.75: +X
+    assert sh_project(right)[3, 0] > 0
+    cube = np.zeros((6, 8, 8, 3))
+    cube[0] = 1.0  # +X face
+    sh = sh_project(cube)
+    assert sh[3, 0] > 0 and abs(sh[1, 0]) < 1e-12 and abs(sh[2, 0]) < 1e-12

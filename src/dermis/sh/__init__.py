@@ -17,6 +17,7 @@ from dermis.sh.lights import sh_cone_light, sh_directional_light, sh_sphere_ligh
 from dermis.sh.projection import (
     cubemap_directions,
     cubemap_solid_angles,
+    equirect_band_limited_weights,
     equirect_directions,
     equirect_solid_angles,
     sh_project,
@@ -30,6 +31,7 @@ __all__ = [
     "DATA_LAMBERT_ZH",
     "cubemap_directions",
     "cubemap_solid_angles",
+    "equirect_band_limited_weights",
     "equirect_directions",
     "equirect_solid_angles",
     "read_environment",

@@ -52,7 +52,7 @@ CONSTANT_SH_Y22 = 0.25 * np.sqrt(15.0 / np.pi)
 DATA_ZH_NORMALISATION = np.sqrt((2.0 * np.arange(3) + 1.0) / (4.0 * np.pi))
 
 #: Rotation factor sqrt(4 pi / (2l + 1)) that turns a zonal coefficient z_l about axis d into the
-#: SH coefficients z_l sqrt(4 pi / (2l + 1)) Y_lm(d) (Sloan 2008, eq. 26), shape (3,).
+#: SH coefficients z_l sqrt(4 pi / (2l + 1)) Y_lm(d) (Sloan 2008, "Zonal harmonics"), shape (3,).
 DATA_ZH_ROTATION = np.sqrt(4.0 * np.pi / (2.0 * np.arange(3) + 1.0))
 
 
@@ -147,7 +147,7 @@ def zonal_to_sh(zonal, axis) -> np.ndarray:
     Returns
     -------
     ndarray, shape (9, 3)
-        f_lm = sqrt(4 pi / (2l + 1)) z_l Y_lm(axis) (Sloan 2008, eq. 26).
+        f_lm = sqrt(4 pi / (2l + 1)) z_l Y_lm(axis) (Sloan 2008, section "Zonal harmonics").
     """
     zonal = np.asarray(zonal, dtype=np.float64)
     if zonal.shape == (3,):

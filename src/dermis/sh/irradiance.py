@@ -12,8 +12,9 @@ transfer of :func:`dermis.bake.zh.bake_zh` plugs into the same formula.
 References
 ----------
 .. [1] Ramamoorthi, R., Hanrahan, P. (2001). An efficient representation for irradiance environment
-   maps. SIGGRAPH 2001, eqs. 8-9 (A_l) and eq. 12.
-.. [2] Sloan, P.-P. (2008). Stupid spherical harmonics (SH) tricks. GDC, eq. 26 (zonal convolution).
+   maps. SIGGRAPH 2001: band factors A_l = (pi, 2 pi / 3, pi / 4) and E(n) = sum A_l L_lm Y_lm(n).
+.. [2] Sloan, P.-P. (2008). Stupid spherical harmonics (SH) tricks. GDC, section "Zonal harmonics"
+   (convolution with a zonal kernel scales band l by sqrt(4 pi / (2l + 1)) z_l).
 """
 
 from __future__ import annotations

@@ -21,8 +21,9 @@ the directional light above.
 
 References
 ----------
-.. [1] Sloan, P.-P. (2008). Stupid spherical harmonics (SH) tricks. GDC. Section on projecting a
-   disk/sphere light (zonal coefficients of a cone, eq. 26 for rotation).
+.. [1] Sloan, P.-P. (2008). Stupid spherical harmonics (SH) tricks. GDC. Section "Zonal
+   harmonics": rotating zonal coefficients to an axis, z_l sqrt(4 pi / (2l + 1)) Y_lm(d). The
+   cone's coefficients above are integrated here in closed form from that definition.
 .. [2] Ramamoorthi, R., Hanrahan, P. (2001). An efficient representation for irradiance environment
    maps. SIGGRAPH 2001.
 """

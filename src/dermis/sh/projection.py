@@ -33,7 +33,7 @@ exactly zero coefficients above band 0. The correction is O(1 / H^2) relative (9
 References
 ----------
 .. [1] Ramamoorthi, R., Hanrahan, P. (2001). An efficient representation for irradiance environment
-   maps. SIGGRAPH 2001, eq. 10 (projection as a sum over texels weighted by solid angle).
+   maps. SIGGRAPH 2001: L_lm = Int L Y_lm dw, done as a sum over texels weighted by solid angle.
 .. [2] Segal, M., Akeley, K. (2019). The OpenGL Graphics System: A Specification, version 4.6
    (core profile), section 8.13, table 8.19 (cube map face selection and orientation).
 """

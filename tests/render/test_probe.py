@@ -4,7 +4,8 @@ The probe-sphere scene's skin sphere is lit only by the probe, whose radiance SH
 projection of an emissive sphere (dermis.sh.sh_sphere_light). Per pixel the diffuse target must
 hold albedo * E(n) / pi, with E from dermis.sh.sh_irradiance (Lambert) or
 dermis.sh.sh_irradiance_zonal with the skin ZH from dermis.bake.zh at the pixel's curvature
-(zh_lookup filters the table like the GPU). Tolerance 1e-5 relative to the peak (float32).
+(zh_lookup filters the table like the GPU), clamped at 0 where band-2 ringing makes it negative.
+Tolerance 1e-5 relative to the peak (float32).
 """
 
 from __future__ import annotations
@@ -49,7 +50,8 @@ def test_probe_diffuse_matches_cpu_sh(renderer, scene, probe):
         np.testing.assert_allclose(curvature, 0.2, atol=1e-5)
         zonal = zh_lookup(bake_zh(deon, CONSTANT_ZH_TEXELS, CONSTANT_CURVATURE_MAX), 0.2, CONSTANT_CURVATURE_MAX)
         irradiance = sh_irradiance_zonal(sh, normals, zonal)
-    expected = result.aovs["albedo"][..., :3][skin] * irradiance / np.pi
+    assert irradiance.min() < 0.0, "the scene exercises the clamp of SH ringing"
+    expected = result.aovs["albedo"][..., :3][skin] * np.maximum(irradiance, 0.0) / np.pi
     got = result.aovs["diffuse"][skin]
     np.testing.assert_allclose(got, expected, atol=1e-5 * expected.max())
 

@@ -8,7 +8,9 @@
 //   as zonal harmonics indexed by curvature (Ready at Dawn, Neubelt & Pettineo 2013), both from
 //   common_sh.glsl, divided by pi so that the probe term follows the same convention as the lights
 //   (see common_surface.glsl: a white Lambertian surface reflects E / pi).
-// PROBE_MODE 0: no probe.
+// Band-2 SH of a small bright source rings below zero away from it (Ramamoorthi & Hanrahan's
+// approximation, about -4 % of the peak); the irradiance is clamped at 0 so that no pixel emits
+// negative light. PROBE_MODE 0: no probe.
 
 #ifndef PROBE_MODE
 #define PROBE_MODE 0
@@ -55,7 +57,7 @@ void main() {
         sh_skin_zh_fetch(u_skin_zh_lut, normal.w, u_curvature_max, zh0, zh1, zh2);
         vec3 irradiance = sh_irradiance_skin_zh(n, u_probe_sh, zh0, zh1, zh2);
 #endif
-        o_diffuse = vec4(albedo.rgb * irradiance / PI, 0.0);
+        o_diffuse = vec4(albedo.rgb * max(irradiance, vec3(0.0)) / PI, 0.0);
     }
 #endif
 }

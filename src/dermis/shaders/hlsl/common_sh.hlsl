@@ -1,15 +1,17 @@
 // common_sh.hlsl: band-2 spherical-harmonics light probes, Lambert and skin (zonal harmonics).
 //
 // Provides
-//   void  sh_basis(float3 d, out float y[9])           the nine real SH functions at unit d
-//   float3  sh_evaluate(float3 d, float3 sh[9])            radiance of the probe in direction d
-//   float3  sh_irradiance_lambert(float3 n, float3 sh[9])  Lambert irradiance E(n)
-//   float3  sh_irradiance_skin_zh(float3 n, float3 sh[9], float3 zh0, float3 zh1, float3 zh2)
-//                                                    irradiance through the skin transfer whose
-//                                                    zonal coefficients (per RGB) are zh0..zh2
-//   void  sh_skin_zh_fetch(Texture2D lut, SamplerState lut_sampler, float curvature,
-//                          float kappa_max, out float3 zh0, out float3 zh1, out float3 zh2)
-//                                                    zh0..zh2 for a curvature from the ZH LUT
+//   void   sh_basis(float3 d, out float y[9])             the nine real SH functions at unit d
+//   float3 sh_evaluate(float3 d, float3 sh[9])            radiance of the probe in direction d
+//   float3 sh_irradiance_lambert(float3 n, float3 sh[9])  Lambert irradiance E(n)
+//   float3 sh_irradiance_skin_zh(float3 n, float3 sh[9], float3 zh0, float3 zh1, float3 zh2)
+//                                                         irradiance through the skin transfer
+//                                                         whose zonal coefficients (per RGB) are
+//                                                         zh0..zh2
+//   void   sh_skin_zh_fetch(Texture2D lut, SamplerState lut_sampler, float curvature,
+//                           float kappa_max, out float3 zh0, out float3 zh1, out float3 zh2)
+//                                                         zh0..zh2 for a curvature from the ZH LUT
+//                                                         (lut_sampler: linear, clamp)
 //
 // Inputs. sh[9]: radiance SH coefficients (RGB) as dermis.sh.sh_project writes them, in the order
 // (l, m) = (0,0), (1,-1), (1,0), (1,1), (2,-2), (2,-1), (2,0), (2,1), (2,2), with

@@ -75,6 +75,9 @@ CONSTANT_SEED_MC_SAMPLES = 30000
 #: Largest LUT width accepted, texels.
 MAXIMUM_WIDTH = 8192
 
+#: Most Monte Carlo samples per texel accepted (about 300 MB of working arrays).
+MAXIMUM_SAMPLES = 10**7
+
 #: Below this vMF concentration k_l uses the Bessel-ratio series instead of coth - 1/kappa.
 _SERIES_BELOW = 1.0
 
@@ -120,8 +123,8 @@ def _check_curvature(curvature) -> np.ndarray:
 
 
 def _check_samples(samples) -> int:
-    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or not (1 <= samples <= 10**8):
-        raise DermisError(f"samples must be an integer in 1..100000000, got {samples!r}")
+    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or not (1 <= samples <= MAXIMUM_SAMPLES):
+        raise DermisError(f"samples must be an integer in 1..{MAXIMUM_SAMPLES} per texel, got {samples!r}")
     return int(samples)
 
 

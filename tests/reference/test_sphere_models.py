@@ -143,3 +143,14 @@ def test_reference_image_and_errors():
         model_image("lambert", "dEon2007", 5.0, light, 1)
     with pytest.raises(DermisError):
         error_table("dEon2007", radii=(-2.0,), size=16)
+
+
+def test_sh_models_take_a_general_probe():
+    from dermis.sh.lights import sh_directional_light
+
+    probe = 0.6 * sh_directional_light(light_direction(20.0)) + 0.4 * sh_directional_light(light_direction(-100.0))
+    models = SphereModels("burley-hdrp", zh_width=256)
+    truth = diffusion_probe_image("burley-hdrp", 6.0, probe, 24)
+    image = models.image("sh_skin_zh", 6.0, light_direction(0.0), 24, sh=probe)
+    assert np.max(np.abs(image - truth)) < 1e-4
+    assert np.max(np.abs(models.image("sh_lambert", 6.0, light_direction(0.0), 24, sh=probe) - truth)) > 1e-3

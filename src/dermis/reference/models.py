@@ -217,7 +217,7 @@ class SphereModels:
             return kernel_from_profile(self.profile, taps)
         return bake_kernel(taps)
 
-    def image(self, model: str, radius_mm, light_dir, size: int) -> np.ndarray:
+    def image(self, model: str, radius_mm, light_dir, size: int, sh=None) -> np.ndarray:
         """One model's picture of the sphere.
 
         Parameters
@@ -227,9 +227,13 @@ class SphereModels:
         radius_mm : float
             Sphere radius, mm, > 0.
         light_dir : array_like, shape (3,)
-            Direction towards the light; for ``sh_*`` models the probe is its L2 SH projection.
+            Direction towards the light; for ``sh_*`` models the probe is its L2 SH projection
+            unless ``sh`` is given.
         size : int
             Image width and height, pixels.
+        sh : array_like, shape (9, 3), optional
+            Radiance SH of a probe (layout of :mod:`dermis.sh`) for the ``sh_*`` models; compare
+            with :func:`dermis.reference.ground_truth.diffusion_probe_image`.
 
         Returns
         -------
@@ -255,14 +259,15 @@ class SphereModels:
             values = separable_blur(lambert * mask[..., None], mask, self.texture(model),
                                     1.0 / pixel_size_mm(radius, size))
         else:
-            values = self._sh_image(model, light, normals, mask, radius)
+            values = self._sh_image(model, light, normals, mask, radius, sh)
         return np.where(mask[..., None], values, 0.0).astype(np.float32)
 
-    def _sh_image(self, model, light, normals, mask, radius) -> np.ndarray:
+    def _sh_image(self, model, light, normals, mask, radius, sh) -> np.ndarray:
         from dermis.sh.irradiance import sh_irradiance, sh_irradiance_zonal
         from dermis.sh.lights import sh_directional_light
 
-        sh = sh_directional_light(light)
+        if sh is None:
+            sh = sh_directional_light(light)
         safe_normals = np.where(mask[..., None], normals, np.array([0.0, 0.0, 1.0]))
         if model == "sh_lambert":
             return sh_irradiance(sh, safe_normals)

@@ -307,7 +307,8 @@ class RandomWalkResult:
     stats : dict
         Photon totals per channel (arrays of shape (3,)): ``photons``, ``reflected`` (specular at
         entry), ``entered``, ``exited``, ``absorbed``, ``lost`` (past :data:`MAX_EVENTS`) and
-        ``collisions`` (free-path steps, including arrivals at the boundary).
+        ``collisions`` (free-path steps, arrivals at the boundary included, plus the scatterings
+        that jumps stood in for).
     """
 
     radius_mm: float
@@ -406,9 +407,10 @@ def random_walk_sphere(medium, radius_mm, photons: int = 200_000, seed: int = 0,
 
     Notes
     -----
-    About 60 ns per collision on one core, batches spread over the cores (Numba threads); skin
-    with albedo near 1 takes a few hundred collisions per photon. The first call in a fresh
-    environment compiles the walk (a few seconds; cached afterwards).
+    Skin with albedo near 1 takes 40-120 collisions per photon (after the jumps, fewer are
+    simulated one by one); batches spread over the cores (Numba threads). See
+    ``benchmarks/reference.py`` for timings. The first call in a fresh environment compiles the
+    walk (a few seconds; cached on disk afterwards) and records the jump tables (about a second).
     """
     medium = _medium(medium, eta)
     radius = float(radius_mm)

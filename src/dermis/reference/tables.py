@@ -77,8 +77,9 @@ def error_table(profile, radii=DEFAULT_RADII_MM, light_angles_deg=DEFAULT_LIGHT_
     exposure : float
         Exposure of :func:`~dermis.reference.metrics.tone_map`.
     progress : callable(step, total), optional
-        Called after each unit of work (a reference per radius, or one model image), with the
-        number done so far and the total; suits a ``rich`` progress bar.
+        Called after each unit of work (the diffusion answer of a radius, one colour channel of
+        its random walk, one model image), with the number done so far and the total; suits a
+        ``rich`` progress bar.
 
     Returns
     -------
@@ -114,7 +115,7 @@ def error_table(profile, radii=DEFAULT_RADII_MM, light_angles_deg=DEFAULT_LIGHT_
     _, mask = sphere_view(size)
     needs_sh = any(MODELS[model].light == "sh" for model in models)
     walk = "random_walk" in references
-    total = len(radii) * (1 + int(walk) + len(angles) * len(models))
+    total = len(radii) * (1 + 3 * int(walk) + len(angles) * len(models))
     step = 0
     rows = []
 
@@ -128,9 +129,10 @@ def error_table(profile, radii=DEFAULT_RADII_MM, light_angles_deg=DEFAULT_LIGHT_
         table = sphere_table(profile, radius)
         band_factors = sphere_band_factors(profile, radius) if needs_sh else None
         advance()
-        walk_result = random_walk_sphere(profile, radius, photons=photons, seed=seed) if walk else None
+        walk_result = None
         if walk:
-            advance()
+            walk_result = random_walk_sphere(profile, radius, photons=photons, seed=seed,
+                                             progress=lambda done, channels: advance())
         for angle in angles:
             light = light_direction(angle)
             truth = {("diffusion", "directional"): diffusion_image(profile, radius, light, size, table=table)}

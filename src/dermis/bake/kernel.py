@@ -286,11 +286,13 @@ def default_radius(profile_) -> float:
     return float(np.max(profile_.inverse_cdf(CONSTANT_DEFAULT_RADIUS_ENERGY)))
 
 
-def _cell_masses(profile_: Profile, edges: np.ndarray) -> np.ndarray:
-    """Int_0^e K(x) dx of the line-integrated profile K at each edge e >= 0 (ascending), shape (m, 3).
+def _cell_integrals(profile_: Profile, edges: np.ndarray) -> np.ndarray:
+    """Integrals of the line-integrated profile K over [0, e_0], [e_0, e_1], ..., shape (m, 3).
 
-    The first panel [0, e_0] is integrated with x = e_0 s^2, which removes the logarithmic
-    singularity that K has at 0 for profiles with a 1/r core (Burley).
+    ``edges`` ascend from e_0 > 0. Each panel is integrated on its own (no differences of running
+    sums, which would lose the tails' relative accuracy). The first panel is integrated with
+    x = e_0 s^2, which removes the logarithmic singularity that K has at 0 for profiles with a 1/r
+    core (Burley).
     """
     nodes, weights = np.polynomial.legendre.leggauss(_CELL_ORDER)
     nodes, weights = 0.5 * (nodes + 1.0), 0.5 * weights
@@ -299,7 +301,7 @@ def _cell_masses(profile_: Profile, edges: np.ndarray) -> np.ndarray:
     lo, hi = edges[:-1], edges[1:]
     points = lo[:, None] + (hi - lo)[:, None] * nodes  # (m - 1, q)
     panel = np.einsum("pqc,q->pc", profile_.line_integrated(points), weights) * (hi - lo)[:, None]
-    return np.concatenate([first_mass[None, :], first_mass + np.cumsum(panel, axis=0)], axis=0)
+    return np.concatenate([first_mass[None, :], panel], axis=0)
 
 
 def kernel_from_profile(
@@ -360,9 +362,8 @@ def kernel_from_profile(
     middle = samples // 2
     positive = offsets[middle:]  # 0, x_1, ..., radius
     edges = np.concatenate([0.5 * (positive[:-1] + positive[1:]), positive[-1:]])  # (middle + 1,)
-    masses = _cell_masses(profile_, edges)  # (middle + 1, 3)
-    outer = np.diff(masses, axis=0)  # cells of the positive taps, innermost first
-    half = np.concatenate([2.0 * masses[:1], outer], axis=0)  # centre cell spans both sides
+    cells = _cell_integrals(profile_, edges)  # centre half-cell, then the positive taps' cells
+    half = np.concatenate([2.0 * cells[:1], cells[1:]], axis=0)  # centre cell spans both sides
     weights = np.concatenate([half[:0:-1], half], axis=0)  # ascending offsets
     total = weights.sum(axis=0)
     if not np.all(np.isfinite(total)) or np.any(total <= 0.0):

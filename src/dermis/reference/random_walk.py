@@ -25,7 +25,7 @@ reflectance (exiting over incident power), so that it integrates over the sphere
 power, like the normalised diffusion answer and the LUTs: the comparison then measures transport,
 not albedo. Diffuse radiance = albedo / pi * normalised.
 
-Acceleration. Skin albedos near 1 make walks of hundreds of collisions, most of them deep inside.
+Acceleration. Skin albedos near 1 make long walks (tens to hundreds of collisions), much of them deep inside.
 After a scattering at depth (distance to the surface) of at least R mean free paths, the rest of
 the walk until it first leaves the ball of radius R around that point does not depend on anything
 outside the ball, so it is replaced by one draw from a table of such exits (recorded once, with
@@ -175,7 +175,9 @@ def _walk_batch(photons, seed, radius, sigma_t, albedo, eta, bins, max_events, j
         dx, dy, dz = dx / norm, dy / norm, dz / norm
         # Analog absorption, drawn once: the number of scatterings before absorption is geometric,
         # P(K >= k) = albedo^k, which saves a random number per collision.
-        if albedo < 1.0:
+        if albedo <= 0.0:
+            scatterings_left = 0.0
+        elif albedo < 1.0:
             scatterings_left = np.floor(np.log(1.0 - np.random.random()) / np.log(albedo))
         else:
             scatterings_left = 1e300  # finite: fastmath assumes no infinities

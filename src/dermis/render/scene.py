@@ -1,7 +1,9 @@
 """Scenes: camera, lights, objects, probe and render settings, from a small TOML file.
 
-Units are millimetres for every length and degrees for every angle. A scene file (TOML, read with
-:mod:`tomllib`) looks like::
+Units are millimetres for every length and degrees for every angle. Axes are right-handed; the
+camera looks from ``position`` to ``target`` with ``up`` (default +Y) up, as OpenGL's look-at; SH
+probes use dermis.sh's convention (+Y up). Colours are linear Rec.709. A scene file (TOML, read
+with :mod:`tomllib`) looks like::
 
     [camera]
     position = [0.0, 0.0, 60.0]     # mm

@@ -154,3 +154,16 @@ def test_sh_models_take_a_general_probe():
     image = models.image("sh_skin_zh", 6.0, light_direction(0.0), 24, sh=probe)
     assert np.max(np.abs(image - truth)) < 1e-4
     assert np.max(np.abs(models.image("sh_lambert", 6.0, light_direction(0.0), 24, sh=probe) - truth)) > 1e-3
+
+
+def test_ue4_model_adds_a_grey_wrap_times_subsurface_colour():
+    light = light_direction(100.0)
+    lambert = model_image("lambert", "dEon2007", 3.0, light, 32, lut_size=64)
+    grey = model_image("ue4_preintegrated", "dEon2007", 3.0, light, 32, lut_size=64) - lambert
+    tinted = model_image("ue4_preintegrated", "dEon2007", 3.0, light, 32, lut_size=64,
+                         subsurface_color=(1.0, 0.5, 0.0)) - lambert
+    assert grey.min() >= 0.0  # an unsigned texture only adds light
+    assert np.allclose(grey[..., 0], grey[..., 1]) and np.allclose(grey[..., 0], grey[..., 2])
+    shadow = (lambert[..., 0] == 0) & sphere_view(32)[1]
+    assert grey[shadow][:, 0].max() > 0.05
+    assert np.allclose(tinted, grey * np.array([1.0, 0.5, 0.0]), atol=1e-6)

@@ -204,8 +204,10 @@ class SphereModels:
         if model in _LUT_GEOMETRY:
             from dermis.bake.preintegrated import bake_preintegrated
 
-            return bake_preintegrated(self.profile, self.lut_size, self.lut_size, geometry=_LUT_GEOMETRY[model],
-                                      kappa_max=self.kappa_max)
+            lut = bake_preintegrated(self.profile, self.lut_size, self.lut_size, geometry=_LUT_GEOMETRY[model],
+                                     kappa_max=self.kappa_max)
+            # UE stores its LUT in an unsigned texture: texels clamp at 0 before filtering.
+            return np.maximum(lut, 0.0) if model == "ue4_preintegrated" else lut
         if model in _ZH_METHOD:
             from dermis.bake.zh import bake_zh
 
@@ -251,7 +253,7 @@ class SphereModels:
         if model == "lambert":
             values = lambert
         elif model == "ue4_preintegrated":
-            wrap = np.maximum(sample_bilinear(self.texture(model), 0.5 * n_dot_l + 0.5, v), 0.0)
+            wrap = sample_bilinear(self.texture(model), 0.5 * n_dot_l + 0.5, v)
             values = lambert + wrap * self.subsurface_color
         elif model in _LUT_GEOMETRY:
             values = sample_bilinear(self.texture(model), 0.5 * n_dot_l + 0.5, v)

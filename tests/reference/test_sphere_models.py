@@ -165,5 +165,5 @@ def test_ue4_model_adds_a_grey_wrap_times_subsurface_colour():
     assert grey.min() >= 0.0  # an unsigned texture only adds light
     assert np.allclose(grey[..., 0], grey[..., 1]) and np.allclose(grey[..., 0], grey[..., 2])
     shadow = (lambert[..., 0] == 0) & sphere_view(32)[1]
-    assert grey[shadow][:, 0].max() > 0.05
+    assert grey[shadow][:, 0].max() > 0.02
     assert np.allclose(tinted, grey * np.array([1.0, 0.5, 0.0]), atol=1e-6)

@@ -121,7 +121,8 @@ def test_ue4_model_adds_unshadowed_grey_transmission(renderer, sphere):
     n_dot_l = result.aovs["normal"][..., :3][skin] @ to_light
     curvature = result.aovs["normal"][..., 3][skin]
     lut = bake_preintegrated(deon, CONSTANT_LUT_WIDTH, CONSTANT_LUT_HEIGHT, geometry="ue4", kappa_max=CONSTANT_CURVATURE_MAX)
-    grey = _bilinear(np.repeat(lut, 3, axis=2), n_dot_l, curvature)[:, 0]
+    assert lut.min() < 0.0, "the baked UE4 LUT has a negative part, which the renderer clamps"
+    grey = _bilinear(np.repeat(np.maximum(lut, 0.0), 3, axis=2), n_dot_l, curvature)[:, 0]
     subsurface = np.asarray(sphere.material["subsurface_color"])
     expected = np.clip(n_dot_l, 0, 1)[:, None] * radiance + grey[:, None] * subsurface * radiance
     albedo = result.aovs["albedo"][..., :3][skin]

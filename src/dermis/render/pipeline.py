@@ -413,14 +413,18 @@ def _lut_texture(renderer: Renderer, profile_: Profile, mode: str, geometry: str
     from dermis.bake.preintegrated import bake_preintegrated
 
     lut_geometry = "ue4" if mode == "ue4_preintegrated" else geometry
-    return renderer.cached(
-        ("lut", _profile_key(profile_), lut_geometry),
-        lambda: renderer.float_texture(
-            bake_preintegrated(
-                profile_, CONSTANT_LUT_WIDTH, CONSTANT_LUT_HEIGHT, geometry=lut_geometry, kappa_max=CONSTANT_CURVATURE_MAX
-            )
-        ),
-    )
+
+    def build():
+        lut = bake_preintegrated(
+            profile_, CONSTANT_LUT_WIDTH, CONSTANT_LUT_HEIGHT, geometry=lut_geometry, kappa_max=CONSTANT_CURVATURE_MAX
+        )
+        if lut_geometry == "ue4":
+            # UE4 stores this LUT in an unsigned 8-bit texture: its negative part (curvature
+            # darkening the lit side) is lost. Clamp likewise, before filtering.
+            lut = np.maximum(lut, 0.0)
+        return renderer.float_texture(lut)
+
+    return renderer.cached(("lut", _profile_key(profile_), lut_geometry), build)
 
 
 def _transmittance_texture(renderer: Renderer, profile_: Profile):

@@ -7,7 +7,9 @@
 // of full Lambert and is not shadowed, which is why this model over-brightens lit skin
 // (discussed in the 2017 "journey to next gen skin shading" blog post). UE4 indexes v by
 // 1 - Opacity, a per-material constant; dermis feeds the same curvature / u_curvature_max as the
-// other pre-integrated models so that the images are comparable.
+// other pre-integrated models so that the images are comparable. The LUT (dermis.bake
+// geometry "ue4": luminance of the ring LUT minus Lambert) is clamped at 0 on upload, as UE4's
+// unsigned texture clamps it.
 // Source: Epic Games, UE4 ShadingModels.ush, SHADINGMODELID_PREINTEGRATED_SKIN.
 
 #include "common_surface.glsl"

@@ -35,7 +35,7 @@ ROW_KEYS = ("model", "radius_mm", "light_angle_deg", "light", "reference", "rmse
             "mean_de2000", "reference_noise")
 
 
-def _positive_values(values: Iterable, what: str) -> tuple[float, ...]:
+def _finite_values(values: Iterable, what: str) -> tuple[float, ...]:
     try:
         result = tuple(float(value) for value in values)
     except (TypeError, ValueError):
@@ -98,13 +98,13 @@ def error_table(profile, radii=DEFAULT_RADII_MM, light_angles_deg=DEFAULT_LIGHT_
     (True, 'lambert')
     """
     profile = _resolve_profile(profile)
-    radii = _positive_values(radii, "radii")
+    radii = _finite_values(radii, "radii")
     if any(radius <= 0 for radius in radii):
         raise DermisError(f"radii must be > 0 mm, got {list(radii)}")
-    angles = _positive_values(light_angles_deg, "light angles")
+    angles = _finite_values(light_angles_deg, "light angles")
     size = check_size(size)
-    models = tuple(check_model(model) for model in models)
-    references = tuple(references)
+    models = tuple(check_model(model) for model in ((models,) if isinstance(models, str) else models))
+    references = (references,) if isinstance(references, str) else tuple(references)
     if not models or not references:
         raise DermisError("give at least one model and one reference")
     for reference in references:

@@ -186,7 +186,7 @@ def _step_renders(run: DemoRun, progress: Progress) -> None:
     sphere_frames = [(mode, dict(scene="sphere", mode=mode)) for mode in settings.compare_modes]
     sheets = (
         ("sphere", sphere_frames,
-         "Sphere lit by a spot light: " + ", ".join(settings.compare_modes) + "."),
+         "Sphere under a directional light: " + ", ".join(settings.compare_modes) + "."),
         ("ear", [("translucency off", dict(scene="ear", mode="preintegrated", translucency=False)),
                  ("translucency on", dict(scene="ear", mode="preintegrated", translucency=True))],
          "Ear-like slab lit from behind, Penner's LUT, without and with Jimenez's transmittance through the thickness "

@@ -20,8 +20,9 @@ Gauss-Legendre on panels in the geodesic angle a (not the chord, whose Jacobian 
 antipode), graded geometrically from the kernel's centre to its support radius, with the two kinks
 of Phi (a = |pi/2 - theta| and a = pi - |pi/2 - theta|, where the lit part of the azimuth circle
 starts or stops being the whole circle or nothing) as extra panel edges, so that each panel sees a
-smooth integrand. Under refinement (twice the nodes per panel and twice the panels) the answer changes by
-less than 1e-9 for the registered profiles (see ``tests/reference``).
+smooth integrand. Under refinement (twice the nodes per panel and twice the panels) the answer
+changes by about 1e-9 (at most 3e-9 over the registered profiles and radii from 0.5 to 1000 mm;
+see ``tests/reference``).
 
 For images, :func:`sphere_table` tabulates D(theta) on a grid that is dense around the terminator
 (theta - pi/2 = w sinh(u), u uniform) and interpolates it with a cubic spline.
@@ -186,7 +187,7 @@ def scattered_irradiance_sphere(profile, radius_mm, theta, order: int = DEFAULT_
 
     Notes
     -----
-    Exact for the diffusion model up to quadrature error (below 1e-9 with the defaults); cost is
+    Exact for the diffusion model up to quadrature error (a few 1e-9 with the defaults); cost is
     about (panels + 2) * order kernel evaluations per theta.
     """
     profile = _resolve_profile(profile)

@@ -98,7 +98,7 @@ def test_sphere_band_factors_match_published_s1_s2():
 @pytest.mark.parametrize("name", PROFILES)
 @pytest.mark.parametrize("geometry", ["ring", "sphere"])
 def test_baked_texels_match_adaptive_quadrature(name, geometry):
-    width, height, kappa_max = 96, 48, 0.5
+    width, height, kappa_max = 95, 48, 0.5  # odd: the N.L = 0 texel is its own mirror
     profile = dermis.profile(name)
     lut = bake_preintegrated(profile, width, height, geometry, kappa_max)
     rng = np.random.default_rng(7)

@@ -19,6 +19,7 @@ References
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 from scipy.special import gammaln
 
@@ -43,15 +44,32 @@ def bessel_ratios(k: np.ndarray, count: int, order_offset: float) -> np.ndarray:
     ndarray, shape (..., count + 1)
         Column 0 is 1.
     """
-    k = np.maximum(np.asarray(k, dtype=np.float64), 1e-300)
-    ratio = np.zeros_like(k)  # I_{n+nu} / I_{n-1+nu} above the start
-    ratios = np.empty(k.shape + (count + 1,))
-    for n in range(count + _RECURRENCE_HEADROOM, 0, -1):
-        ratio = 1.0 / (2.0 * (n + order_offset) / k + ratio)
+    k = np.asarray(k, dtype=np.float64)
+    table = _bessel_ratio_table(np.ascontiguousarray(k.reshape(-1)), count, float(order_offset), _RECURRENCE_HEADROOM)
+    return table.T.reshape(k.shape + (count + 1,))
+
+
+@numba.njit(cache=True, nogil=True)
+def _bessel_ratio_table(k, count, order_offset, headroom):
+    """Backward recurrence rho_n = I_{n+nu} / I_{n-1+nu} = 1 / (2 (n + nu) / k + rho_{n+1}), then
+    running products; shape (count + 1, size), the loops over k innermost so that they vectorise."""
+    size = k.size
+    inverse = np.empty(size)
+    for p in range(size):
+        inverse[p] = 2.0 / max(k[p], 1e-300)
+    ratio = np.zeros(size)
+    table = np.empty((count + 1, size))
+    for n in range(count + headroom, 0, -1):
+        scale = (n + order_offset)
+        for p in range(size):
+            ratio[p] = 1.0 / (scale * inverse[p] + ratio[p])
         if n <= count:
-            ratios[..., n] = ratio
-    ratios[..., 0] = 1.0
-    return np.cumprod(ratios, axis=-1)
+            table[n] = ratio
+    table[0] = 1.0
+    for n in range(1, count + 1):
+        for p in range(size):
+            table[n, p] *= table[n - 1, p]
+    return table
 
 
 def clamped_cosine_fourier(count: int) -> tuple[np.ndarray, np.ndarray]:

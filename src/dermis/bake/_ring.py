@@ -95,10 +95,10 @@ def ring_general(kernel, support_mm: float, radius_mm: float, theta: np.ndarray,
 # (2M + 1)!! / (2 (2k)^(M+1)), 1e-12 at k = 64 (checked against adaptive quadrature).
 
 #: Concentration k = r^2 / v at which a lobe switches from the Fourier series to the window.
-SERIES_LIMIT = 64.0
+SERIES_LIMIT = 256.0
 
 #: Highest Fourier order kept; the truncation error at k = SERIES_LIMIT is below 1e-15.
-FOURIER_ORDER = 64
+FOURIER_ORDER = 128
 
 #: Half-width of the terminator window in S = sqrt(2k) sin(b/2): outside, e^{-S^2} < 3e-16.
 WINDOW_S = 6.0
@@ -139,10 +139,10 @@ def ring_series_coefficients(k: np.ndarray) -> np.ndarray:
     """
     k = np.asarray(k, dtype=np.float64)
     small = k < SERIES_LIMIT
-    ratios = bessel_ratios(np.where(small, k, 1.0), FOURIER_ORDER, 0.0)[..., _FOURIER_ORDERS]
-    series = np.where(small[..., None], ratios * _FOURIER_COEFFICIENTS, 0.0)
-    saturate = np.where(small, 0.0, first_moment(np.where(small, SERIES_LIMIT, k)))
-    return np.concatenate([series, saturate[..., None]], axis=-1)
+    coefficients = np.zeros(k.shape + (FOURIER_TERMS + 1,))
+    coefficients[small, :-1] = bessel_ratios(k[small], FOURIER_ORDER, 0.0)[:, _FOURIER_ORDERS] * _FOURIER_COEFFICIENTS
+    coefficients[~small, -1] = first_moment(k[~small])
+    return coefficients
 
 
 def ring_basis(mu: np.ndarray) -> np.ndarray:

@@ -107,10 +107,10 @@ def sphere_series_coefficients(k: np.ndarray) -> np.ndarray:
     """
     k = np.asarray(k, dtype=np.float64)
     small = k < SERIES_LIMIT
-    ratios = bessel_ratios(np.where(small, k, 1.0), FOURIER_ORDER, 0.5)[..., _LEGENDRE_ORDERS]
-    series = np.where(small[..., None], ratios * _LEGENDRE_COEFFICIENTS, 0.0)
-    saturate = np.where(small, 0.0, sphere_first_moment(np.where(small, SERIES_LIMIT, k)))
-    return np.concatenate([series, saturate[..., None]], axis=-1)
+    coefficients = np.zeros(k.shape + (LEGENDRE_TERMS + 1,))
+    coefficients[small, :-1] = bessel_ratios(k[small], FOURIER_ORDER, 0.5)[:, _LEGENDRE_ORDERS] * _LEGENDRE_COEFFICIENTS
+    coefficients[~small, -1] = sphere_first_moment(k[~small])
+    return coefficients
 
 
 def sphere_basis(mu: np.ndarray) -> np.ndarray:

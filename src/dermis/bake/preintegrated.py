@@ -44,6 +44,7 @@ References
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from dermis.bake._ring import (
@@ -116,8 +117,8 @@ def _ring_kernel(profile_: Profile, scale: float = 1.0):
     return lambda chord: profile_.line_integrated(np.asarray(chord) * scale)
 
 
-#: Rows baked at once by the Gaussian fast path (bounds its working memory).
-_ROWS_PER_CHUNK = 128
+#: Texels baked at once by the Gaussian fast path (bounds its working memory).
+_TEXELS_PER_CHUNK = 1 << 18
 
 #: Radii beyond this (mm) are baked as this: D equals saturate(N.L) there to far below float32.
 _RADIUS_CAP_MM = 1e12
@@ -144,7 +145,7 @@ def _gaussian_lobes(geometry: str, variances: np.ndarray, weights: np.ndarray, r
         mass, coefficients = sphere_lobe_mass(k), sphere_series_coefficients(k)
     lobe_weight = mass[..., None] * weights  # (R, n, 3)
     lobe_weight /= lobe_weight.sum(axis=1, keepdims=True)
-    mixed = np.einsum("rnc,rnb->rcb", lobe_weight, coefficients)
+    mixed = np.matmul(lobe_weight.transpose(0, 2, 1), coefficients)  # (R, 3, B)
     lobe_weight = np.where(large[..., None], lobe_weight, 0.0)
     if geometry == "ring":
         return mixed, np.where(large, k, SERIES_LIMIT), lobe_weight
@@ -154,22 +155,62 @@ def _gaussian_lobes(geometry: str, variances: np.ndarray, weights: np.ndarray, r
     return mixed, ring_k.reshape(radius.size, lobes), window_weight.reshape(radius.size, lobes, 3)
 
 
-def _gaussian_grid(geometry: str, variances, weights, mu: np.ndarray, radius: np.ndarray, out: np.ndarray) -> None:
-    """Fill ``out`` (R, w, 3) with D of a Gaussian sum on the grid mu (w,) x radius (R,)."""
-    basis_t = np.ascontiguousarray((ring_basis(mu) if geometry == "ring" else sphere_basis(mu)).T)  # (B, w)
-    b_half_sine = np.sin(0.5 * np.arcsin(mu))  # increasing with mu
-    for start in range(0, radius.size, _ROWS_PER_CHUNK):
-        rows = slice(start, min(start + _ROWS_PER_CHUNK, radius.size))
-        mixed, window_k, window_weight = _gaussian_lobes(geometry, variances, weights, radius[rows])
-        count = mixed.shape[0]
-        table = (mixed.reshape(count * 3, -1) @ basis_t).reshape(count, 3, mu.size)
-        row, lobe = np.nonzero(np.any(window_weight > 0.0, axis=-1))
-        lobe_k = window_k[row, lobe]
-        limit = window_half_sine(lobe_k)
-        lo = np.searchsorted(b_half_sine, -limit, side="right")
-        hi = np.searchsorted(b_half_sine, limit, side="left")
-        accumulate_windows(table, mu, b_half_sine, row, lo, hi, lobe_constants(lobe_k), window_weight[row, lobe])
-        out[rows] = table.transpose(0, 2, 1)
+def _gaussian_grid(geometry: str, variances, weights, width: int, radius: np.ndarray, out: np.ndarray) -> None:
+    """Fill ``out`` (R, width, 3) with D of a Gaussian sum at the texel centres of N.L x radius (R,).
+
+    Only the texels with N.L >= 0 are integrated. The rest follow from the exact identity
+    D(-mu) = D(mu) - m mu, with m the lobe-weighted first moment (I1/I0 on the ring, coth k - 1/k
+    on the sphere), which holds because saturate(c) - saturate(-c) = c: the series' even orders
+    and every terminator-window correction are even in mu, and the remaining odd part is
+    (m_series + m_window) mu with the saturate column contributing sat(mu) - sat(-mu) = mu.
+    """
+    half = width // 2
+    mu = 2.0 * (np.arange(half, width) + 0.5) / width - 1.0  # N.L >= 0, increasing
+    basis_t = np.ascontiguousarray((ring_basis(mu) if geometry == "ring" else sphere_basis(mu)).T)  # (B, m)
+    b_half_sine = np.sin(0.5 * np.arcsin(mu))
+    mixed, window_k, window_weight = _gaussian_lobes(geometry, variances, weights, radius)
+    odd_slope = 2.0 * mixed[:, :, 1] + mixed[:, :, -1]  # (R, 3): D(mu) - D(-mu) = odd_slope * mu
+    row, lobe = np.nonzero(np.any(window_weight > 0.0, axis=-1))
+    lobe_k = window_k[row, lobe]
+    lobe_hi = np.searchsorted(b_half_sine, window_half_sine(lobe_k), side="left")
+    lobe_constants_ = lobe_constants(lobe_k)
+    lobe_weight_ = window_weight[row, lobe]
+    rows_per_chunk = max(1, _TEXELS_PER_CHUNK // width)
+    for start in range(0, radius.size, rows_per_chunk):
+        stop = min(start + rows_per_chunk, radius.size)
+        count = stop - start
+        table = (mixed[start:stop].reshape(count * 3, -1) @ basis_t).reshape(count, 3, mu.size)
+        members = slice(*np.searchsorted(row, [start, stop]))
+        accumulate_windows(
+            table, mu, b_half_sine, row[members] - start, np.zeros_like(row[members]), lobe_hi[members],
+            lobe_constants_[members], lobe_weight_[members],
+        )
+        _finish_rows(table, odd_slope[start:stop], mu, out[start:stop])
+
+
+@numba.njit(cache=True, nogil=True)
+def _finish_rows(positive, odd_slope, mu, out):
+    """Write rows of D from their N.L >= 0 half: mirror, clamp to [0, 1], make non-decreasing.
+
+    ``positive`` (r, 3, m) holds D at mu (m,) >= 0; ``out`` (r, w, 3) receives the full rows, with
+    D(-mu) = D(mu) - odd_slope * mu on the mirrored side (see :func:`_gaussian_grid`). D lies in
+    [0, 1] and never decreases with N.L; the clamp and running maximum remove the ~1e-17 rounding
+    of the series in deep shadow.
+    """
+    rows, width = out.shape[0], out.shape[1]
+    half = width // 2
+    running = np.zeros(3)
+    for r in range(rows):
+        running[:] = 0.0
+        for i in range(width):
+            for c in range(3):
+                if i < half:
+                    j = width - 1 - i - half
+                    value = positive[r, c, j] - odd_slope[r, c] * mu[j]
+                else:
+                    value = positive[r, c, i - half]
+                running[c] = max(running[c], min(max(value, 0.0), 1.0))
+                out[r, i, c] = running[c]
 
 
 def _gaussian_points(geometry: str, variances, weights, mu: np.ndarray, radius: np.ndarray) -> np.ndarray:
@@ -201,11 +242,12 @@ def _general_rows(profile_: Profile, geometry: str, mu: np.ndarray, curvature: n
         kernel, half_range = _ring_kernel(profile_), np.pi
     for row, kappa in enumerate(curvature):
         if kappa == 0.0:
-            out[row] = np.maximum(mu, 0.0)[:, None]
+            values = np.repeat(np.maximum(mu, 0.0)[:, None], 3, axis=1)
         elif geometry == "sphere":
-            out[row] = sphere_general(profile_.reflectance, support, 1.0 / kappa, theta)
+            values = sphere_general(profile_.reflectance, support, 1.0 / kappa, theta)
         else:
-            out[row] = ring_general(kernel, support, 1.0 / kappa, theta, half_range)
+            values = ring_general(kernel, support, 1.0 / kappa, theta, half_range)
+        out[row] = np.clip(values, 0.0, 1.0)
 
 
 def _has_fast_path(profile_: Profile, geometry: str) -> bool:
@@ -301,16 +343,15 @@ def bake_preintegrated(profile, width: int, height: int, geometry: str = "ring",
     mu = 2.0 * (np.arange(width) + 0.5) / width - 1.0
     curvature = kappa_max * (np.arange(height) + 0.5) / height
     base = "ring" if geometry == "ue4" else geometry
-    table = np.empty((height, width, 3))
+    # Integrals run in float64 and land in float32 texels, except for ue4's luminance difference.
+    table = np.empty((height, width, 3), dtype=np.float64 if geometry == "ue4" else np.float32)
     if _has_fast_path(profile_, base):
         variances, weights = profile_.gaussians
-        _gaussian_grid(base, variances, weights, mu, 1.0 / curvature, table)
+        _gaussian_grid(base, variances, weights, width, 1.0 / curvature, table)
     else:
         _general_rows(profile_, base, mu, curvature, table)
-    # D lies in [0, 1] and is non-decreasing in N.L for every geometry; make the texture exactly
-    # so against the ~1e-17 rounding of the series in deep shadow.
-    np.clip(table, 0.0, 1.0, out=table)
-    np.maximum.accumulate(table, axis=1, out=table)
+        # D never decreases with N.L; remove the quadrature's rounding-level wiggles in deep shadow.
+        np.maximum.accumulate(table, axis=1, out=table)
     if geometry == "ue4":
         table = _to_ue4(table, mu)
-    return np.ascontiguousarray(table, dtype=np.float32)
+    return table.astype(np.float32, copy=False)

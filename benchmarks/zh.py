@@ -126,18 +126,23 @@ def main() -> None:
     noise = np.sqrt(np.mean((seeds - ring_upper) ** 2))
     mc_mean_offset = np.abs(seeds.mean(axis=0) - ring_upper).max()
 
+    rows = [
+        ("sphere (exact band factors)", t_sphere, f"{sphere_error:.1e} as float32, {sphere_error_f64:.1e} in float64 (256 texels)"),
+        ("ring (Gauss-Legendre in theta)", t_ring, f"{ring_error:.1e} (8 texels)"),
+        (f"seed-mc, {SAMPLES} samples (2017)", t_mc, f"{mc_vs_ring:.1e} vs ring, {mc_vs_sphere:.1e} vs sphere ({SEEDS} seeds)"),
+    ]
     print()
-    print("| method                         |  time (ms) | vs seed-mc | max error vs quadrature reference            |")
-    print("|--------------------------------|-----------:|-----------:|----------------------------------------------|")
-    print(f"| sphere (exact band factors)    | {t_sphere * 1e3:10.3f} | {t_mc / t_sphere:9.0f}x | {sphere_error:.1e} float32 output, {sphere_error_f64:.1e} float64 (256 texels) |")
-    print(f"| ring (Gauss-Legendre in theta) | {t_ring * 1e3:10.1f} | {t_mc / t_ring:9.1f}x | {ring_error:.1e} (8 texels)                     |")
-    print(f"| seed-mc, {SAMPLES} samples (2017) | {t_mc * 1e3:10.1f} |       1.0x | {mc_vs_ring:.1e} vs ring, {mc_vs_sphere:.1e} vs sphere ({SEEDS} seeds) |")
+    print(f"| {'method':<32} | {'time (ms)':>10} | {'seed-mc / this':>14} | {'max error vs quadrature reference':<52} |")
+    print(f"|{'-' * 34}|{'-' * 11}:|{'-' * 15}:|{'-' * 54}|")
+    for label, seconds, error in rows:
+        print(f"| {label:<32} | {seconds * 1e3:10.3f} | {t_mc / seconds:13.1f}x | {error:<52} |")
     print()
     print("seed-mc error budget (ZH units; Lambert z = 0.886, 1.023, 0.495):")
     print(f"  bias, ring over theta < 90 deg minus ring over the sphere: band 0 max {np.abs(bias[0]).max():.4f}, "
           f"band 1 max {np.abs(bias[1]).max():.4f}, band 2 max {np.abs(bias[2]).max():.4f} (at the highest curvature)")
     print(f"  noise, RMS of seed-mc minus the upper-hemisphere ring over {SEEDS} seeds x {WIDTH} texels x 9: {noise:.2e}")
-    print(f"  mean of the {SEEDS} seeds minus the upper-hemisphere ring, max: {mc_mean_offset:.1e} (noise / sqrt({SEEDS}) expected)")
+    print(f"  mean of the {SEEDS} seeds minus the upper-hemisphere ring, max over {WIDTH * 9} entries: {mc_mean_offset:.1e} "
+          f"(pure noise gives about 3.5 x {noise:.1e} / sqrt({SEEDS}) = {3.5 * noise / np.sqrt(SEEDS):.1e})")
     print(f"  sphere minus ring (geometry, not error): max {np.abs(sphere_ref - ring).max():.4f}")
 
 

@@ -113,8 +113,8 @@ def test_band_limited_weights_stay_close_to_solid_angles():
     assert np.abs(weights / omega - 1).max() < 2e-4
     constant = sh_project(np.ones((64, 128, 3)), quadrature="band-limited")
     np.testing.assert_allclose(constant[1:], 0.0, atol=1e-14)
-    with pytest.raises(DermisError, match="cubemaps"):
-        sh_project(np.ones((6, 4, 4, 3)), quadrature="band-limited")
+    with pytest.raises(DermisError, match="3 x 3"):
+        sh_project(np.ones((6, 2, 2, 3)), quadrature="band-limited")
     with pytest.raises(DermisError, match="5 rows"):
         sh_project(np.ones((4, 8, 3)), quadrature="band-limited")
     with pytest.raises(DermisError, match="quadrature"):
@@ -137,3 +137,11 @@ def test_bright_regions_land_on_the_documented_axes():
     cube[0] = 1.0  # +X face
     sh = sh_project(cube)
     assert sh[3, 0] > 0 and abs(sh[1, 0]) < 1e-12 and abs(sh[2, 0]) < 1e-12
+
+
+@pytest.mark.parametrize("size", [3, 8, 33])
+def test_band_limited_cube_quadrature_recovers_coefficients_to_rounding(size):
+    env = sh_render_cubemap(RANDOM_SH, size)
+    np.testing.assert_allclose(sh_project(env, quadrature="band-limited"), RANDOM_SH, atol=1e-12)
+    constant = sh_project(np.ones((6, size, size, 3)), quadrature="band-limited")
+    np.testing.assert_allclose(constant[1:], 0.0, atol=1e-14)

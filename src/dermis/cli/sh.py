@@ -85,7 +85,7 @@ def command() -> None:
               help="JSON file for the coefficients (with the basis and axes written into it).")
 @click.option("--quadrature", type=click.Choice(("solid-angle", "band-limited")), default="solid-angle",
               show_default=True,
-              help="Texel weights: exact solid angles, or (equirect only) weights exact for band-limited light.")
+              help="Texel weights: exact solid angles, or weights exact for band-limited light.")
 def project(envmap: Path, output: Path | None, quadrature: str) -> None:
     """Project ENVMAP (.exr, .hdr, .npy equirect or .npy cubemap) onto 9 RGB SH coefficients."""
     from dermis.io.atomic import atomic_write_text

@@ -15,6 +15,7 @@ from dermis.sh.irradiance import (
 )
 from dermis.sh.lights import sh_cone_light, sh_directional_light, sh_sphere_light, zh_cone
 from dermis.sh.projection import (
+    cubemap_band_limited_weights,
     cubemap_directions,
     cubemap_solid_angles,
     equirect_band_limited_weights,
@@ -29,6 +30,7 @@ from dermis.sh.windowing import sh_window
 __all__ = [
     "DATA_LAMBERT_BAND_FACTORS",
     "DATA_LAMBERT_ZH",
+    "cubemap_band_limited_weights",
     "cubemap_directions",
     "cubemap_solid_angles",
     "equirect_band_limited_weights",

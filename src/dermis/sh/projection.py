@@ -23,12 +23,16 @@ environment is the midpoint rule in theta, O(1 / H^2): a band-limited environmen
 coefficients of order 1, sampled at the texel centres, comes back to about 1e-3 at H = 64 and 6e-5
 at H = 256, four times better per doubling of H (``tests/sh/test_projection.py``).
 
-``quadrature="band-limited"`` (equirect only) removes that error: each row's weight is its exact
-solid angle times (1 + p(cos(theta))), p the polynomial of degree 4 closest to 0 (in the
-solid-angle-weighted norm) that makes the rows integrate every polynomial of degree <= 4 in
-cos(theta) exactly. The product of two band-2 functions, summed over phi, is such a polynomial, so
-a band-limited environment comes back to rounding (1e-13) at any H >= 5, and a constant one has
-exactly zero coefficients above band 0. The correction is O(1 / H^2) relative (9e-5 at H = 256).
+``quadrature="band-limited"`` removes that error. Projection integrates products of two band-2
+functions, which are band-4 functions, so weights that integrate every band <= 4 function exactly
+recover a band-limited environment to rounding (1e-13) and give a constant one exactly zero
+coefficients above band 0. Equirect (H >= 5): each row's weight is its exact solid angle times
+(1 + p(cos(theta))), p the polynomial of degree 4 closest to 0 (in the solid-angle-weighted norm)
+that makes the rows integrate P_0..P_4 of cos(theta) exactly (the phi sum does the rest); the
+correction is 9e-5 relative at H = 256. Cube (N >= 3): the texel set has the cube's symmetry, so
+only two band <= 4 integrals are not zero by symmetry, those of 1 and x^4 + y^4 + z^4 (4 pi and
+12 pi / 5); the weights are the solid angles times (1 + a + b (x^4 + y^4 + z^4)), a and b the
+smallest such that both come out exact (1.4e-3 relative at N = 32).
 
 References
 ----------
@@ -95,6 +99,23 @@ def equirect_band_limited_weights(height: int, width: int) -> np.ndarray:
     correction = legendre @ np.linalg.solve(gram, moments - legendre.T @ band)
     weights = band * (1.0 + correction) * (2.0 * np.pi / width)
     return np.broadcast_to(weights[:, None], (height, width))
+
+
+def cubemap_band_limited_weights(size: int) -> np.ndarray:
+    """Cube texel weights exact for band-limited (band <= 2) projection, sr, shape (6, N, N).
+
+    The exact solid angles times (1 + a + b (x^4 + y^4 + z^4)) at the texel centres, with the
+    smallest (a, b) that integrate 1 and x^4 + y^4 + z^4 exactly (see the module notes).
+    """
+    if size < 3:
+        raise DermisError(f"band-limited weights need cube faces of at least 3 x 3 texels, got {size}")
+    omega = cubemap_solid_angles(size).reshape(-1)
+    quartic = np.sum(cubemap_directions(size) ** 4, axis=-1).reshape(-1)
+    basis = np.stack([np.ones_like(quartic), quartic], axis=-1)
+    moments = np.array([4.0 * np.pi, 12.0 * np.pi / 5.0])  # Int 1 dw, Int (x^4 + y^4 + z^4) dw
+    gram = basis.T @ (omega[:, None] * basis)
+    correction = basis @ np.linalg.solve(gram, moments - basis.T @ omega)
+    return (omega * (1.0 + correction)).reshape(6, size, size)
 
 
 def _face_coordinates(size: int) -> np.ndarray:
@@ -166,8 +187,9 @@ def sh_project(env, quadrature: str = "solid-angle") -> np.ndarray:
         :func:`dermis.sh.environment.read_environment`). Linear radiance; one channel is repeated
         to RGB and a fourth (alpha) channel is ignored.
     quadrature : {"solid-angle", "band-limited"}
-        Texel weights: the exact solid angles (default), or, for equirect images with H >= 5,
-        :func:`equirect_band_limited_weights` (exact for band-limited environments).
+        Texel weights: the exact solid angles (default), or weights exact for band-limited
+        environments (:func:`equirect_band_limited_weights`, H >= 5;
+        :func:`cubemap_band_limited_weights`, N >= 3).
 
     Returns
     -------
@@ -189,11 +211,12 @@ def sh_project(env, quadrature: str = "solid-angle") -> np.ndarray:
         raise DermisError(f"unknown quadrature {quadrature!r}: use one of {', '.join(QUADRATURES)}")
     env = _as_radiance(env)
     if env.ndim == 4 and env.shape[0] == 6 and env.shape[1] == env.shape[2]:
-        if quadrature != "solid-angle":
-            raise DermisError("cubemaps are projected with exact solid angles only: use quadrature='solid-angle'")
         size = env.shape[1]
         directions = cubemap_directions(size)
-        weights = cubemap_solid_angles(size)
+        if quadrature == "band-limited":
+            weights = cubemap_band_limited_weights(size)
+        else:
+            weights = cubemap_solid_angles(size)
     elif env.ndim == 3 and env.shape[1] >= 5 and env.shape[0] >= 1:
         height, width = env.shape[:2]
         directions = equirect_directions(height, width)

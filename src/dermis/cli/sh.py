@@ -2,7 +2,9 @@
 
 ``dermis sh project ENVMAP -o probe.json`` projects an equirect (.exr, .hdr or .npy; a .npy may
 also hold a (6, N, N, 3) cubemap) onto band-2 real SH, prints the nine RGB coefficients and writes
-them as JSON with the basis, sign convention and axes written into the file.
+them as JSON with the basis, sign convention and axes written into the file. ``--quadrature
+band-limited`` uses texel weights that project band-limited light exactly
+(:func:`dermis.sh.sh_project`).
 """
 
 from __future__ import annotations

@@ -131,7 +131,7 @@ class ChebyshevCumulative:
         return self.offsets[panel] + np.einsum("...i,...if->...f", basis, self.coefficients[panel])
 
 
-def graded_breaks(extent: float, smallest: float = 1e-12, ratio: float = 1.35) -> np.ndarray:
+def graded_breaks(extent: float, smallest: float = 1e-12, ratio: float = 2.0) -> np.ndarray:
     """Panel ends 0, extent * smallest, ..., extent growing geometrically by about ``ratio``.
 
     Resolves kernels that are sharp (or log-singular) at 0 and wide at once, whatever their scale.

@@ -24,7 +24,7 @@ from dermis.bake._quadrature_series import bessel_ratios, clamped_cosine_legendr
 from dermis.bake._ring import FOURIER_ORDER, SERIES_LIMIT
 
 #: Nodes per panel of the polar rule.
-_ORDER = 10
+_ORDER = 12
 
 
 def azimuthal_mean(cos_a: np.ndarray, sin_a: np.ndarray, cos_theta: np.ndarray, sin_theta: np.ndarray):
@@ -57,7 +57,7 @@ def sphere_general(reflectance, support_mm: float, radius_mm: float, theta: np.n
     """
     half_chord = support_mm / (2.0 * radius_mm)
     a_max = np.pi if half_chord >= 1.0 else 2.0 * np.arcsin(half_chord)
-    grid = graded_breaks(a_max, smallest=1e-10, ratio=1.5)
+    grid = graded_breaks(a_max, smallest=1e-6)
     kinks = np.stack([np.abs(0.5 * np.pi - theta), 0.5 * np.pi + theta, 1.5 * np.pi - theta], axis=-1)
     breaks = np.concatenate([np.broadcast_to(grid, (theta.size, grid.size)), np.minimum(kinks, a_max)], axis=-1)
     breaks.sort(axis=-1)
@@ -83,7 +83,7 @@ def sphere_general(reflectance, support_mm: float, radius_mm: float, theta: np.n
 # quadrature), and each node is a ring lobe handled by the ring's terminator window.
 
 #: Gauss-Hermite nodes of the latitude average.
-HERMITE_NODES = 8
+HERMITE_NODES = 6
 
 _LEGENDRE_ORDERS, _LEGENDRE_COEFFICIENTS = clamped_cosine_legendre(FOURIER_ORDER)
 _HERMITE = np.polynomial.hermite.hermgauss(HERMITE_NODES)

@@ -7,6 +7,7 @@ from scipy import integrate
 from dermis import DermisError
 from dermis.sh import (
     DATA_LAMBERT_ZH,
+    sh_convolve_zonal,
     sh_directional_light,
     sh_evaluate,
     sh_irradiance,
@@ -79,6 +80,20 @@ def test_zonal_irradiance_with_lambert_zh_is_lambert():
     sh = np.random.default_rng(2).normal(size=(9, 3))
     n = np.random.default_rng(3).normal(size=(7, 3))
     np.testing.assert_allclose(sh_irradiance_zonal(sh, n, np.repeat(DATA_LAMBERT_ZH[:, None], 3, 1)), sh_irradiance(sh, n), rtol=1e-13)
+
+
+def test_zonal_irradiance_per_normal_broadcasts():
+    sh = np.random.default_rng(2).normal(size=(9, 3))
+    n = np.random.default_rng(3).normal(size=(4, 2, 3))
+    zonal = np.random.default_rng(4).uniform(size=(4, 2, 3, 3))
+    e = sh_irradiance_zonal(sh, n, zonal)
+    assert e.shape == (4, 2, 3)
+    for i in range(4):
+        for j in range(2):
+            # one normal, one transfer: the convolved coefficients evaluated at the normal
+            np.testing.assert_allclose(e[i, j], sh_evaluate(sh_convolve_zonal(sh, zonal[i, j]), n[i, j]), rtol=1e-12)
+    with pytest.raises(DermisError):
+        sh_irradiance_zonal(sh, n, np.ones((4, 2, 3)))
 
 
 def test_bad_windows_and_normals():

@@ -136,7 +136,7 @@ def test_glsl_computes_what_python_computes():
     np.testing.assert_allclose(lambert, sh_irradiance(sh, normals), atol=2e-5)
     skin = _render(sh, normals, curvature, image, kappa_max, mode=1)
     zh = zh_lookup(lut, curvature, kappa_max)
-    expected = np.stack([sh_irradiance_zonal(sh, n, z) for n, z in zip(normals, zh)])
+    expected = sh_irradiance_zonal(sh, normals, zh)
     # GPU linear filtering weights have 8 fractional bits: allow for that between texel centres
     np.testing.assert_allclose(skin, expected, atol=3e-3)
     np.testing.assert_allclose(skin[:16], expected[:16], atol=2e-5)

@@ -90,9 +90,33 @@ def sh_irradiance(sh, normals, window=None) -> np.ndarray:
 
 
 def sh_irradiance_zonal(sh, normals, zonal) -> np.ndarray:
-    """Irradiance through a zonal transfer ``zonal`` (3, 3) [band, RGB] at ``normals`` (..., 3).
+    """Irradiance through zonal transfers at ``normals``: E(n) = sum_l sqrt(4 pi / (2l + 1)) z_l sum_m L_lm Y_lm(n).
 
-    With ``zonal`` = :data:`DATA_LAMBERT_ZH` this is :func:`sh_irradiance`; with a row of the skin
-    ZH LUT of :func:`dermis.bake.zh.bake_zh` it is skin under the probe. Returns shape (..., 3).
+    Parameters
+    ----------
+    sh : array_like, shape (9, 3)
+        Radiance coefficients.
+    normals : array_like, shape (..., 3)
+        Normals, normalised here.
+    zonal : array_like, shape (3,), (3, 3) or (..., 3, 3)
+        Zonal coefficients [band, RGB]: one transfer for every normal, or one per normal (broadcast
+        against ``normals``), e.g. :func:`dermis.bake.zh.zh_lookup` of the skin ZH LUT at each
+        point's curvature. :data:`DATA_LAMBERT_ZH` gives :func:`sh_irradiance`.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
     """
-    return sh_basis(normals) @ sh_convolve_zonal(sh, zonal)
+    zonal = np.asarray(zonal, dtype=np.float64)
+    if zonal.shape == (3,):
+        zonal = np.repeat(zonal[:, None], 3, axis=1)
+    if zonal.ndim < 2 or zonal.shape[-2:] != (3, 3) or not np.all(np.isfinite(zonal)):
+        raise DermisError(f"zonal coefficients must be finite with shape (3,), (3, 3) or (..., 3, 3), got {zonal.shape}")
+    sh = as_coefficients(sh)
+    basis = sh_basis(normals)  # (..., 9)
+    factors = DATA_ZH_ROTATION[:, None] * zonal  # (..., 3, 3)
+    per_band = np.stack(
+        [np.einsum("...k,kc->...c", basis[..., DATA_SH_BAND == band], sh[DATA_SH_BAND == band]) for band in range(3)],
+        axis=-2,
+    )  # (..., 3 bands, 3)
+    return np.sum(per_band * factors, axis=-2)

@@ -46,6 +46,7 @@ REFERENCES = ("diffusion", "random_walk")
 
 
 def check_light(light: str) -> str:
+    """Return ``light`` if it is one of :data:`LIGHTS`, else raise a DermisError."""
     if light not in LIGHTS:
         raise DermisError(f"unknown light {light!r}; choose one of {', '.join(LIGHTS)}")
     return light

@@ -8,7 +8,8 @@ import pytest
 import dermis
 from dermis.bake.zh import bake_zh
 from dermis.cli.main import main
-from dermis.sh import DATA_LAMBERT_ZH, sh_render_equirect
+from dermis import DermisError
+from dermis.sh import DATA_LAMBERT_ZH, read_probe, sh_render_equirect, write_probe
 
 COEFFICIENTS = np.random.default_rng(4).normal(size=(9, 3))
 
@@ -22,6 +23,21 @@ def test_project_npy_writes_the_coefficients(tmp_path, capsys):
     np.testing.assert_allclose(document["coefficients"], COEFFICIENTS, atol=1e-4)
     out = capsys.readouterr().out
     assert "L2-2" in out and "wrote" in out
+
+
+def test_probe_file_round_trip_and_errors(tmp_path):
+    path = write_probe(tmp_path / "p.json", COEFFICIENTS, source="x.hdr", source_shape=(8, 16, 3))
+    np.testing.assert_array_equal(read_probe(path), COEFFICIENTS)
+    (tmp_path / "other.json").write_text('{"format": "something-else"}')
+    with pytest.raises(DermisError, match="not a dermis SH probe"):
+        read_probe(tmp_path / "other.json")
+    (tmp_path / "bad.json").write_text('{"format": "dermis-sh-probe", "version": 1, "coefficients": [[1, 2]]}')
+    with pytest.raises(DermisError, match="coefficients"):
+        read_probe(tmp_path / "bad.json")
+    with pytest.raises(DermisError, match="not found"):
+        read_probe(tmp_path / "missing.json")
+    with pytest.raises(DermisError, match="JSON"):
+        write_probe(tmp_path / "p.txt", COEFFICIENTS, source="x", source_shape=(1,))
 
 
 def test_project_band_limited_quadrature(tmp_path):

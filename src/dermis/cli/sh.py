@@ -9,7 +9,6 @@ band-limited`` uses texel weights that project band-limited light exactly
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import click
@@ -18,62 +17,7 @@ from rich.console import Console
 from rich.table import Table
 
 from dermis.errors import DermisError
-
-#: ``"format"`` and ``"version"`` of the probe files ``project`` writes.
-PROBE_FILE_FORMAT = "dermis-sh-probe"
-PROBE_FILE_VERSION = 1
-
-#: Coefficient labels in storage order.
-COEFFICIENT_NAMES = ("L00", "L1-1", "L10", "L11", "L2-2", "L2-1", "L20", "L21", "L22")
-
-#: What each coefficient's basis function is, in storage order.
-BASIS_FUNCTIONS = (
-    "0.282095",
-    "0.488603 y",
-    "0.488603 z",
-    "0.488603 x",
-    "1.092548 x y",
-    "1.092548 y z",
-    "0.315392 (3 z^2 - 1)",
-    "1.092548 x z",
-    "0.546274 (x^2 - y^2)",
-)
-
-BASIS_DESCRIPTION = (
-    "real spherical harmonics up to band 2 (Ramamoorthi & Hanrahan 2001), coefficient k = "
-    "l (l + 1) + m, all signs positive (no Condon-Shortley phase); irradiance E(n) = "
-    "sum_k A_l L_k Y_k(n) with A = (pi, 2 pi / 3, pi / 4)"
-)
-
-QUADRATURE_DESCRIPTIONS = {
-    "solid-angle": "solid-angle: sum of texel radiance x basis at the texel centre x exact solid angle",
-    "band-limited": "band-limited: exact solid angles corrected by O(1/H^2) so that band-limited light projects exactly",
-}
-
-AXES_DESCRIPTION = (
-    "+Y up. Equirect: row 0 at the top is +Y, theta = pi (row + 0.5) / H from +Y, "
-    "phi = 2 pi (col + 0.5) / W, direction (-sin(theta) sin(phi), cos(theta), sin(theta) cos(phi)): "
-    "the image centre looks down -Z and +X is to its right. Cubemap (.npy, (6, N, N, 3)): OpenGL "
-    "faces +X, -X, +Y, -Y, +Z, -Z and orientation, row 0 at t = 0"
-)
-
-
-def probe_document(sh: np.ndarray, source: str, shape, quadrature: str = "solid-angle") -> dict:
-    """The JSON object ``dermis sh project`` writes for coefficients ``sh`` (9, 3)."""
-    return {
-        "format": PROBE_FILE_FORMAT,
-        "version": PROBE_FILE_VERSION,
-        "source": source,
-        "source_shape": list(shape),
-        "quantity": "radiance SH coefficients, linear RGB, in the units of the source texels",
-        "basis": BASIS_DESCRIPTION,
-        "basis_functions": dict(zip(COEFFICIENT_NAMES, BASIS_FUNCTIONS)),
-        "axes": AXES_DESCRIPTION,
-        "solid_angles": "exact per texel: equirect (2 pi / W)(cos theta0 - cos theta1), cube atan2 corner formula",
-        "quadrature": QUADRATURE_DESCRIPTIONS[quadrature],
-        "coefficient_names": list(COEFFICIENT_NAMES),
-        "coefficients": [[float(v) for v in row] for row in sh],
-    }
+from dermis.sh.probe_file import BASIS_FUNCTIONS, COEFFICIENT_NAMES, write_probe
 
 
 @click.group(name="sh")
@@ -90,7 +34,6 @@ def command() -> None:
               help="Texel weights: exact solid angles, or weights exact for band-limited light.")
 def project(envmap: Path, output: Path | None, quadrature: str) -> None:
     """Project ENVMAP (.exr, .hdr, .npy equirect or .npy cubemap) onto 9 RGB SH coefficients."""
-    from dermis.io.atomic import atomic_write_text
     from dermis.sh import read_environment, sh_project
 
     if output is not None:
@@ -108,6 +51,5 @@ def project(envmap: Path, output: Path | None, quadrature: str) -> None:
         table.add_row(name, basis, *(f"{v:.6g}" for v in row))
     Console(highlight=False, soft_wrap=True).print(table)
     if output is not None:
-        document = probe_document(sh, envmap.name, np.shape(env), quadrature)
-        atomic_write_text(output, json.dumps(document, indent=2, sort_keys=True) + "\n")
+        write_probe(output, sh, source=envmap.name, source_shape=np.shape(env), quadrature=quadrature)
         click.echo(f"wrote {output}")

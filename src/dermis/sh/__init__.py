@@ -14,6 +14,7 @@ from dermis.sh.irradiance import (
     sh_irradiance_zonal,
 )
 from dermis.sh.lights import sh_cone_light, sh_directional_light, sh_sphere_light, zh_cone
+from dermis.sh.probe_file import read_probe, write_probe
 from dermis.sh.projection import (
     cubemap_band_limited_weights,
     cubemap_directions,
@@ -37,6 +38,7 @@ __all__ = [
     "equirect_directions",
     "equirect_solid_angles",
     "read_environment",
+    "read_probe",
     "sh_basis",
     "sh_cone_light",
     "sh_convolve_zonal",
@@ -49,6 +51,7 @@ __all__ = [
     "sh_render_equirect",
     "sh_sphere_light",
     "sh_window",
+    "write_probe",
     "zh_cone",
     "zonal_to_sh",
 ]

@@ -82,6 +82,14 @@ def _vmf_moments_exact(kappa, terms=90):
     return [float(t) for t in totals]
 
 
+def test_generic_quadrature_path_matches_the_gaussian_closed_form():
+    from dermis.bake.zh import _band_factors_gaussians, _band_factors_quadrature
+
+    profile = dermis.profile("dEon2007")
+    radius = 1 / np.array([0.002, 0.05, 0.5, 3.0])
+    np.testing.assert_allclose(_band_factors_quadrature(profile, radius), _band_factors_gaussians(*profile.gaussians, radius), atol=1e-10)
+
+
 def test_vmf_ratios_closed_form_series_and_limits():
     kappa = np.array([1e-6, 0.3, 0.999999, 1.000001, 3.0, 50.0])
     ratios = vmf_band_ratios(kappa)

@@ -3,7 +3,7 @@
 Lambert irradiance from a probe is the radiance SH convolved with the clamped cosine. Skin scatters
 light under the surface, so its diffuse transfer f(theta) about the normal is the pre-integrated
 D(theta) of a curved surface instead; projected to zonal harmonics it replaces Lambert's band
-factors (Neubelt & Pettineo 2013, section "Skin under ambient light"):
+factors (Neubelt & Pettineo 2013, course notes, skin section):
 
     z_l = 2 pi Int_0^pi f(theta) Y_l0(theta) sin(theta) dtheta,
     E(n) = sum_l sqrt(4 pi / (2l + 1)) z_l sum_m L_lm Y_lm(n),
@@ -40,7 +40,8 @@ Methods
 
 Texture layout (:func:`write_zh_lut`): width x 3 texels, RGB; row l is band l and holds the band
 factor z_l / z_l(Lambert) (1 for flat skin; in [0, 1] for ``"sphere"``, so 16-bit PNG holds it
-too, while the ring's z_0 exceeds Lambert's by up to 10 % and needs a float format); the shaders
+too, while the ring's z_0 exceeds Lambert's, by 10 % for d'Eon's red at 0.5/mm, and needs a float
+format); the shaders
 multiply by Lambert's z_l (``shaders/common_sh.glsl``).
 
 References

@@ -41,8 +41,7 @@ Methods
 Texture layout (:func:`write_zh_lut`): width x 3 texels, RGB; row l is band l and holds the band
 factor z_l / z_l(Lambert) (1 for flat skin; in [0, 1] for ``"sphere"``, so 16-bit PNG holds it
 too, while the ring's z_0 exceeds Lambert's, by 10 % for d'Eon's red at 0.5/mm, and needs a float
-format); the shaders
-multiply by Lambert's z_l (``shaders/common_sh.glsl``).
+format); the shaders multiply by Lambert's z_l (``shaders/common_sh.glsl``).
 
 References
 ----------

@@ -36,12 +36,7 @@ def cli() -> None:
 
 def _register_commands() -> None:
     for module_name in COMMAND_MODULES:
-        try:
-            module = import_module(module_name)
-        except ModuleNotFoundError as error:
-            if error.name == module_name:
-                continue  # that command group is not part of this build
-            raise
+        module = import_module(module_name)
         for command in getattr(module, "commands", (module.command,)):
             cli.add_command(command)
 

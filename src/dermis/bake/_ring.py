@@ -1,17 +1,44 @@
-"""Penner's ring integral for any profile, by indefinite integrals of the kernel.
+"""Penner's ring integral: a quadrature for any profile and a closed-form path for Gaussian sums.
 
 For a ring (cylinder cross-section) of radius r lit at angle theta from its normal,
 
     D(theta) = Int sat(cos(theta + x)) K(2 r sin(|x| / 2)) dx / Int K(2 r sin(|x| / 2)) dx,
 
-with K the line-integrated profile. The lit set is the interval [a, b] = [-pi/2 - theta,
+with K the line-integrated profile.
+
+Any profile (:func:`ring_general`). The lit set is the interval [a, b] = [-pi/2 - theta,
 pi/2 - theta] (mod 2 pi) and cos(theta + x) = cos(theta) cos(x) - sin(theta) sin(x), so
 
     D = (cos(theta) Int_a^b K cos x dx - sin(theta) Int_a^b K sin x dx) / Int K dx.
 
 The three indefinite integrals depend on r only; they are sampled once per radius on panels graded
 towards x = 0 (Burley's line-integrated kernel has a log singularity there) and read back at every
-texel's interval ends (:class:`ChebyshevCumulative`).
+texel's interval ends (:class:`ChebyshevCumulative`): about 1e-12 from adaptive quadrature.
+
+Gaussian sums. One 1-D Gaussian of variance v seen round a ring of radius r is, in x,
+exp(k (cos x - 1)) with k = r^2 / v: a von Mises density with normaliser 2 pi e^{-k} I_0(k). Its
+convolution with saturate(cos) has the Fourier series sum_n c_n (I_n(k) / I_0(k)) cos(n theta),
+exact and cheap while k < SERIES_LIMIT (:func:`ring_series_coefficients`, :func:`ring_basis`).
+For larger k the lobe is narrow: away from the terminator it returns A1 saturate(N.L) with
+A1 = I_1/I_0 (to 3e-16), and within |S| < WINDOW_S of it, S = sqrt(2k) sin(b/2),
+b = pi/2 - theta, the substitution s = sqrt(2k) sin(x/2) turns
+
+    Int_0^b e^{k (cos x - 1)} cos x dx = sqrt(2/k) Int_0^S e^{-s^2} (1 - 2u) (1 - u)^(-1/2) ds,
+
+u = s^2 / 2k, into incomplete Gaussian moments (erf and e^{-S^2} S^(2m-1)) times the binomial
+series of (1 - 2u)(1 - u)^(-1/2), truncated after ASYMPTOTIC_TERMS terms. The error is about
+(2M + 1)!! / (2 (2k)^(M+1)): 3e-11 at k = 32, below 1e-15 at k = SERIES_LIMIT (both checked
+against adaptive quadrature). The sine moment is exact, (e^{k(cos a - 1)} - e^{k(cos b - 1)}) / k;
+the far end a contributes e^{-k} and is dropped. :func:`accumulate_windows` adds these window
+corrections, D_lobe - A1 saturate(N.L), in a Numba loop.
+
+References
+----------
+.. [1] Penner, E., Borshukov, G. (2011). Pre-integrated skin shading. GPU Pro 2. Eq. 1.
+.. [2] Mardia, K. V., Jupp, P. E. (2000). Directional Statistics. Wiley. The von Mises density and
+   its trigonometric moments I_n(k)/I_0(k), sec. 3.5.4.
+.. [3] Abramowitz, M., Stegun, I. A. (1964). Handbook of Mathematical Functions. Incomplete
+   Gaussian moments by the recurrence of 6.5.22 (lower incomplete gamma), binomial series 3.6.9.
 """
 
 from __future__ import annotations
@@ -82,22 +109,11 @@ def ring_general(kernel, support_mm: float, radius_mm: float, theta: np.ndarray,
 
 
 # ----------------------------------------------------------------------------- Gaussian sums
-#
-# One 1-D Gaussian of variance v seen round a ring of radius r is, in x, exp(k (cos x - 1)) with
-# k = r^2 / v: a von Mises density with normaliser 2 pi e^{-k} I_0(k). Its convolution with
-# saturate(cos) has the Fourier series sum_n c_n (I_n(k) / I_0(k)) cos(n theta), exact and fast
-# while k is small. For large k the lobe is narrow: away from the terminator it returns
-# (I_1/I_0) saturate(N.L) to machine precision, and within |S| < WINDOW_S of it, with
-# S = sqrt(2k) sin(b/2) and b = pi/2 - theta, the substitution s = sqrt(2k) sin(x/2) turns
-#   Int_0^b e^{k (cos x - 1)} cos x dx = sqrt(2/k) Int_0^S e^{-s^2} (1 - 2u) (1 - u)^(-1/2) ds,
-# u = s^2 / 2k, into incomplete Gaussian moments (erf and e^{-S^2} S^(2m-1)) times the binomial
-# series of (1 - 2u)(1 - u)^(-1/2), truncated after ASYMPTOTIC_TERMS terms: the error is about
-# (2M + 1)!! / (2 (2k)^(M+1)), 1e-12 at k = 64 (checked against adaptive quadrature).
 
 #: Concentration k = r^2 / v at which a lobe switches from the Fourier series to the window.
 SERIES_LIMIT = 256.0
 
-#: Highest Fourier order kept; the truncation error at k = SERIES_LIMIT is below 1e-15.
+#: Highest Fourier order kept; the truncation error at k = SERIES_LIMIT is below 1e-14.
 FOURIER_ORDER = 128
 
 #: Half-width of the terminator window in S = sqrt(2k) sin(b/2): outside, e^{-S^2} < 3e-16.
@@ -120,6 +136,9 @@ def _binomial_series(terms: int) -> np.ndarray:
 _SERIES = _binomial_series(ASYMPTOTIC_TERMS)
 _FOURIER_ORDERS, _FOURIER_COEFFICIENTS = clamped_cosine_fourier(FOURIER_ORDER)
 
+#: Number of columns of :func:`ring_basis` before the saturate column.
+FOURIER_TERMS = _FOURIER_ORDERS.size
+
 
 def ring_lobe_mass(k: np.ndarray, variances: np.ndarray) -> np.ndarray:
     """Int over the circle of one unit-weight 1-D Gaussian lobe, up to a common factor: I0e(k)/sqrt(v)."""
@@ -135,7 +154,7 @@ def ring_series_coefficients(k: np.ndarray) -> np.ndarray:
     """Coefficients of one lobe on :func:`ring_basis`, shape (..., FOURIER_TERMS + 1).
 
     Lobes with k < SERIES_LIMIT get their Fourier series; the others only A1 on the saturate
-    column (their terminator window is added by :func:`ring_window`).
+    column (their terminator window is added by :func:`accumulate_windows`).
     """
     k = np.asarray(k, dtype=np.float64)
     small = k < SERIES_LIMIT
@@ -149,10 +168,6 @@ def ring_basis(mu: np.ndarray) -> np.ndarray:
     """cos(n theta) for the kept orders n, then saturate(mu): shape (..., FOURIER_TERMS + 1)."""
     theta = np.arccos(np.clip(mu, -1.0, 1.0))
     return np.concatenate([np.cos(theta[..., None] * _FOURIER_ORDERS), np.maximum(mu, 0.0)[..., None]], axis=-1)
-
-
-#: Number of columns of :func:`ring_basis` before the saturate column.
-FOURIER_TERMS = _FOURIER_ORDERS.size
 
 
 def window_half_sine(k: np.ndarray) -> np.ndarray:

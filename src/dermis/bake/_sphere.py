@@ -1,17 +1,41 @@
-"""Pre-integration over a sphere for any profile: polar quadrature with the azimuth in closed form.
+"""Pre-integration over a sphere: a polar quadrature for any profile and a closed-form path for
+Gaussian sums.
 
 A point P of a sphere of radius r sees the light at angle theta from its normal. A point Q at
 geodesic angle a from P and azimuth b has N_Q.L = cos(theta) cos(a) + sin(theta) sin(a) cos(b),
-chord 2 r sin(a / 2) and area element r^2 sin(a) da db. The azimuthal integral of
-max(0, A + B cos b) is 2 pi A if A >= B, 0 if A <= -B, and 2 (A b0 + B sin b0) with
-b0 = acos(-A / B) otherwise (Penner & Borshukov 2011), so
+chord 2 r sin(a / 2) and area element r^2 sin(a) da db.
+
+Any profile (:func:`sphere_general`). The azimuthal integral of max(0, A + B cos b) is 2 pi A if
+A >= B, 0 if A <= -B, and 2 (A b0 + B sin b0) with b0 = acos(-A / B) otherwise, so
 
     D(theta) = Int_0^pi f(a, theta) R(2 r sin(a/2)) sin(a) da / Int_0^pi R(2 r sin(a/2)) sin(a) da,
 
 with f the azimuthal mean. f has 3/2-power kinks where the lit region starts to be cut, at
 a = |pi/2 - theta|, pi/2 + theta and 3 pi/2 - theta; they are panel ends of a composite rule whose
 cosine substitution makes the integrand smooth there, and the panels are graded towards a = 0 to
-resolve profiles that are sharp there.
+resolve profiles that are sharp there (about 3e-10 from adaptive quadrature for the registered
+profiles).
+
+Gaussian sums. One 2-D Gaussian of variance v is exp(k (cos a - 1)), k = r^2 / v: a von
+Mises-Fisher lobe about the normal. Its total is proportional to 1 - e^{-2k}, and by the
+Funk-Hecke theorem it multiplies the Legendre coefficient a_l of saturate(mu) by
+I_{l+1/2}(k) / I_{1/2}(k), exact and cheap while k < SERIES_LIMIT. For larger k, slice the sphere
+by planes parallel to the plane of N and L: at latitude psi out of that plane the slice is a ring
+on which the lobe is a von Mises density of concentration k cos(psi), and N_Q.L carries a factor
+cos(psi). So the sphere is an average of ring answers,
+
+    D = k / (1 - e^{-2k}) Int cos^2(psi) I0e(k cos psi) e^{k (cos psi - 1)} D_ring(theta, k cos psi) dpsi,
+
+and s = sqrt(2k) sin(psi/2) makes the weight exactly e^{-s^2}: Gauss-Hermite in s with
+HERMITE_NODES nodes reproduces the sphere to 2e-12 at k = 64 and better above (checked against
+adaptive quadrature). Each node is a ring lobe handled by the ring's terminator window.
+
+References
+----------
+.. [1] Penner, E., Borshukov, G. (2011). Pre-integrated skin shading. GPU Pro 2. The sphere
+   integral and its closed-form azimuth.
+.. [2] Mardia, K. V., Jupp, P. E. (2000). Directional Statistics. Wiley. The von Mises-Fisher
+   density on the sphere and its Legendre moments (sec. 9.3).
 """
 
 from __future__ import annotations
@@ -25,6 +49,9 @@ from dermis.bake._ring import FOURIER_ORDER, SERIES_LIMIT
 
 #: Nodes per panel of the polar rule.
 _ORDER = 12
+
+#: Texels integrated at once (bounds the working memory of the per-texel rule).
+_TEXELS_PER_CHUNK = 256
 
 
 def azimuthal_mean(cos_a: np.ndarray, sin_a: np.ndarray, cos_theta: np.ndarray, sin_theta: np.ndarray):
@@ -58,35 +85,29 @@ def sphere_general(reflectance, support_mm: float, radius_mm: float, theta: np.n
     half_chord = support_mm / (2.0 * radius_mm)
     a_max = np.pi if half_chord >= 1.0 else 2.0 * np.arcsin(half_chord)
     grid = graded_breaks(a_max, smallest=1e-6)
-    kinks = np.stack([np.abs(0.5 * np.pi - theta), 0.5 * np.pi + theta, 1.5 * np.pi - theta], axis=-1)
-    breaks = np.concatenate([np.broadcast_to(grid, (theta.size, grid.size)), np.minimum(kinks, a_max)], axis=-1)
-    breaks.sort(axis=-1)
-    a, weights = composite_rule(breaks, _ORDER, cosine_substitution=True)  # (m, q)
-    kernel = reflectance(2.0 * radius_mm * np.sin(0.5 * a)) * (np.sin(a) * weights)[..., None]  # (m, q, 3)
-    lit = azimuthal_mean(np.cos(a), np.sin(a), np.cos(theta)[:, None], np.sin(theta)[:, None])
-    return np.einsum("mq,mqc->mc", lit, kernel) / kernel.sum(axis=1)
+    result = np.empty((theta.size, 3))
+    for start in range(0, theta.size, _TEXELS_PER_CHUNK):
+        part = theta[start:start + _TEXELS_PER_CHUNK]
+        kinks = np.stack([np.abs(0.5 * np.pi - part), 0.5 * np.pi + part, 1.5 * np.pi - part], axis=-1)
+        breaks = np.concatenate([np.broadcast_to(grid, (part.size, grid.size)), np.minimum(kinks, a_max)], axis=-1)
+        breaks.sort(axis=-1)
+        a, weights = composite_rule(breaks, _ORDER, cosine_substitution=True)  # (m, q)
+        kernel = reflectance(2.0 * radius_mm * np.sin(0.5 * a)) * (np.sin(a) * weights)[..., None]  # (m, q, 3)
+        lit = azimuthal_mean(np.cos(a), np.sin(a), np.cos(part)[:, None], np.sin(part)[:, None])
+        result[start:start + part.size] = np.einsum("mq,mqc->mc", lit, kernel) / kernel.sum(axis=1)
+    return result
 
 
 # ----------------------------------------------------------------------------- Gaussian sums
-#
-# One 2-D Gaussian of variance v on a sphere of radius r is exp(k (cos a - 1)), k = r^2 / v: a
-# von Mises-Fisher lobe about the normal. Its total is proportional to 1 - e^{-2k}, and by the
-# Funk-Hecke theorem it multiplies the Legendre coefficient a_l of saturate(mu) by
-# I_{l+1/2}(k) / I_{1/2}(k), exact and fast while k is small.
-#
-# For large k, slice the sphere by planes parallel to the plane of N and L: at latitude psi out
-# of that plane the slice is a ring on which the lobe is a von Mises density of concentration
-# k cos(psi) and N_Q.L carries a factor cos(psi). So the sphere is an average of ring answers,
-#   D = k / (1 - e^{-2k}) Int cos^2(psi) I0e(k cos psi) e^{k (cos psi - 1)} D_ring(theta, k cos psi) dpsi,
-# and s = sqrt(2k) sin(psi/2) makes the weight exactly e^{-s^2}: Gauss-Hermite in s with
-# HERMITE_NODES nodes reproduces the sphere to 1e-12 for k >= 64 (checked against adaptive
-# quadrature), and each node is a ring lobe handled by the ring's terminator window.
 
 #: Gauss-Hermite nodes of the latitude average.
 HERMITE_NODES = 6
 
 _LEGENDRE_ORDERS, _LEGENDRE_COEFFICIENTS = clamped_cosine_legendre(FOURIER_ORDER)
 _HERMITE = np.polynomial.hermite.hermgauss(HERMITE_NODES)
+
+#: Number of columns of :func:`sphere_basis` before the saturate column.
+LEGENDRE_TERMS = _LEGENDRE_ORDERS.size
 
 
 def sphere_lobe_mass(k: np.ndarray) -> np.ndarray:
@@ -117,10 +138,6 @@ def sphere_basis(mu: np.ndarray) -> np.ndarray:
     """P_l(mu) for the kept orders l, then saturate(mu): shape (..., LEGENDRE_TERMS + 1)."""
     table = legendre_table(mu, FOURIER_ORDER)[..., _LEGENDRE_ORDERS]
     return np.concatenate([table, np.maximum(mu, 0.0)[..., None]], axis=-1)
-
-
-#: Number of columns of :func:`sphere_basis` before the saturate column.
-LEGENDRE_TERMS = _LEGENDRE_ORDERS.size
 
 
 def sphere_window_lobes(k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -29,9 +29,19 @@ Geometries
     format clamps the negative part to 0 (then lit skin keeps Lambert's brightness). Row j = 0 is
     kappa -> 0, i.e. v = 1 - Opacity = 0 at Opacity = 1.
 
-Gaussian sums (``profile.gaussians`` not None) take closed-form fast paths for ``ring`` and
-``sphere`` (:mod:`dermis.bake._ring`, :mod:`dermis.bake._sphere`); other profiles are integrated by
-composite quadrature on graded panels. Both are accurate to about 1e-9.
+Accuracy and speed
+------------------
+Gaussian sums (``profile.gaussians`` not None) take closed-form paths for ``ring``, ``sphere`` and
+``ue4`` (:mod:`dermis.bake._ring`, :mod:`dermis.bake._sphere`): per lobe a Fourier (ring) or
+Legendre (sphere) series of Bessel-function ratios while the lobe is wide, and an asymptotic
+series in a window around the terminator once it is narrow, about 1e-12 from adaptive quadrature
+before the float32 rounding (3e-8). Only the N.L >= 0 half is integrated; the other half follows
+from the exact identity D(-mu) = D(mu) - m mu (m the lobe-weighted first moment), because
+saturate(c) - saturate(-c) = c. The inner loops run in Numba (compiled on first use, then cached).
+Other profiles, and ``penner-book`` (whose kernel is cut at pi/2), are integrated by composite
+quadrature on graded panels, about 1e-10 from adaptive quadrature and much slower. Baked values
+are clamped to [0, 1] and made exactly non-decreasing along u, which removes rounding noise of
+order 1e-17 in deep shadow (the integrals themselves have both properties).
 
 References
 ----------
@@ -49,11 +59,11 @@ import numpy as np
 
 from dermis.bake._ring import (
     SERIES_LIMIT,
+    accumulate_windows,
+    lobe_constants,
     ring_basis,
     ring_general,
     ring_lobe_mass,
-    accumulate_windows,
-    lobe_constants,
     ring_series_coefficients,
     window_half_sine,
 )
@@ -276,6 +286,7 @@ def evaluate_preintegrated(profile, n_dot_l, curvature, geometry: str = "ring") 
     Returns
     -------
     ndarray, shape (..., 3) (shape (..., 1) for ``"ue4"``), float64
+        D clamped to [0, 1] (``"ue4"``: luminance minus Lambert), as in the module notes.
     """
     geometry = _check_geometry(geometry)
     profile_ = _as_profile(profile)

@@ -43,6 +43,7 @@ import numbers
 import numpy as np
 
 from dermis.errors import DermisError
+from dermis.validation import rgb
 from dermis.profiles import Profile, profile as resolve_profile
 
 #: Default strength colour of the separable kernel (SeparableSSS demo and UE4 SubsurfaceColor) [1]_.
@@ -105,25 +106,16 @@ def _kernel_samples(samples) -> int:
     return samples
 
 
-def _rgb(value, what: str) -> np.ndarray:
-    try:
-        array = np.broadcast_to(np.asarray(value, dtype=np.float64), (3,)).copy()
-    except (TypeError, ValueError):
-        raise DermisError(f"{what} must be one number or three (RGB), got {value!r}") from None
-    if not np.all(np.isfinite(array)):
-        raise DermisError(f"{what} must be finite, got {array.tolist()}")
-    return array
-
 
 def _strength(strength) -> np.ndarray:
-    strength = _rgb(strength, "strength")
+    strength = rgb(strength, "strength")
     if np.any(strength < 0.0) or np.any(strength > 1.0):
         raise DermisError(f"strength must lie in [0, 1] per channel, got {strength.tolist()}")
     return strength
 
 
 def _falloff(falloff) -> np.ndarray:
-    falloff = _rgb(falloff, "falloff")
+    falloff = rgb(falloff, "falloff")
     if np.any(falloff <= 0.0):
         raise DermisError(f"falloff must be > 0 per channel, got {falloff.tolist()}")
     return falloff

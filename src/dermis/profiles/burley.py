@@ -22,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from dermis.errors import DermisError
+from dermis.validation import rgb
 from dermis.profiles.base import Profile, as_radius, check_tolerance
 
 
@@ -59,15 +60,6 @@ CONSTANT_UE4_SKIN_ALBEDO = np.array([0.91058, 0.338275, 0.2718])
 CONSTANT_UE4_SKIN_MEAN_FREE_PATH = np.array([1.0, 0.0890, 0.0721]) * 2.6748
 
 
-def _rgb(value, what: str) -> np.ndarray:
-    try:
-        array = np.broadcast_to(np.asarray(value, dtype=np.float64), (3,)).copy()
-    except (TypeError, ValueError):
-        raise DermisError(f"{what} must be a number or three numbers (RGB), got {value!r}") from None
-    if not np.all(np.isfinite(array)):
-        raise DermisError(f"{what} must be finite, got {array.tolist()}")
-    return array
-
 
 class Burley(Profile):
     """Christensen & Burley's normalised diffusion profile.
@@ -89,8 +81,8 @@ class Burley(Profile):
     kind = "burley"
 
     def __init__(self, albedo, shape_distance, name: str = ""):
-        self.albedo = _rgb(albedo, "Burley albedo")
-        self.shape_distance = _rgb(shape_distance, "Burley shape distance")
+        self.albedo = rgb(albedo, "Burley albedo")
+        self.shape_distance = rgb(shape_distance, "Burley shape distance")
         if np.any(self.albedo <= 0) or np.any(self.albedo > 1):
             raise DermisError(f"Burley albedo must lie in (0, 1], got {self.albedo.tolist()}")
         if np.any(self.shape_distance <= 0):
@@ -113,8 +105,8 @@ class Burley(Profile):
         """
         if fit not in SCALING_FITS:
             raise DermisError(f"unknown Burley fit {fit!r}; choose one of {', '.join(SCALING_FITS)}")
-        albedo = _rgb(albedo, "Burley albedo")
-        mean_free_path = _rgb(mean_free_path, "Burley mean free path")
+        albedo = rgb(albedo, "Burley albedo")
+        mean_free_path = rgb(mean_free_path, "Burley mean free path")
         if np.any(mean_free_path <= 0):
             raise DermisError(f"Burley mean free path must be > 0 mm, got {mean_free_path.tolist()}")
         return cls(albedo, mean_free_path / SCALING_FITS[fit](albedo), name=name)

@@ -37,6 +37,7 @@ from __future__ import annotations
 import numpy as np
 
 from dermis.errors import DermisError
+from dermis.validation import rgb
 from dermis.profiles.base import Profile, as_radius, check_tolerance
 
 #: Jensen et al. (2001, figure 5) measured skin, "Skin1": reduced scattering sigma_s' (1/mm, RGB).
@@ -74,15 +75,6 @@ def diffuse_fresnel_reflectance(eta) -> np.ndarray:
     return -1.440 / eta**2 + 0.710 / eta + 0.668 + 0.0636 * eta
 
 
-def _rgb(value, what: str) -> np.ndarray:
-    try:
-        array = np.broadcast_to(np.asarray(value, dtype=np.float64), (3,)).copy()
-    except (TypeError, ValueError):
-        raise DermisError(f"{what} must be a number or three numbers (RGB), got {value!r}") from None
-    if not np.all(np.isfinite(array)):
-        raise DermisError(f"{what} must be finite, got {array.tolist()}")
-    return array
-
 
 class Dipole(Profile):
     """Jensen et al.'s (2001) dipole diffusion profile for a semi-infinite medium.
@@ -108,9 +100,9 @@ class Dipole(Profile):
     kind = "dipole"
 
     def __init__(self, sigma_a, sigma_s_prime, eta=CONSTANT_JENSEN2001_SKIN_ETA, name: str = ""):
-        self.sigma_a = _rgb(sigma_a, "dipole sigma_a")
-        self.sigma_s_prime = _rgb(sigma_s_prime, "dipole sigma_s'")
-        self.eta = _rgb(eta, "dipole eta")
+        self.sigma_a = rgb(sigma_a, "dipole sigma_a")
+        self.sigma_s_prime = rgb(sigma_s_prime, "dipole sigma_s'")
+        self.eta = rgb(eta, "dipole eta")
         if np.any(self.sigma_a <= 0):
             raise DermisError(f"dipole sigma_a must be > 0 per mm, got {self.sigma_a.tolist()}")
         if np.any(self.sigma_s_prime <= 0):

@@ -17,32 +17,23 @@ warm-up.
 from __future__ import annotations
 
 import math
-import statistics
 import tempfile
-import time
 
 import numpy as np
 from scipy import integrate, special
+
+from timing import median_seconds
 
 import dermis
 from dermis.bake.kernel import bake_kernel, burley_disk_samples, burley_disk_weights, kernel_from_profile
 from dermis.bake.kit import bake_kit
 
-REPEATS = 7
+
 
 # The recipe's constants, typed for the baseline (d'Eon red channel without its narrowest term).
 VARIANCES = (0.0484, 0.187, 0.567, 1.99, 7.41)
 WEIGHTS = (0.100, 0.118, 0.113, 0.358, 0.078)
 
-
-def median_seconds(function, repeats: int = REPEATS) -> float:
-    function()  # warm-up
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def scalar_kernel(samples, strength=(0.48, 0.41, 0.28), falloff=(1.0, 0.37, 0.3)):

@@ -12,27 +12,18 @@ warm-up. Each fast path is timed next to its baseline in the same run:
 
 from __future__ import annotations
 
-import statistics
-import time
 
 import numpy as np
 from scipy import integrate
+
+from timing import median_seconds
 
 import dermis
 from dermis.reference import error_table, medium_from_profile, random_walk_sphere, sphere_table
 from dermis.reference.sphere_quadrature import azimuthal_lit_integral, scattered_irradiance_sphere
 
-REPEATS = 3
 
 
-def median_seconds(function, repeats: int = REPEATS) -> float:
-    function()  # warm-up (compilation, caches, first-call imports)
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def quad_sphere(profile, radius: float, theta: float) -> np.ndarray:

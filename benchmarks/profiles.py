@@ -1,32 +1,23 @@
 """Cost and accuracy of the profile numerics against their closed forms, and of Gaussian fits.
 
-Run: ``.venv/bin/python benchmarks/bench_profiles.py``. Prints the median of several runs after a
+Run: ``.venv/bin/python benchmarks/profiles.py``. Prints the median of several runs after a
 warm-up; each generic (numerical) method is timed next to the closed form it replaces, which is
 the baseline, with the ratio and the largest relative difference between the two.
 """
 
 from __future__ import annotations
 
-import statistics
-import time
 
 import numpy as np
+
+from timing import median_seconds
 
 import dermis
 from dermis.profiles import Profile
 from dermis.profiles.fit import fit_gaussians
 
-REPEATS = 5
 
 
-def median_seconds(function, repeats: int = REPEATS) -> float:
-    function()  # warm-up (caches, first-call imports)
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def compare(label: str, closed, generic) -> None:

@@ -65,7 +65,7 @@ def composite_rule(breaks: np.ndarray, order: int, cosine_substitution: bool = F
     width = np.diff(breaks, axis=-1)[..., None]
     nodes = lo + width * unit_nodes
     weights = width * unit_weights
-    shape = breaks.shape[:-1] + (-1,)
+    shape = breaks.shape[:-1] + ((breaks.shape[-1] - 1) * order,)
     return nodes.reshape(shape), weights.reshape(shape)
 
 

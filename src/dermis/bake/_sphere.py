@@ -43,7 +43,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.special import i0e
 
-from dermis.bake._quadrature import composite_rule, graded_breaks
+from dermis.bake._quadrature import ChebyshevCumulative, composite_rule, graded_breaks
 from dermis.bake._quadrature_series import bessel_ratios, clamped_cosine_legendre, legendre_table
 from dermis.bake._ring import FOURIER_ORDER, SERIES_LIMIT
 
@@ -51,7 +51,7 @@ from dermis.bake._ring import FOURIER_ORDER, SERIES_LIMIT
 _ORDER = 12
 
 #: Texels integrated at once (bounds the working memory of the per-texel rule).
-_TEXELS_PER_CHUNK = 256
+_TEXELS_PER_CHUNK = 512
 
 
 def azimuthal_mean(cos_a: np.ndarray, sin_a: np.ndarray, cos_theta: np.ndarray, sin_theta: np.ndarray):
@@ -66,6 +66,13 @@ def azimuthal_mean(cos_a: np.ndarray, sin_a: np.ndarray, cos_theta: np.ndarray, 
 
 def sphere_general(reflectance, support_mm: float, radius_mm: float, theta: np.ndarray) -> np.ndarray:
     """D on a sphere for one radius, any profile.
+
+    The polar range splits where f changes form. With w(a) = R(2 r sin(a/2)) sin(a):
+    a in [0, pi/2 - theta] and [3 pi/2 - theta, pi] are fully lit (f = cos(theta) cos(a)), so their
+    share is cos(theta) times an indefinite integral of w cos(a) read back per texel
+    (:class:`ChebyshevCumulative`); a in [|pi/2 - theta|, min(pi/2 + theta, 3 pi/2 - theta)] is cut
+    by the terminator and is integrated per texel, on the graded panels that fall inside it, with
+    the cosine substitution at its kinked ends; the rest is dark.
 
     Parameters
     ----------
@@ -85,17 +92,47 @@ def sphere_general(reflectance, support_mm: float, radius_mm: float, theta: np.n
     half_chord = support_mm / (2.0 * radius_mm)
     a_max = np.pi if half_chord >= 1.0 else 2.0 * np.arcsin(half_chord)
     grid = graded_breaks(a_max, smallest=1e-6)
-    result = np.empty((theta.size, 3))
+
+    def kernel(a):
+        return reflectance(2.0 * radius_mm * np.sin(0.5 * a)) * np.sin(a)[..., None]
+
+    def lit_moments(a):
+        w = kernel(a)
+        return np.concatenate([w * np.cos(a)[..., None], w], axis=-1)
+
+    cumulative = ChebyshevCumulative(lit_moments, grid)
+    total = cumulative.total[3:]
+    lit_ends = np.clip(np.stack([0.5 * np.pi - theta, 1.5 * np.pi - theta]), 0.0, a_max)  # (2, m)
+    lit_parts = cumulative(lit_ends)[..., :3]  # (2, m, 3)
+    lit = np.cos(theta)[:, None] * (lit_parts[0] + cumulative.total[:3] - lit_parts[1])
+    cut_lo = np.minimum(np.abs(0.5 * np.pi - theta), a_max)
+    cut_hi = np.minimum(np.minimum(0.5 * np.pi + theta, 1.5 * np.pi - theta), a_max)
+    result = lit
     for start in range(0, theta.size, _TEXELS_PER_CHUNK):
-        part = theta[start:start + _TEXELS_PER_CHUNK]
-        kinks = np.stack([np.abs(0.5 * np.pi - part), 0.5 * np.pi + part, 1.5 * np.pi - part], axis=-1)
-        breaks = np.concatenate([np.broadcast_to(grid, (part.size, grid.size)), np.minimum(kinks, a_max)], axis=-1)
-        breaks.sort(axis=-1)
-        a, weights = composite_rule(breaks, _ORDER, cosine_substitution=True)  # (m, q)
-        kernel = reflectance(2.0 * radius_mm * np.sin(0.5 * a)) * (np.sin(a) * weights)[..., None]  # (m, q, 3)
-        lit = azimuthal_mean(np.cos(a), np.sin(a), np.cos(part)[:, None], np.sin(part)[:, None])
-        result[start:start + part.size] = np.einsum("mq,mqc->mc", lit, kernel) / kernel.sum(axis=1)
-    return result
+        part = slice(start, start + _TEXELS_PER_CHUNK)
+        result[part] += _terminator_band(kernel, grid, theta[part], cut_lo[part], cut_hi[part])
+    return result / total
+
+
+def _terminator_band(kernel, grid: np.ndarray, theta: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """Int_lo^hi f(a, theta) w(a) da per texel, shape (m, 3), on the grid panels inside [lo, hi]."""
+    first = np.searchsorted(grid, lo, side="right")  # grid points strictly inside (lo, hi)
+    last = np.searchsorted(grid, hi, side="left")
+    inner = np.maximum(last - first, 0)
+    panels = np.where(hi > lo, inner + 1, 0)
+    texel = np.repeat(np.arange(theta.size), panels)
+    index = np.arange(texel.size) - np.repeat(np.cumsum(panels) - panels, panels)  # panel number within texel
+    ends = np.concatenate([grid, [np.inf]])
+    left = np.where(index == 0, lo[texel], ends[np.minimum(first[texel] + index - 1, grid.size)])
+    right = np.where(index == inner[texel], hi[texel], ends[np.minimum(first[texel] + index, grid.size)])
+    a, weights = composite_rule(np.stack([left, right], axis=-1), _ORDER, cosine_substitution=True)  # (s, q)
+    t = theta[texel][:, None]
+    values = azimuthal_mean(np.cos(a), np.sin(a), np.cos(t), np.sin(t)) * weights  # (s, q)
+    per_panel = np.einsum("sq,sqc->sc", values, kernel(a))
+    band = np.empty((theta.size, 3))
+    for channel in range(3):
+        band[:, channel] = np.bincount(texel, per_panel[:, channel], minlength=theta.size)
+    return band
 
 
 # ----------------------------------------------------------------------------- Gaussian sums

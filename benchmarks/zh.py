@@ -20,11 +20,11 @@ to the ring transfer restricted to the upper hemisphere).
 
 from __future__ import annotations
 
-import statistics
-import time
 
 import numpy as np
 from scipy import integrate
+
+from timing import median_seconds
 
 import dermis
 from dermis.bake.zh import bake_zh, lut_curvatures, zh_ring, zh_seed_mc
@@ -38,15 +38,6 @@ SEEDS = 4
 LEGENDRE = (lambda m: 1.0, lambda m: m, lambda m: 0.5 * (3.0 * m * m - 1.0))
 ZH_NORM = np.sqrt((2.0 * np.arange(3) + 1.0) / (4.0 * np.pi))
 
-
-def median_seconds(function, repeats: int = REPEATS) -> float:
-    function()  # warm-up
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def sphere_reference(profile, curvature: np.ndarray) -> np.ndarray:
@@ -113,7 +104,7 @@ def main() -> None:
     ring_upper = zh_ring(profile, curvature, theta_max=0.5 * np.pi)
     seeds = np.stack([zh_seed_mc(profile, curvature, SAMPLES, seed) for seed in range(SEEDS)])
 
-    t_sphere = median_seconds(lambda: bake_zh(profile, WIDTH, KAPPA_MAX))
+    t_sphere = median_seconds(lambda: bake_zh(profile, WIDTH, KAPPA_MAX), REPEATS)
     t_ring = median_seconds(lambda: bake_zh(profile, WIDTH, KAPPA_MAX, method="ring"), repeats=3)
     t_mc = median_seconds(lambda: bake_zh(profile, WIDTH, KAPPA_MAX, method="seed-mc", samples=SAMPLES), repeats=3)
 

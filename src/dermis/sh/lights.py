@@ -34,16 +34,8 @@ import numpy as np
 
 from dermis.errors import DermisError
 from dermis.sh.basis import DATA_ZH_NORMALISATION, sh_basis, unit_directions, zonal_to_sh
+from dermis.validation import rgb
 
-
-def _rgb(value, name: str) -> np.ndarray:
-    """A scalar or RGB triple as float64 (3,)."""
-    value = np.asarray(value, dtype=np.float64)
-    if value.ndim == 0:
-        value = np.full(3, float(value))
-    if value.shape != (3,) or not np.all(np.isfinite(value)):
-        raise DermisError(f"{name} must be a finite number or an RGB triple")
-    return value
 
 
 def _one_direction(direction) -> np.ndarray:
@@ -63,7 +55,7 @@ def sh_directional_light(direction, irradiance=1.0) -> np.ndarray:
     irradiance : float or array_like of shape (3,)
         Irradiance E on a surface facing the light (radiance x solid angle of the source), RGB.
     """
-    return sh_basis(_one_direction(direction))[:, None] * _rgb(irradiance, "irradiance")[None, :]
+    return sh_basis(_one_direction(direction))[:, None] * rgb(irradiance, "irradiance")[None, :]
 
 
 def zh_cone(cos_half_angle=None, solid_angle=None) -> np.ndarray:
@@ -110,7 +102,7 @@ def sh_cone_light(direction, radiance=1.0, half_angle=None, solid_angle=None) ->
             raise DermisError(f"half_angle must be in (0, pi] rad, got {half_angle}")
         solid_angle = 4.0 * np.pi * np.sin(0.5 * half_angle) ** 2
     zonal = zh_cone(solid_angle=solid_angle)
-    return zonal_to_sh(zonal, _one_direction(direction)) * _rgb(radiance, "radiance")[None, :]
+    return zonal_to_sh(zonal, _one_direction(direction)) * rgb(radiance, "radiance")[None, :]
 
 
 def sh_sphere_light(center, radius: float, radiance=1.0) -> np.ndarray:

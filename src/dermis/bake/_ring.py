@@ -78,7 +78,10 @@ def ring_general(kernel, support_mm: float, radius_mm: float, theta: np.ndarray,
 
     Returns
     -------
-    ndarray, shape (m, 3), float64
+    values : ndarray, shape (m, 3), float64
+        D at each theta.
+    first_moment : ndarray, shape (3,)
+        Int K cos x dx / Int K dx, so that D(pi - theta) = D(theta) - first_moment cos(theta).
     """
     x_max = _angular_support(support_mm, radius_mm, half_range)
 
@@ -89,23 +92,20 @@ def ring_general(kernel, support_mm: float, radius_mm: float, theta: np.ndarray,
     cumulative = ChebyshevCumulative(moments, graded_breaks(x_max))
     total = cumulative.total
 
-    def cosine_moment(y):  # odd in y
-        return np.sign(y)[..., None] * cumulative(np.abs(y))[..., 0:3]
-
-    def sine_moment(y):  # even in y
-        return cumulative(np.abs(y))[..., 3:6]
-
     b = 0.5 * np.pi - theta
     a = -0.5 * np.pi - theta
     if half_range < np.pi:
         # Only [-half_range, b] of the lit interval lies on the integrated arc.
         a = np.full_like(theta, -half_range)
     wraps = a < -np.pi
-    a_wrapped = np.where(wraps, a + 2.0 * np.pi, a)
-    cos_part = cosine_moment(b) - cosine_moment(a_wrapped) + wraps[:, None] * (2.0 * total[0:3])
-    sin_part = sine_moment(b) - sine_moment(a_wrapped)
+    ends = np.stack([b, np.where(wraps, a + 2.0 * np.pi, a)])  # (2, m)
+    moments_at = cumulative(np.abs(ends))  # (2, m, 9)
+    cos_at = np.sign(ends)[..., None] * moments_at[..., 0:3]  # Int_0^y K cos is odd in y
+    sin_at = moments_at[..., 3:6]  # Int_0^y K sin is even in y
+    cos_part = cos_at[0] - cos_at[1] + wraps[:, None] * (2.0 * total[0:3])
+    sin_part = sin_at[0] - sin_at[1]
     lit = np.cos(theta)[:, None] * cos_part - np.sin(theta)[:, None] * sin_part
-    return np.maximum(lit, 0.0) / (2.0 * total[6:9])
+    return lit / (2.0 * total[6:9]), total[0:3] / total[6:9]
 
 
 # ----------------------------------------------------------------------------- Gaussian sums

@@ -10,10 +10,12 @@ A >= B, 0 if A <= -B, and 2 (A b0 + B sin b0) with b0 = acos(-A / B) otherwise, 
 
     D(theta) = Int_0^pi f(a, theta) R(2 r sin(a/2)) sin(a) da / Int_0^pi R(2 r sin(a/2)) sin(a) da,
 
-with f the azimuthal mean. f has 3/2-power kinks where the lit region starts to be cut, at
-a = |pi/2 - theta|, pi/2 + theta and 3 pi/2 - theta; they are panel ends of a composite rule whose
+with f the azimuthal mean. Where the whole azimuthal circle is lit, f = cos(theta) cos(a), whose
+share is an indefinite integral of the kernel read back per texel; only the band
+|pi/2 - theta| < a < min(pi/2 + theta, 3 pi/2 - theta) that the terminator cuts needs a per-texel
+rule. f has 3/2-power kinks at the band's ends; they are panel ends of a composite rule whose
 cosine substitution makes the integrand smooth there, and the panels are graded towards a = 0 to
-resolve profiles that are sharp there (about 3e-10 from adaptive quadrature for the registered
+resolve profiles that are sharp there (about 6e-10 from adaptive quadrature for the registered
 profiles).
 
 Gaussian sums. One 2-D Gaussian of variance v is exp(k (cos a - 1)), k = r^2 / v: a von
@@ -87,7 +89,10 @@ def sphere_general(reflectance, support_mm: float, radius_mm: float, theta: np.n
 
     Returns
     -------
-    ndarray, shape (m, 3), float64
+    values : ndarray, shape (m, 3), float64
+        D at each theta.
+    first_moment : ndarray, shape (3,)
+        Int w cos a da / Int w da, so that D(pi - theta) = D(theta) - first_moment cos(theta).
     """
     half_chord = support_mm / (2.0 * radius_mm)
     a_max = np.pi if half_chord >= 1.0 else 2.0 * np.arcsin(half_chord)
@@ -111,7 +116,7 @@ def sphere_general(reflectance, support_mm: float, radius_mm: float, theta: np.n
     for start in range(0, theta.size, _TEXELS_PER_CHUNK):
         part = slice(start, start + _TEXELS_PER_CHUNK)
         result[part] += _terminator_band(kernel, grid, theta[part], cut_lo[part], cut_hi[part])
-    return result / total
+    return result / total, cumulative.total[:3] / total
 
 
 def _terminator_band(kernel, grid: np.ndarray, theta: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:

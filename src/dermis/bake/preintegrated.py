@@ -238,10 +238,15 @@ def _gaussian_points(geometry: str, variances, weights, mu: np.ndarray, radius: 
     return result[0].T
 
 
-def _general_rows(profile_: Profile, geometry: str, mu: np.ndarray, curvature: np.ndarray, out: np.ndarray) -> None:
-    """Fill ``out`` (h, w, 3) with D for every curvature (h,) at every mu (w,) by quadrature.
+def _general_rows(profile_: Profile, geometry: str, mu: np.ndarray, curvature: np.ndarray):
+    """D by quadrature for every curvature (h,) at every mu (m,).
 
-    A zero curvature gives Lambert's saturate(mu) exactly (the kappa -> 0 limit).
+    Returns
+    -------
+    values : ndarray, shape (h, m, 3), float64
+        Unclamped D; a zero curvature gives Lambert's saturate(mu) exactly (the kappa -> 0 limit).
+    first_moment : ndarray, shape (h, 3)
+        Per row, m such that D(-mu) = D(mu) - m mu.
     """
     theta = np.arccos(np.clip(mu, -1.0, 1.0))
     support = float(np.max(profile_.support_radius(_SUPPORT_TOLERANCE)))
@@ -250,14 +255,30 @@ def _general_rows(profile_: Profile, geometry: str, mu: np.ndarray, curvature: n
         kernel, support, half_range = _ring_kernel(profile_, scale), support / scale, 0.5 * np.pi
     else:
         kernel, half_range = _ring_kernel(profile_), np.pi
+    values = np.empty((curvature.size, mu.size, 3))
+    first_moment = np.ones((curvature.size, 3))
     for row, kappa in enumerate(curvature):
         if kappa == 0.0:
-            values = np.repeat(np.maximum(mu, 0.0)[:, None], 3, axis=1)
+            values[row] = np.maximum(mu, 0.0)[:, None]
         elif geometry == "sphere":
-            values = sphere_general(profile_.reflectance, support, 1.0 / kappa, theta)
+            values[row], first_moment[row] = sphere_general(profile_.reflectance, support, 1.0 / kappa, theta)
         else:
-            values = ring_general(kernel, support, 1.0 / kappa, theta, half_range)
-        out[row] = np.clip(values, 0.0, 1.0)
+            values[row], first_moment[row] = ring_general(kernel, support, 1.0 / kappa, theta, half_range)
+    return values, first_moment
+
+
+def _general_grid(profile_: Profile, geometry: str, width: int, curvature: np.ndarray, out: np.ndarray) -> None:
+    """Fill ``out`` (h, width, 3) by quadrature at the texel centres, integrating only N.L >= 0.
+
+    The other half follows from D(-mu) = D(mu) - m mu, exact for every kernel (see
+    :func:`_gaussian_grid`).
+    """
+    mu = 2.0 * (np.arange(width // 2, width) + 0.5) / width - 1.0
+    rows_per_chunk = max(1, _TEXELS_PER_CHUNK // width)
+    for start in range(0, curvature.size, rows_per_chunk):
+        stop = min(start + rows_per_chunk, curvature.size)
+        values, first_moment = _general_rows(profile_, geometry, mu, curvature[start:stop])
+        _finish_rows(np.ascontiguousarray(values.transpose(0, 2, 1)), first_moment, mu, out[start:stop])
 
 
 def _has_fast_path(profile_: Profile, geometry: str) -> bool:
@@ -311,9 +332,7 @@ def evaluate_preintegrated(profile, n_dot_l, curvature, geometry: str = "ring") 
         unique, inverse = np.unique(flat_kappa, return_inverse=True)
         for index, value in enumerate(unique):
             members = np.flatnonzero(inverse == index)
-            row = np.empty((1, members.size, 3))
-            _general_rows(profile_, base, flat_mu[members], np.array([value]), row)
-            result[members] = row[0]
+            result[members] = _general_rows(profile_, base, flat_mu[members], np.array([value]))[0][0]
     np.clip(result, 0.0, 1.0, out=result)
     if geometry == "ue4":
         result = _to_ue4(result, flat_mu)
@@ -360,9 +379,7 @@ def bake_preintegrated(profile, width: int, height: int, geometry: str = "ring",
         variances, weights = profile_.gaussians
         _gaussian_grid(base, variances, weights, width, 1.0 / curvature, table)
     else:
-        _general_rows(profile_, base, mu, curvature, table)
-        # D never decreases with N.L; remove the quadrature's rounding-level wiggles in deep shadow.
-        np.maximum.accumulate(table, axis=1, out=table)
+        _general_grid(profile_, base, width, curvature, table)
     if geometry == "ue4":
         table = _to_ue4(table, mu)
     return table.astype(np.float32, copy=False)

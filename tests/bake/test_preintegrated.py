@@ -241,7 +241,7 @@ def test_ue4_is_luminance_minus_lambert():
 
 # ----------------------------------------------------------------------------- robustness
 @pytest.mark.parametrize("geometry", ["ring", "sphere", "penner-book", "ue4"])
-@pytest.mark.parametrize("kappa_max", [1e-12, 1e3])
+@pytest.mark.parametrize("kappa_max", [1e-300, 1e-12, 1e3, 1e300])
 def test_extreme_inputs_stay_finite(geometry, kappa_max):
     for name in PROFILES:
         lut = bake_preintegrated(name, 9, 3, geometry, kappa_max)

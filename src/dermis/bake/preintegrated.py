@@ -260,10 +260,12 @@ def _general_rows(profile_: Profile, geometry: str, mu: np.ndarray, curvature: n
     for row, kappa in enumerate(curvature):
         if kappa == 0.0:
             values[row] = np.maximum(mu, 0.0)[:, None]
-        elif geometry == "sphere":
-            values[row], first_moment[row] = sphere_general(profile_.reflectance, support, 1.0 / kappa, theta)
+            continue
+        radius = min(1.0 / kappa, _RADIUS_CAP_MM)
+        if geometry == "sphere":
+            values[row], first_moment[row] = sphere_general(profile_.reflectance, support, radius, theta)
         else:
-            values[row], first_moment[row] = ring_general(kernel, support, 1.0 / kappa, theta, half_range)
+            values[row], first_moment[row] = ring_general(kernel, support, radius, theta, half_range)
     return values, first_moment
 
 

@@ -104,6 +104,14 @@ def test_sharpened_penumbra_definition():
     np.testing.assert_allclose(sharpened_penumbra(0.475, 10.0), smoothstep_penumbra(0.475, 10.0))
 
 
+@pytest.mark.parametrize("name", PROFILES)
+def test_extreme_inputs_stay_finite(name):
+    for top in (1e-300, 1e-6, 1e6):
+        for sharpening in (1.0, 1000.0):
+            lut = bake_penumbra(name, 9, 3, top, sharpening)
+            assert np.all(np.isfinite(lut)) and lut.min() >= 0.0 and lut.max() <= 1.0
+
+
 def test_deterministic():
     assert bake_penumbra("dEon2007", 32, 8).tobytes() == bake_penumbra("dEon2007", 32, 8).tobytes()
 
@@ -115,6 +123,7 @@ def test_deterministic():
         dict(width=4, height=8193),
         dict(width=4, height=4, max_inverse_width=0.0),
         dict(width=4, height=4, max_inverse_width=float("nan")),
+        dict(width=4, height=4, max_inverse_width=1e7),
         dict(width=4, height=4, sharpening=0.5),
         dict(width=4, height=4, sharpening=1e4),
         dict(width=4, height=4, sharpening="sharp"),

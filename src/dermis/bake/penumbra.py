@@ -54,6 +54,10 @@ CONSTANT_FACEWORKS_SHARPENING = 10.0
 #: Default largest 1/w on the v axis, 1/mm: penumbras down to 0.5 mm wide.
 DEFAULT_MAX_INVERSE_WIDTH = 2.0
 
+#: Largest 1/w accepted, 1/mm: a 1 nm penumbra, far narrower than any scattering profile, where S
+#: has long reached its hard-edge limit (the band's cubic coefficients grow like (sharpening / w)^3).
+MAXIMUM_INVERSE_WIDTH = 1e6
+
 #: Largest sharpening accepted; the cubic's coefficients grow like sharpening^3.
 MAXIMUM_SHARPENING = 1000.0
 
@@ -103,7 +107,7 @@ def evaluate_penumbra(profile, position, inverse_width, sharpening: float = CONS
         p, the position across the penumbra (0 shadowed, 1 lit); values outside [0, 1] continue
         the sharpened penumbra's flat ends.
     inverse_width : array_like, shape (...)
-        1/w in 1/mm, > 0; broadcast against ``position``.
+        1/w in 1/mm, in (0, 1e6]; broadcast against ``position``.
     sharpening : float
         Slope multiplier of the sharpened penumbra, in [1, 1000].
 
@@ -119,8 +123,12 @@ def evaluate_penumbra(profile, position, inverse_width, sharpening: float = CONS
         raise DermisError(f"position and inverse_width must broadcast together: {error}") from None
     if not np.all(np.isfinite(p)):
         raise DermisError("position must be finite")
-    if not np.all(np.isfinite(q)) or np.any(q <= 0.0):
-        raise DermisError("inverse_width must be finite and > 0 (1/mm)")
+    if not np.all(np.isfinite(q)) or np.any(q <= 0.0) or np.any(q > MAXIMUM_INVERSE_WIDTH):
+        raise DermisError(
+            f"inverse_width must be > 0 and <= {MAXIMUM_INVERSE_WIDTH:g} per mm (a penumbra at least 1 nm wide)"
+        )
+    # Below 1e-200 per mm S equals P'(p) to the last bit; the floor keeps 1/q finite.
+    q = np.maximum(q, 1e-200)
     moments = _kernel_moments(profile_)
     flat_p, flat_q = p.reshape(-1), q.reshape(-1)
     result = np.empty((flat_p.size, 3))
@@ -180,7 +188,7 @@ def bake_penumbra(
     width, height : int
         Texture size in texels, 1..8192: width along p, height along 1/w.
     max_inverse_width : float
-        1/w at the far edge of the last row, 1/mm (> 0); row j holds
+        1/w at the far edge of the last row, 1/mm, in (0, 1e6]; row j holds
         1/w = max_inverse_width (j + 0.5) / height.
     sharpening : float
         FaceWorks' slope multiplier of the sharpened penumbra P', in [1, 1000] (default 10).
@@ -193,6 +201,11 @@ def bake_penumbra(
     width = _check_size(width, "width")
     height = _check_size(height, "height")
     max_inverse_width = _check_positive(max_inverse_width, "max_inverse_width", "1/mm")
+    if max_inverse_width > MAXIMUM_INVERSE_WIDTH:
+        raise DermisError(
+            f"max_inverse_width must be <= {MAXIMUM_INVERSE_WIDTH:g} per mm (a penumbra at least 1 nm wide), "
+            f"got {max_inverse_width!r}"
+        )
     p = (np.arange(width) + 0.5) / width
     q = max_inverse_width * (np.arange(height) + 0.5) / height
     grid_p, grid_q = np.meshgrid(p, q)

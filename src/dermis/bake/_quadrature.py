@@ -23,6 +23,7 @@ from __future__ import annotations
 
 from functools import lru_cache
 
+import numba
 import numpy as np
 
 
@@ -98,37 +99,86 @@ class ChebyshevCumulative:
     Parameters
     ----------
     func : callable
-        ``func(x)`` with x of shape (P, n) returns shape (P, n, F).
+        ``func(x)`` with x of shape (P, n) (or (R, P, n) with ``scale``) returns shape
+        x.shape + (F,).
     breaks : ndarray, shape (P + 1,)
         Increasing panel ends.
     order : int
         Chebyshev points per panel.
+    scale : ndarray, shape (R,), optional
+        Build R cumulative integrals at once, the r-th on the panels ``breaks * scale[r]``
+        (the graded panels of one kernel at R radii); then ``func`` receives all R sets of points
+        and queries carry a leading axis of R.
     """
 
-    def __init__(self, func, breaks: np.ndarray, order: int = 16):
+    def __init__(self, func, breaks: np.ndarray, order: int = 16, scale=None):
         breaks = np.asarray(breaks, dtype=np.float64)
         points, matrix = _chebyshev_matrices(order)
         self.breaks = breaks
         self.middle = 0.5 * (breaks[1:] + breaks[:-1])
         self.half = 0.5 * np.diff(breaks)
-        samples = func(self.middle[:, None] + self.half[:, None] * points)  # (P, n, F)
-        self.coefficients = np.einsum("in,pnf->pif", matrix, samples) * self.half[:, None, None]
-        totals = self.coefficients.sum(axis=1)  # T_i(1) = 1
-        self.offsets = np.concatenate([np.zeros((1, totals.shape[1])), np.cumsum(totals, axis=0)])
+        self.scale = None if scale is None else np.asarray(scale, dtype=np.float64)
+        x = self.middle[:, None] + self.half[:, None] * points  # (P, n)
+        half = self.half
+        if self.scale is not None:
+            x = self.scale[:, None, None] * x
+            half = self.scale[:, None] * half
+        samples = func(x)  # (..., P, n, F)
+        # One matrix product over every panel and function: (n + 1, n) @ (n, ...).
+        stacked = np.moveaxis(samples, -2, 0)
+        coefficients = (matrix @ stacked.reshape(order, -1)).reshape((order + 1,) + stacked.shape[1:])
+        coefficients = np.moveaxis(coefficients, 0, -2) * half[..., None, None]
+        totals = coefficients.sum(axis=-2)  # T_i(1) = 1
+        zeros = np.zeros(totals.shape[:-2] + (1, totals.shape[-1]))
+        offsets = np.concatenate([zeros, np.cumsum(totals, axis=-2)], axis=-2)
+        # Stored with a leading axis of integrals (1 without ``scale``) for the read-back loop.
+        self.coefficients = np.ascontiguousarray(coefficients.reshape((-1,) + coefficients.shape[-3:]))
+        self.offsets = np.ascontiguousarray(offsets.reshape((-1,) + offsets.shape[-2:]))
         self.order = order
 
     @property
     def total(self) -> np.ndarray:
-        """Integral over all panels, shape (F,)."""
-        return self.offsets[-1]
+        """Integral over all panels, shape (F,) (or (R, F) with ``scale``)."""
+        totals = self.offsets[:, -1, :]
+        return totals[0] if self.scale is None else totals
 
     def __call__(self, y) -> np.ndarray:
-        """Cumulative integral at ``y`` (clamped to the panels' range), shape (..., F)."""
-        y = np.clip(np.asarray(y, dtype=np.float64), self.breaks[0], self.breaks[-1])
+        """Cumulative integral at ``y`` (clamped to the panels' range), shape y.shape + (F,).
+
+        With ``scale``, ``y`` has shape (R, ...) and row r is read from the r-th integral.
+        """
+        y = np.asarray(y, dtype=np.float64)
+        if self.scale is not None:
+            y = y / self.scale.reshape((-1,) + (1,) * (y.ndim - 1))
+        y = np.clip(y, self.breaks[0], self.breaks[-1])
         panel = np.clip(np.searchsorted(self.breaks, y, side="right") - 1, 0, self.half.size - 1)
         t = np.clip((y - self.middle[panel]) / self.half[panel], -1.0, 1.0)
-        basis = np.cos(np.arccos(t)[..., None] * np.arange(self.order + 1))
-        return self.offsets[panel] + np.einsum("...i,...if->...f", basis, self.coefficients[panel])
+        if self.scale is None:
+            which = np.zeros(y.shape, dtype=np.int64)
+        else:
+            which = np.broadcast_to(np.arange(self.scale.size).reshape((-1,) + (1,) * (y.ndim - 1)), y.shape)
+        values = _read_chebyshev(
+            self.coefficients, self.offsets, which.reshape(-1), panel.reshape(-1), t.reshape(-1)
+        )
+        return values.reshape(y.shape + (self.offsets.shape[-1],))
+
+
+@numba.njit(cache=True, nogil=True)
+def _read_chebyshev(coefficients, offsets, which, panel, t):
+    """offsets[w, p] + sum_i coefficients[w, p, i] T_i(t) per query, by the three-term recurrence."""
+    count, functions = t.size, offsets.shape[-1]
+    terms = coefficients.shape[2]
+    out = np.empty((count, functions))
+    for q in range(count):
+        w, p, x = which[q], panel[q], t[q]
+        for f in range(functions):
+            out[q, f] = offsets[w, p, f] + coefficients[w, p, 0, f] + coefficients[w, p, 1, f] * x
+        previous, current = 1.0, x
+        for i in range(2, terms):
+            previous, current = current, 2.0 * x * current - previous
+            for f in range(functions):
+                out[q, f] += coefficients[w, p, i, f] * current
+    return out
 
 
 def graded_breaks(extent: float, smallest: float = 1e-12, ratio: float = 2.0) -> np.ndarray:

@@ -53,14 +53,14 @@ from dermis.bake._quadrature import ChebyshevCumulative, graded_breaks
 from dermis.bake._quadrature_series import bessel_ratios, clamped_cosine_fourier
 
 
-def _angular_support(support_mm: float, radius_mm: float, limit: float) -> float:
-    """Largest |x| (radians, <= limit) at which the kernel can be non-negligible."""
-    half_chord = support_mm / (2.0 * radius_mm)
-    return limit if half_chord >= 1.0 else min(limit, 2.0 * np.arcsin(half_chord))
+def _angular_support(support_mm: float, radius_mm: np.ndarray, limit: float) -> np.ndarray:
+    """Largest |x| (radians, <= limit) at which the kernel can be non-negligible, per radius."""
+    half_chord = support_mm / (2.0 * np.asarray(radius_mm, dtype=np.float64))
+    return np.where(half_chord >= 1.0, limit, np.minimum(limit, 2.0 * np.arcsin(np.minimum(half_chord, 1.0))))
 
 
-def ring_general(kernel, support_mm: float, radius_mm: float, theta: np.ndarray, half_range: float = np.pi):
-    """D on a ring for one radius, any kernel.
+def ring_general(kernel, support_mm: float, radius_mm: np.ndarray, theta: np.ndarray, half_range: float = np.pi):
+    """D on a ring at several radii, any kernel.
 
     Parameters
     ----------
@@ -68,8 +68,8 @@ def ring_general(kernel, support_mm: float, radius_mm: float, theta: np.ndarray,
         ``kernel(chord)`` -> (..., 3): the line-integrated profile at chord lengths in mm.
     support_mm : float
         Chord beyond which the kernel is negligible (mm).
-    radius_mm : float
-        Ring radius r in mm.
+    radius_mm : ndarray, shape (R,)
+        Ring radii r in mm.
     theta : ndarray, shape (m,)
         Angles between the normal and the light, radians in [0, pi].
     half_range : float
@@ -78,19 +78,21 @@ def ring_general(kernel, support_mm: float, radius_mm: float, theta: np.ndarray,
 
     Returns
     -------
-    values : ndarray, shape (m, 3), float64
-        D at each theta.
-    first_moment : ndarray, shape (3,)
+    values : ndarray, shape (R, m, 3), float64
+        D at each radius and theta.
+    first_moment : ndarray, shape (R, 3)
         Int K cos x dx / Int K dx, so that D(pi - theta) = D(theta) - first_moment cos(theta).
     """
+    radius_mm = np.asarray(radius_mm, dtype=np.float64)
     x_max = _angular_support(support_mm, radius_mm, half_range)
+    chord_scale = 2.0 * radius_mm[:, None, None]
 
-    def moments(x):
-        k = kernel(2.0 * radius_mm * np.sin(0.5 * x))  # (P, n, 3)
+    def moments(x):  # x (R, P, n)
+        k = kernel(chord_scale * np.sin(0.5 * x))  # (R, P, n, 3)
         return np.concatenate([k * np.cos(x)[..., None], k * np.sin(x)[..., None], k], axis=-1)
 
-    cumulative = ChebyshevCumulative(moments, graded_breaks(x_max))
-    total = cumulative.total
+    cumulative = ChebyshevCumulative(moments, graded_breaks(1.0), scale=x_max)
+    total = cumulative.total  # (R, 9)
 
     b = 0.5 * np.pi - theta
     a = -0.5 * np.pi - theta
@@ -99,13 +101,13 @@ def ring_general(kernel, support_mm: float, radius_mm: float, theta: np.ndarray,
         a = np.full_like(theta, -half_range)
     wraps = a < -np.pi
     ends = np.stack([b, np.where(wraps, a + 2.0 * np.pi, a)])  # (2, m)
-    moments_at = cumulative(np.abs(ends))  # (2, m, 9)
+    moments_at = cumulative(np.broadcast_to(np.abs(ends), (radius_mm.size,) + ends.shape))  # (R, 2, m, 9)
     cos_at = np.sign(ends)[..., None] * moments_at[..., 0:3]  # Int_0^y K cos is odd in y
     sin_at = moments_at[..., 3:6]  # Int_0^y K sin is even in y
-    cos_part = cos_at[0] - cos_at[1] + wraps[:, None] * (2.0 * total[0:3])
-    sin_part = sin_at[0] - sin_at[1]
+    cos_part = cos_at[:, 0] - cos_at[:, 1] + wraps[:, None] * (2.0 * total[:, None, 0:3])
+    sin_part = sin_at[:, 0] - sin_at[:, 1]
     lit = np.cos(theta)[:, None] * cos_part - np.sin(theta)[:, None] * sin_part
-    return lit / (2.0 * total[6:9]), total[0:3] / total[6:9]
+    return lit / (2.0 * total[:, None, 6:9]), total[:, 0:3] / total[:, 6:9]
 
 
 # ----------------------------------------------------------------------------- Gaussian sums

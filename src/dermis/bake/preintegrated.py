@@ -130,6 +130,9 @@ def _ring_kernel(profile_: Profile, scale: float = 1.0):
 #: Texels baked at once by the Gaussian fast path (bounds its working memory).
 _TEXELS_PER_CHUNK = 1 << 18
 
+#: Ring texels (rows x N.L values) integrated at once by the general path (bounds its memory).
+_RING_QUERIES_PER_CHUNK = 1 << 14
+
 #: Radii beyond this (mm) are baked as this: D equals saturate(N.L) there to far below float32.
 _RADIUS_CAP_MM = 1e12
 
@@ -257,15 +260,18 @@ def _general_rows(profile_: Profile, geometry: str, mu: np.ndarray, curvature: n
         kernel, half_range = _ring_kernel(profile_), np.pi
     values = np.empty((curvature.size, mu.size, 3))
     first_moment = np.ones((curvature.size, 3))
-    for row, kappa in enumerate(curvature):
-        if kappa == 0.0:
-            values[row] = np.maximum(mu, 0.0)[:, None]
-            continue
-        radius = min(1.0 / kappa, _RADIUS_CAP_MM)
-        if geometry == "sphere":
-            values[row], first_moment[row] = sphere_general(profile_.reflectance, support, radius, theta)
-        else:
-            values[row], first_moment[row] = ring_general(kernel, support, radius, theta, half_range)
+    flat = curvature == 0.0
+    values[flat] = np.maximum(mu, 0.0)[:, None]
+    curved = np.flatnonzero(~flat)
+    radius = np.minimum(1.0 / curvature[curved], _RADIUS_CAP_MM)
+    if geometry == "sphere":
+        for row, r in zip(curved, radius):
+            values[row], first_moment[row] = sphere_general(profile_.reflectance, support, r, theta)
+        return values, first_moment
+    rows_per_chunk = max(1, _RING_QUERIES_PER_CHUNK // max(mu.size, 1))
+    for start in range(0, curved.size, rows_per_chunk):
+        rows = curved[start:start + rows_per_chunk]
+        values[rows], first_moment[rows] = ring_general(kernel, support, radius[start:start + rows_per_chunk], theta, half_range)
     return values, first_moment
 
 

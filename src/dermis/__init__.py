@@ -22,6 +22,7 @@ _LAZY_ATTRIBUTES = {
     "bake_preintegrated": "dermis.bake.preintegrated",
     "evaluate_preintegrated": "dermis.bake.preintegrated",
     "bake_penumbra": "dermis.bake.penumbra",
+    "evaluate_penumbra": "dermis.bake.penumbra",
     "bake_transmittance": "dermis.bake.transmittance",
     "bake_kernel": "dermis.bake.kernel",
     "bake_zh": "dermis.bake.zh",

@@ -141,5 +141,6 @@ def test_bad_points_raise_dermis_error():
         evaluate_penumbra("dEon2007", float("nan"), 1.0)
 
 
-def test_public_name_resolves_lazily():
+def test_public_names_resolve_lazily():
     assert dermis.bake_penumbra is bake_penumbra
+    assert dermis.evaluate_penumbra is evaluate_penumbra

@@ -127,6 +127,18 @@ def test_evaluate_matches_adaptive_quadrature_over_wide_curvatures(name, geometr
     np.testing.assert_allclose(got, expected, rtol=0, atol=1e-8)
 
 
+@pytest.mark.parametrize("geometry", ["ring", "sphere"])
+def test_other_profile_families_match_adaptive_quadrature(geometry):
+    # Jensen et al.'s (2001) dipole has no fast path: it checks the general integrator on a kernel
+    # that is neither a Gaussian sum nor Burley's.
+    profile = dermis.profile("jensen-skin1")
+    rng = np.random.default_rng(13)
+    for _ in range(8):
+        n_dot_l, curvature = rng.uniform(-1.0, 1.0), np.exp(rng.uniform(np.log(5e-3), np.log(3.0)))
+        got = evaluate_preintegrated(profile, n_dot_l, curvature, geometry)
+        np.testing.assert_allclose(got, REFERENCES[geometry](profile, n_dot_l, curvature), rtol=0, atol=1e-8)
+
+
 def test_fast_path_is_continuous_where_a_lobe_changes_method():
     # The Gaussian fast path switches a lobe from its series to the terminator window at
     # k = r^2 / v = 64; D must not jump there.

@@ -20,11 +20,11 @@ samples per texel, vectorised as a matrix product,
 from __future__ import annotations
 
 import argparse
-import statistics
 import time
 
 import numpy as np
 from scipy.integrate import quad
+from timing import median_seconds
 
 import dermis
 from dermis.bake.penumbra import sharpened_penumbra
@@ -36,15 +36,11 @@ BOOK_SCALE = 1.0 / np.sqrt(1.414)
 
 # ----------------------------------------------------------------------------- timing
 def timed(function, repeats):
+    """(result, first-call seconds, median seconds after the warm-up)."""
     start = time.perf_counter()
     result = function()
     first = time.perf_counter() - start
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return result, first, statistics.median(times)
+    return result, first, median_seconds(function, repeats)
 
 
 def axes(width, height, kappa_max):

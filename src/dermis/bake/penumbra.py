@@ -33,10 +33,10 @@ for any profile (Burley's log singularity at a = 0 included) and cheap per texel
 
 References
 ----------
-.. [1] Penner, E., Borshukov, G. (2011). Pre-integrated skin shading. GPU Pro 2, 41-55. Shadow
-   (penumbra) pre-integration, section 4.4.
-.. [2] Reed, N. (2013). NVIDIA FaceWorks (GDC 2014 talk and SDK). Shadow LUT with a sharpened
-   penumbra: smoothstep of a steeper ramp, default sharpening 10.
+.. [1] Penner, E., Borshukov, G. (2011). Pre-integrated skin shading. GPU Pro 2, 41-55. The
+   shadow (penumbra) pre-integration.
+.. [2] Reed, N. (2014). NVIDIA FaceWorks: skin rendering library (SDK and GDC 2014 presentation).
+   Shadow LUT with a sharpened penumbra: smoothstep of a steeper ramp, default sharpening 10.
 """
 
 from __future__ import annotations

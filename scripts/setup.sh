@@ -6,11 +6,15 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 system_packages=(python3 python3-venv python3-pip libegl1 libgl1 libegl-mesa0 libgl1-mesa-dri
-                 glslang-tools chromium nodejs npm)
+                 glslang-tools chromium)
 missing=()
 for package in "${system_packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
 done
+# Node.js and npm (for the independent KTX2 reader in the tests) may come from elsewhere than
+# Debian; a working npm on the PATH is enough.
+command -v node >/dev/null 2>&1 || missing+=(nodejs)
+command -v npm >/dev/null 2>&1 || missing+=(npm)
 if ((${#missing[@]})); then
   echo "dermis setup: installing system packages: ${missing[*]}"
   sudo_cmd=()

@@ -53,7 +53,7 @@ from dermis.bake._ring import FOURIER_ORDER, SERIES_LIMIT
 _ORDER = 12
 
 #: Texels integrated at once (bounds the working memory of the per-texel rule).
-_TEXELS_PER_CHUNK = 512
+_TEXELS_PER_CHUNK = 4096
 
 
 def azimuthal_mean(cos_a: np.ndarray, sin_a: np.ndarray, cos_theta: np.ndarray, sin_theta: np.ndarray):
@@ -66,8 +66,8 @@ def azimuthal_mean(cos_a: np.ndarray, sin_a: np.ndarray, cos_theta: np.ndarray, 
     return np.where(along >= across, along, np.where(along <= -across, 0.0, partial))
 
 
-def sphere_general(reflectance, support_mm: float, radius_mm: float, theta: np.ndarray) -> np.ndarray:
-    """D on a sphere for one radius, any profile.
+def sphere_general(reflectance, support_mm: float, radius_mm: np.ndarray, theta: np.ndarray):
+    """D on a sphere at several radii, any profile.
 
     The polar range splits where f changes form. With w(a) = R(2 r sin(a/2)) sin(a):
     a in [0, pi/2 - theta] and [3 pi/2 - theta, pi] are fully lit (f = cos(theta) cos(a)), so their
@@ -82,61 +82,69 @@ def sphere_general(reflectance, support_mm: float, radius_mm: float, theta: np.n
         ``reflectance(distance)`` -> (..., 3): the 2-D profile R at distances in mm.
     support_mm : float
         Distance beyond which R is negligible (mm).
-    radius_mm : float
-        Sphere radius r in mm.
+    radius_mm : ndarray, shape (R,)
+        Sphere radii r in mm.
     theta : ndarray, shape (m,)
         Angles between the normal and the light, radians in [0, pi].
 
     Returns
     -------
-    values : ndarray, shape (m, 3), float64
-        D at each theta.
-    first_moment : ndarray, shape (3,)
+    values : ndarray, shape (R, m, 3), float64
+        D at each radius and theta.
+    first_moment : ndarray, shape (R, 3)
         Int w cos a da / Int w da, so that D(pi - theta) = D(theta) - first_moment cos(theta).
     """
+    radius_mm = np.asarray(radius_mm, dtype=np.float64)
     half_chord = support_mm / (2.0 * radius_mm)
-    a_max = np.pi if half_chord >= 1.0 else 2.0 * np.arcsin(half_chord)
-    grid = graded_breaks(a_max, smallest=1e-6)
+    a_max = np.where(half_chord >= 1.0, np.pi, 2.0 * np.arcsin(np.minimum(half_chord, 1.0)))  # (R,)
+    pattern = graded_breaks(1.0, smallest=1e-6)  # the panels of row r are pattern * a_max[r]
 
-    def kernel(a):
-        return reflectance(2.0 * radius_mm * np.sin(0.5 * a)) * np.sin(a)[..., None]
-
-    def lit_moments(a):
-        w = kernel(a)
+    def lit_moments(a):  # a (R, P, n)
+        w = reflectance(2.0 * radius_mm[:, None, None] * np.sin(0.5 * a)) * np.sin(a)[..., None]
         return np.concatenate([w * np.cos(a)[..., None], w], axis=-1)
 
-    cumulative = ChebyshevCumulative(lit_moments, grid)
-    total = cumulative.total[3:]
-    lit_ends = np.clip(np.stack([0.5 * np.pi - theta, 1.5 * np.pi - theta]), 0.0, a_max)  # (2, m)
-    lit_parts = cumulative(lit_ends)[..., :3]  # (2, m, 3)
-    lit = np.cos(theta)[:, None] * (lit_parts[0] + cumulative.total[:3] - lit_parts[1])
-    cut_lo = np.minimum(np.abs(0.5 * np.pi - theta), a_max)
-    cut_hi = np.minimum(np.minimum(0.5 * np.pi + theta, 1.5 * np.pi - theta), a_max)
-    result = lit
-    for start in range(0, theta.size, _TEXELS_PER_CHUNK):
+    cumulative = ChebyshevCumulative(lit_moments, pattern, scale=a_max)
+    total = cumulative.total  # (R, 6): Int w cos a, Int w
+    limit = a_max[:, None]
+    lit_ends = np.stack([np.clip(0.5 * np.pi - theta, 0.0, limit), np.clip(1.5 * np.pi - theta, 0.0, limit)], axis=1)
+    lit_parts = cumulative(lit_ends)[..., :3]  # (R, 2, m, 3)
+    result = np.cos(theta)[:, None] * (lit_parts[:, 0] + total[:, None, :3] - lit_parts[:, 1])  # (R, m, 3)
+    cut_lo = np.minimum(np.abs(0.5 * np.pi - theta), limit)  # (R, m)
+    cut_hi = np.minimum(np.minimum(0.5 * np.pi + theta, 1.5 * np.pi - theta), limit)
+    flat = result.reshape(-1, 3)
+    row_of = np.repeat(np.arange(radius_mm.size), theta.size)
+    theta_of = np.tile(theta, radius_mm.size)
+    for start in range(0, flat.shape[0], _TEXELS_PER_CHUNK):
         part = slice(start, start + _TEXELS_PER_CHUNK)
-        result[part] += _terminator_band(kernel, grid, theta[part], cut_lo[part], cut_hi[part])
-    return result / total, cumulative.total[:3] / total
+        rows = row_of[part]
+        flat[part] += _terminator_band(
+            reflectance, pattern, radius_mm[rows], a_max[rows], theta_of[part],
+            cut_lo.reshape(-1)[part], cut_hi.reshape(-1)[part],
+        )
+    return result / total[:, None, 3:], total[:, :3] / total[:, 3:]
 
 
-def _terminator_band(kernel, grid: np.ndarray, theta: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-    """Int_lo^hi f(a, theta) w(a) da per texel, shape (m, 3), on the grid panels inside [lo, hi]."""
-    first = np.searchsorted(grid, lo, side="right")  # grid points strictly inside (lo, hi)
-    last = np.searchsorted(grid, hi, side="left")
+def _terminator_band(reflectance, pattern, radius, a_max, theta, lo, hi) -> np.ndarray:
+    """Int_lo^hi f(a, theta) w(a) da per element, shape (e,) + (3,), on the graded panels
+    ``pattern * a_max`` that fall inside [lo, hi]; every argument but ``pattern`` has shape (e,)."""
+    first = np.searchsorted(pattern, lo / a_max, side="right")  # panel ends strictly inside (lo, hi)
+    last = np.searchsorted(pattern, hi / a_max, side="left")
     inner = np.maximum(last - first, 0)
     panels = np.where(hi > lo, inner + 1, 0)
-    texel = np.repeat(np.arange(theta.size), panels)
-    index = np.arange(texel.size) - np.repeat(np.cumsum(panels) - panels, panels)  # panel number within texel
-    ends = np.concatenate([grid, [np.inf]])
-    left = np.where(index == 0, lo[texel], ends[np.minimum(first[texel] + index - 1, grid.size)])
-    right = np.where(index == inner[texel], hi[texel], ends[np.minimum(first[texel] + index, grid.size)])
+    element = np.repeat(np.arange(theta.size), panels)
+    index = np.arange(element.size) - np.repeat(np.cumsum(panels) - panels, panels)  # panel number within element
+    ends = np.concatenate([pattern, [np.inf]])
+    scale = a_max[element]
+    left = np.where(index == 0, lo[element], scale * ends[np.minimum(first[element] + index - 1, pattern.size)])
+    right = np.where(index == inner[element], hi[element], scale * ends[np.minimum(first[element] + index, pattern.size)])
     a, weights = composite_rule(np.stack([left, right], axis=-1), _ORDER, cosine_substitution=True)  # (s, q)
-    t = theta[texel][:, None]
-    values = azimuthal_mean(np.cos(a), np.sin(a), np.cos(t), np.sin(t)) * weights  # (s, q)
-    per_panel = np.einsum("sq,sqc->sc", values, kernel(a))
+    t = theta[element][:, None]
+    values = azimuthal_mean(np.cos(a), np.sin(a), np.cos(t), np.sin(t)) * weights * np.sin(a)  # (s, q)
+    kernel = reflectance(2.0 * radius[element][:, None] * np.sin(0.5 * a))  # (s, q, 3)
+    per_panel = np.einsum("sq,sqc->sc", values, kernel)
     band = np.empty((theta.size, 3))
     for channel in range(3):
-        band[:, channel] = np.bincount(texel, per_panel[:, channel], minlength=theta.size)
+        band[:, channel] = np.bincount(element, per_panel[:, channel], minlength=theta.size)
     return band
 
 

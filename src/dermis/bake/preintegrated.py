@@ -130,8 +130,8 @@ def _ring_kernel(profile_: Profile, scale: float = 1.0):
 #: Texels baked at once by the Gaussian fast path (bounds its working memory).
 _TEXELS_PER_CHUNK = 1 << 18
 
-#: Ring texels (rows x N.L values) integrated at once by the general path (bounds its memory).
-_RING_QUERIES_PER_CHUNK = 1 << 14
+#: Texels (rows x N.L values) integrated at once by the general paths (bounds their memory).
+_QUERIES_PER_CHUNK = 1 << 14
 
 #: Radii beyond this (mm) are baked as this: D equals saturate(N.L) there to far below float32.
 _RADIUS_CAP_MM = 1e12
@@ -264,14 +264,13 @@ def _general_rows(profile_: Profile, geometry: str, mu: np.ndarray, curvature: n
     values[flat] = np.maximum(mu, 0.0)[:, None]
     curved = np.flatnonzero(~flat)
     radius = np.minimum(1.0 / curvature[curved], _RADIUS_CAP_MM)
-    if geometry == "sphere":
-        for row, r in zip(curved, radius):
-            values[row], first_moment[row] = sphere_general(profile_.reflectance, support, r, theta)
-        return values, first_moment
-    rows_per_chunk = max(1, _RING_QUERIES_PER_CHUNK // max(mu.size, 1))
+    rows_per_chunk = max(1, _QUERIES_PER_CHUNK // max(mu.size, 1))
     for start in range(0, curved.size, rows_per_chunk):
-        rows = curved[start:start + rows_per_chunk]
-        values[rows], first_moment[rows] = ring_general(kernel, support, radius[start:start + rows_per_chunk], theta, half_range)
+        rows, radii = curved[start:start + rows_per_chunk], radius[start:start + rows_per_chunk]
+        if geometry == "sphere":
+            values[rows], first_moment[rows] = sphere_general(profile_.reflectance, support, radii, theta)
+        else:
+            values[rows], first_moment[rows] = ring_general(kernel, support, radii, theta, half_range)
     return values, first_moment
 
 

@@ -1,15 +1,18 @@
 """Quadrature building blocks shared by the bakers: composite Gauss-Legendre rules and indefinite
 integrals on graded panels.
 
-Two tools cover every integral the bakers need for profiles without a closed form:
+Three tools cover every integral the bakers need for profiles without a closed form:
 
-* :func:`composite_rule` turns per-item sorted breakpoints into nodes and weights, optionally with
-  the substitution x = lo + (hi - lo)(1 - cos(pi s)) / 2 on each panel, which makes integrands
-  with (x - x0)^(k/2) behaviour at a panel end smooth (the sphere's azimuthal closed form has a
-  3/2-power kink where the lit cap starts to be cut by the terminator).
-* :class:`ChebyshevCumulative` tabulates y -> Int_{x0}^{y} g(x) dx for a function sampled once,
-  so that integrals over intervals whose ends vary per texel cost a short Chebyshev series each
-  instead of new samples of g (the ring's lit interval moves with N.L; its kernel does not).
+* :func:`graded_breaks`: panel ends growing geometrically from 0, which resolve kernels that are
+  sharp or log-singular at 0 and wide at once;
+* :func:`gauss_legendre_unit`: Gauss-Legendre on [0, 1], optionally with the substitution
+  x = (1 - cos(pi s)) / 2, which makes integrands with (x - x0)^(k/2) behaviour at a panel end
+  smooth (the sphere's azimuthal closed form has a 3/2-power kink where the terminator starts to
+  cut the lit circle);
+* :class:`ChebyshevCumulative` tabulates y -> Int_{x0}^{y} g(x) dx (and g itself) for a function
+  sampled once, so that integrals over intervals whose ends vary per texel cost a short Chebyshev
+  series each instead of new samples of g (the ring's lit interval moves with N.L; its kernel
+  does not).
 
 References
 ----------
@@ -45,35 +48,11 @@ def gauss_legendre_unit(order: int, cosine_substitution: bool = False) -> tuple[
     return s, w
 
 
-def composite_rule(breaks: np.ndarray, order: int, cosine_substitution: bool = False):
-    """Nodes and weights of a composite rule over sorted breakpoints.
-
-    Parameters
-    ----------
-    breaks : ndarray, shape (..., B)
-        Breakpoints sorted along the last axis; equal neighbours make empty panels (zero weight).
-    order : int
-        Nodes per panel.
-    cosine_substitution : bool
-        Cluster nodes at both ends of every panel (see the module notes).
-
-    Returns
-    -------
-    nodes, weights : ndarray, shape (..., (B - 1) * order)
-    """
-    unit_nodes, unit_weights = gauss_legendre_unit(order, cosine_substitution)
-    lo = breaks[..., :-1, None]
-    width = np.diff(breaks, axis=-1)[..., None]
-    nodes = lo + width * unit_nodes
-    weights = width * unit_weights
-    shape = breaks.shape[:-1] + ((breaks.shape[-1] - 1) * order,)
-    return nodes.reshape(shape), weights.reshape(shape)
-
-
 @lru_cache(maxsize=None)
-def _chebyshev_matrices(order: int) -> tuple[np.ndarray, np.ndarray]:
-    """(points (n,), matrix (n + 1, n)) mapping samples at Chebyshev points of the first kind to the
-    Chebyshev coefficients of the antiderivative that vanishes at t = -1."""
+def _chebyshev_matrices(order: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Chebyshev points of the first kind (n,), and the matrices mapping samples there to the
+    Chebyshev coefficients of the interpolant (n, n) and of its antiderivative that vanishes at
+    t = -1 (n + 1, n)."""
     angles = np.pi * (np.arange(order) + 0.5) / order
     points = np.cos(angles)
     to_coefficients = (2.0 / order) * np.cos(np.outer(np.arange(order), angles))
@@ -84,9 +63,9 @@ def _chebyshev_matrices(order: int) -> tuple[np.ndarray, np.ndarray]:
         unit[m] = 1.0
         integrate[:, m] = np.polynomial.chebyshev.chebint(unit, lbnd=-1.0)
     matrix = integrate @ to_coefficients
-    points.setflags(write=False)
-    matrix.setflags(write=False)
-    return points, matrix
+    for array in (points, to_coefficients, matrix):
+        array.setflags(write=False)
+    return points, to_coefficients, matrix
 
 
 class ChebyshevCumulative:
@@ -113,7 +92,7 @@ class ChebyshevCumulative:
 
     def __init__(self, func, breaks: np.ndarray, order: int = 16, scale=None):
         breaks = np.asarray(breaks, dtype=np.float64)
-        points, matrix = _chebyshev_matrices(order)
+        points, to_coefficients, matrix = _chebyshev_matrices(order)
         self.breaks = breaks
         self.middle = 0.5 * (breaks[1:] + breaks[:-1])
         self.half = 0.5 * np.diff(breaks)
@@ -126,14 +105,19 @@ class ChebyshevCumulative:
         samples = func(x)  # (..., P, n, F)
         # One matrix product over every panel and function: (n + 1, n) @ (n, ...).
         stacked = np.moveaxis(samples, -2, 0)
-        coefficients = (matrix @ stacked.reshape(order, -1)).reshape((order + 1,) + stacked.shape[1:])
+        flat = stacked.reshape(order, -1)
+        coefficients = (matrix @ flat).reshape((order + 1,) + stacked.shape[1:])
         coefficients = np.moveaxis(coefficients, 0, -2) * half[..., None, None]
+        interpolant = np.moveaxis((to_coefficients @ flat).reshape(stacked.shape), 0, -2)
         totals = coefficients.sum(axis=-2)  # T_i(1) = 1
         zeros = np.zeros(totals.shape[:-2] + (1, totals.shape[-1]))
         offsets = np.concatenate([zeros, np.cumsum(totals, axis=-2)], axis=-2)
         # Stored with a leading axis of integrals (1 without ``scale``) for the read-back loop.
         self.coefficients = np.ascontiguousarray(coefficients.reshape((-1,) + coefficients.shape[-3:]))
         self.offsets = np.ascontiguousarray(offsets.reshape((-1,) + offsets.shape[-2:]))
+        #: Chebyshev coefficients of g itself on every panel, shape (R or 1, P, n, F): the
+        #: interpolant, for integrands that need g at their own nodes.
+        self.interpolant = np.ascontiguousarray(interpolant.reshape((-1,) + interpolant.shape[-3:]))
         self.order = order
 
     @property

@@ -42,18 +42,18 @@ References
 
 from __future__ import annotations
 
+import math
+
+import numba
 import numpy as np
 from scipy.special import i0e
 
-from dermis.bake._quadrature import ChebyshevCumulative, composite_rule, graded_breaks
+from dermis.bake._quadrature import ChebyshevCumulative, gauss_legendre_unit, graded_breaks
 from dermis.bake._quadrature_series import bessel_ratios, clamped_cosine_legendre, legendre_table
 from dermis.bake._ring import FOURIER_ORDER, SERIES_LIMIT
 
 #: Nodes per panel of the polar rule.
 _ORDER = 12
-
-#: Texels integrated at once (bounds the working memory of the per-texel rule).
-_TEXELS_PER_CHUNK = 4096
 
 
 def azimuthal_mean(cos_a: np.ndarray, sin_a: np.ndarray, cos_theta: np.ndarray, sin_theta: np.ndarray):
@@ -74,7 +74,8 @@ def sphere_general(reflectance, support_mm: float, radius_mm: np.ndarray, theta:
     share is cos(theta) times an indefinite integral of w cos(a) read back per texel
     (:class:`ChebyshevCumulative`); a in [|pi/2 - theta|, min(pi/2 + theta, 3 pi/2 - theta)] is cut
     by the terminator and is integrated per texel, on the graded panels that fall inside it, with
-    the cosine substitution at its kinked ends; the rest is dark.
+    the cosine substitution at its kinked ends and w read from the same Chebyshev interpolant
+    (:func:`_terminator_band`); the rest is dark.
 
     Parameters
     ----------
@@ -111,41 +112,67 @@ def sphere_general(reflectance, support_mm: float, radius_mm: np.ndarray, theta:
     result = np.cos(theta)[:, None] * (lit_parts[:, 0] + total[:, None, :3] - lit_parts[:, 1])  # (R, m, 3)
     cut_lo = np.minimum(np.abs(0.5 * np.pi - theta), limit)  # (R, m)
     cut_hi = np.minimum(np.minimum(0.5 * np.pi + theta, 1.5 * np.pi - theta), limit)
-    flat = result.reshape(-1, 3)
-    row_of = np.repeat(np.arange(radius_mm.size), theta.size)
-    theta_of = np.tile(theta, radius_mm.size)
-    for start in range(0, flat.shape[0], _TEXELS_PER_CHUNK):
-        part = slice(start, start + _TEXELS_PER_CHUNK)
-        rows = row_of[part]
-        flat[part] += _terminator_band(
-            reflectance, pattern, radius_mm[rows], a_max[rows], theta_of[part],
-            cut_lo.reshape(-1)[part], cut_hi.reshape(-1)[part],
-        )
-    return result / total[:, None, 3:], total[:, :3] / total[:, 3:]
+    nodes, weights = gauss_legendre_unit(_ORDER, cosine_substitution=True)
+    band = _terminator_band(
+        cumulative.interpolant, pattern, a_max, theta, cut_lo, cut_hi, np.asarray(nodes), np.asarray(weights)
+    )
+    return (result + band) / total[:, None, 3:], total[:, :3] / total[:, 3:]
 
 
-def _terminator_band(reflectance, pattern, radius, a_max, theta, lo, hi) -> np.ndarray:
-    """Int_lo^hi f(a, theta) w(a) da per element, shape (e,) + (3,), on the graded panels
-    ``pattern * a_max`` that fall inside [lo, hi]; every argument but ``pattern`` has shape (e,)."""
-    first = np.searchsorted(pattern, lo / a_max, side="right")  # panel ends strictly inside (lo, hi)
-    last = np.searchsorted(pattern, hi / a_max, side="left")
-    inner = np.maximum(last - first, 0)
-    panels = np.where(hi > lo, inner + 1, 0)
-    element = np.repeat(np.arange(theta.size), panels)
-    index = np.arange(element.size) - np.repeat(np.cumsum(panels) - panels, panels)  # panel number within element
-    ends = np.concatenate([pattern, [np.inf]])
-    scale = a_max[element]
-    left = np.where(index == 0, lo[element], scale * ends[np.minimum(first[element] + index - 1, pattern.size)])
-    right = np.where(index == inner[element], hi[element], scale * ends[np.minimum(first[element] + index, pattern.size)])
-    a, weights = composite_rule(np.stack([left, right], axis=-1), _ORDER, cosine_substitution=True)  # (s, q)
-    t = theta[element][:, None]
-    values = azimuthal_mean(np.cos(a), np.sin(a), np.cos(t), np.sin(t)) * weights * np.sin(a)  # (s, q)
-    kernel = reflectance(2.0 * radius[element][:, None] * np.sin(0.5 * a))  # (s, q, 3)
-    per_panel = np.einsum("sq,sqc->sc", values, kernel)
-    band = np.empty((theta.size, 3))
-    for channel in range(3):
-        band[:, channel] = np.bincount(element, per_panel[:, channel], minlength=theta.size)
-    return band
+@numba.njit(cache=True, nogil=True)
+def _terminator_band(interpolant, pattern, a_max, theta, lo, hi, unit_nodes, unit_weights):
+    """Int_lo^hi f(a, theta) w(a) da for every row r and texel i, shape (R, m, 3).
+
+    Row r's kernel w is read from its Chebyshev interpolant on the panels pattern * a_max[r]
+    (columns 3..5 of ``interpolant`` (R, P, n, 6)); the band [lo[r, i], hi[r, i]] is cut at those
+    panels' ends, and each piece gets the cosine-substituted rule (unit_nodes, unit_weights) on
+    [0, 1], smooth at the band's kinked ends.
+    """
+    rows, count = lo.shape
+    panels, terms = pattern.size - 1, interpolant.shape[2]
+    out = np.zeros((rows, count, 3))
+    for r in range(rows):
+        scale = a_max[r]
+        for i in range(count):
+            if hi[r, i] <= lo[r, i]:
+                continue
+            cos_theta, sin_theta = math.cos(theta[i]), math.sin(theta[i])
+            u_lo, u_hi = lo[r, i] / scale, hi[r, i] / scale
+            p = min(max(np.searchsorted(pattern, u_lo, side="right") - 1, 0), panels - 1)
+            while True:
+                left, right = max(pattern[p], u_lo), min(pattern[p + 1], u_hi)
+                if right > left:
+                    middle = 0.5 * (pattern[p] + pattern[p + 1])
+                    half = 0.5 * (pattern[p + 1] - pattern[p])
+                    for k in range(unit_nodes.size):
+                        u = left + (right - left) * unit_nodes[k]
+                        a = u * scale
+                        along, across = cos_theta * math.cos(a), sin_theta * math.sin(a)
+                        if along >= across:
+                            lit = along
+                        elif along <= -across:
+                            continue
+                        else:
+                            cut = math.acos(min(max(-along / across, -1.0), 1.0))
+                            lit = (along * cut + across * math.sin(cut)) / math.pi
+                        weight = lit * (right - left) * scale * unit_weights[k]
+                        t = min(max((u - middle) / half, -1.0), 1.0)
+                        previous, current = 1.0, t
+                        w0 = interpolant[r, p, 0, 3] + interpolant[r, p, 1, 3] * t
+                        w1 = interpolant[r, p, 0, 4] + interpolant[r, p, 1, 4] * t
+                        w2 = interpolant[r, p, 0, 5] + interpolant[r, p, 1, 5] * t
+                        for j in range(2, terms):
+                            previous, current = current, 2.0 * t * current - previous
+                            w0 += interpolant[r, p, j, 3] * current
+                            w1 += interpolant[r, p, j, 4] * current
+                            w2 += interpolant[r, p, j, 5] * current
+                        out[r, i, 0] += weight * w0
+                        out[r, i, 1] += weight * w1
+                        out[r, i, 2] += weight * w2
+                if right >= u_hi or p == panels - 1:
+                    break
+                p += 1
+    return out
 
 
 # ----------------------------------------------------------------------------- Gaussian sums

@@ -62,7 +62,7 @@ MAXIMUM_INVERSE_WIDTH = 1e6
 MAXIMUM_SHARPENING = 1000.0
 
 #: Points evaluated at once (bounds the working memory of the series read-back).
-_POINTS_PER_CHUNK = 4096
+_POINTS_PER_CHUNK = 1 << 16
 
 #: Kernel tail (fraction of the total) the integrator may ignore.
 _SUPPORT_TOLERANCE = 1e-13
@@ -161,13 +161,14 @@ def _penumbra(moments: ChebyshevCumulative, p: np.ndarray, q: np.ndarray, sharpe
     slope = sharpening * q  # dx/da
     a0 = (start - p) / q
     a1 = a0 + 1.0 / slope
-    band = signed(a1) - signed(a0)  # (m, 4, 3)
+    upper = signed(a1)
+    band = upper - signed(a0)  # (m, 4, 3)
     # x = slope * a + beta on the band; smoothstep = c0 + c1 (slope a) + c2 (slope a)^2 + c3 (slope a)^3
     beta = sharpening * (p - start)
     c = np.stack([3 * beta**2 - 2 * beta**3, 6 * beta - 6 * beta**2, 3 - 6 * beta, np.full_like(beta, -2.0)], axis=-1)
     c *= slope[:, None] ** np.arange(4)
     half_total = moments.total.reshape(4, 3)[0]
-    lit_tail = half_total - signed(a1)[:, 0]
+    lit_tail = half_total - upper[:, 0]
     result = (np.einsum("mk,mkc->mc", c, band) + lit_tail) / (2.0 * half_total)
     return np.clip(result, 0.0, 1.0)
 

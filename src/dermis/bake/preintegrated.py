@@ -229,7 +229,8 @@ def _finish_rows(positive, odd_slope, mu, out):
 def _gaussian_points(geometry: str, variances, weights, mu: np.ndarray, radius: np.ndarray) -> np.ndarray:
     """D of a Gaussian sum at points (mu (m,), radius (m,)), shape (m, 3)."""
     basis = ring_basis(mu) if geometry == "ring" else sphere_basis(mu)  # (m, B)
-    mixed, window_k, window_weight = _gaussian_lobes(geometry, variances, weights, radius)
+    unique, inverse = np.unique(radius, return_inverse=True)  # points often share curvatures
+    mixed, window_k, window_weight = (table[inverse] for table in _gaussian_lobes(geometry, variances, weights, unique))
     result = np.einsum("mb,mcb->cm", basis, mixed)[None]  # (1, 3, m)
     b_half_sine = np.sin(0.5 * np.arcsin(mu))
     inside = np.any(window_weight > 0.0, axis=-1) & (np.abs(b_half_sine)[:, None] < window_half_sine(window_k))
@@ -330,11 +331,13 @@ def evaluate_preintegrated(profile, n_dot_l, curvature, geometry: str = "ring") 
     base = "ring" if geometry == "ue4" else geometry
     result = np.empty((flat_mu.size, 3))
     if _has_fast_path(profile_, base):
-        curved = flat_kappa > 0.0
         variances, weights = profile_.gaussians
-        radius = 1.0 / flat_kappa[curved]
-        result[curved] = _gaussian_points(base, variances, weights, flat_mu[curved], radius)
-        result[~curved] = np.maximum(flat_mu[~curved], 0.0)[:, None]
+        curved = np.flatnonzero(flat_kappa > 0.0)
+        for start in range(0, curved.size, _QUERIES_PER_CHUNK):
+            members = curved[start:start + _QUERIES_PER_CHUNK]
+            result[members] = _gaussian_points(base, variances, weights, flat_mu[members], 1.0 / flat_kappa[members])
+        flat = flat_kappa == 0.0
+        result[flat] = np.maximum(flat_mu[flat], 0.0)[:, None]
     else:
         unique, inverse = np.unique(flat_kappa, return_inverse=True)
         for index, value in enumerate(unique):

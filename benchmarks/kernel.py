@@ -21,14 +21,16 @@ import tempfile
 
 import numpy as np
 from scipy import integrate, special
-
 from timing import median_seconds
 
 import dermis
-from dermis.bake.kernel import bake_kernel, burley_disk_samples, burley_disk_weights, kernel_from_profile
+from dermis.bake.kernel import (
+    bake_kernel,
+    burley_disk_samples,
+    burley_disk_weights,
+    kernel_from_profile,
+)
 from dermis.bake.kit import bake_kit
-
-
 
 # The recipe's constants, typed for the baseline (d'Eon red channel without its narrowest term).
 VARIANCES = (0.0484, 0.187, 0.567, 1.99, 7.41)

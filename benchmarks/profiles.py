@@ -7,17 +7,12 @@ the baseline, with the ratio and the largest relative difference between the two
 
 from __future__ import annotations
 
-
 import numpy as np
-
 from timing import median_seconds
 
 import dermis
 from dermis.profiles import Profile
 from dermis.profiles.fit import fit_gaussians
-
-
-
 
 
 def compare(label: str, closed, generic) -> None:

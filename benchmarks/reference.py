@@ -12,18 +12,21 @@ warm-up. Each fast path is timed next to its baseline in the same run:
 
 from __future__ import annotations
 
-
 import numpy as np
 from scipy import integrate
-
 from timing import median_seconds
 
 import dermis
-from dermis.reference import error_table, medium_from_profile, random_walk_sphere, sphere_table
-from dermis.reference.sphere_quadrature import azimuthal_lit_integral, scattered_irradiance_sphere
-
-
-
+from dermis.reference import (
+    error_table,
+    medium_from_profile,
+    random_walk_sphere,
+    sphere_table,
+)
+from dermis.reference.sphere_quadrature import (
+    azimuthal_lit_integral,
+    scattered_irradiance_sphere,
+)
 
 
 def quad_sphere(profile, radius: float, theta: float) -> np.ndarray:

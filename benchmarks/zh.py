@@ -20,10 +20,8 @@ to the ring transfer restricted to the upper hemisphere).
 
 from __future__ import annotations
 
-
 import numpy as np
 from scipy import integrate
-
 from timing import median_seconds
 
 import dermis

@@ -29,3 +29,33 @@ def rgb(value, what: str) -> np.ndarray:
     if not np.all(np.isfinite(array)):
         raise DermisError(f"{what} must be finite, got {array.tolist()}")
     return array
+
+
+#: Largest width or height of a baked texture, texels (every GPU API since D3D11 samples it).
+CONSTANT_MAXIMUM_TEXTURE_SIZE = 8192
+
+
+def texel_count(value, what: str, maximum: int = CONSTANT_MAXIMUM_TEXTURE_SIZE) -> int:
+    """A texture side length: an integer in 1..``maximum`` texels.
+
+    Raises
+    ------
+    DermisError
+        For a non-integer (booleans included) or a count out of range.
+    """
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise DermisError(f"{what} must be an integer number of texels, got {value!r}")
+    if not 1 <= int(value) <= maximum:
+        raise DermisError(f"{what} must be between 1 and {maximum} texels, got {value}")
+    return int(value)
+
+
+def largest_curvature(kappa_max) -> float:
+    """The curvature of a LUT's last row, kappa_max: a finite number > 0, in 1/mm."""
+    try:
+        value = float(kappa_max)
+    except (TypeError, ValueError):
+        raise DermisError(f"kappa_max must be a number in 1/mm, got {kappa_max!r}") from None
+    if not np.isfinite(value) or value <= 0.0:
+        raise DermisError(f"kappa_max must be a finite curvature > 0 (1/mm), got {kappa_max!r}")
+    return value

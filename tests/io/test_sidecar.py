@@ -7,7 +7,14 @@ import pytest
 
 import dermis
 from dermis.errors import DermisError
-from dermis.io import read_sidecar, read_texture, sidecar_path, texture_axis, write_output, write_texture
+from dermis.io import (
+    read_sidecar,
+    read_texture,
+    sidecar_path,
+    texture_axis,
+    write_output,
+    write_texture,
+)
 
 
 def lut(height=4, width=8, channels=3):

@@ -7,8 +7,7 @@ import numpy as np
 import pytest
 
 from dermis.errors import DermisError
-from dermis.io import read_texture, write_output, write_texture
-from dermis.io import atomic
+from dermis.io import atomic, read_texture, write_output, write_texture
 
 
 def good(channels=3):

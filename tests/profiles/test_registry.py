@@ -6,7 +6,16 @@ import numpy as np
 import pytest
 
 import dermis
-from dermis.profiles import REGISTRY, Burley, Dipole, GaussianSum, Tabulated, from_dict, load_profile, save_profile
+from dermis.profiles import (
+    REGISTRY,
+    Burley,
+    Dipole,
+    GaussianSum,
+    Tabulated,
+    from_dict,
+    load_profile,
+    save_profile,
+)
 
 EXAMPLES = [
     GaussianSum([0.01, 0.5], [[0.2, 0.3, 0.4], [0.6, 0.5, 0.1]], name="mine"),

@@ -13,8 +13,8 @@ from dermis.reference.chiang2016 import (
     medium_from_profile,
     single_scattering_albedo_Chiang2016,
 )
-from dermis.reference.random_walk import random_walk_sphere
 from dermis.reference.ground_truth import random_walk_image
+from dermis.reference.random_walk import random_walk_sphere
 from dermis.reference.view import light_direction
 
 # A cheap medium: a few collisions per photon.

@@ -4,7 +4,12 @@ import numpy as np
 import pytest
 
 from dermis.errors import DermisError
-from dermis.reference.metrics import compare_images, delta_e2000, lab_from_display, tone_map
+from dermis.reference.metrics import (
+    compare_images,
+    delta_e2000,
+    lab_from_display,
+    tone_map,
+)
 
 
 def test_tone_map_known_values():

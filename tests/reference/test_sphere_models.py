@@ -10,7 +10,13 @@ from dermis.reference.ground_truth import (
     diffusion_sh_image,
     reference_image,
 )
-from dermis.reference.models import MODELS, SphereModels, model_image, sample_bilinear, separable_blur
+from dermis.reference.models import (
+    MODELS,
+    SphereModels,
+    model_image,
+    sample_bilinear,
+    separable_blur,
+)
 from dermis.reference.tables import ROW_KEYS, error_table
 from dermis.reference.view import light_direction, sphere_view
 

@@ -9,9 +9,20 @@ import subprocess
 import pytest
 
 from dermis.errors import DermisError
-from dermis.render.material import MATERIAL_PARAMETERS, material_uniform_block, material_values
+from dermis.render.material import (
+    MATERIAL_PARAMETERS,
+    material_uniform_block,
+    material_values,
+)
 from dermis.render.pipeline import MODE_SURFACES
-from dermis.render.shader_source import assemble, hlsl_names, assemble_hlsl, read_shader, resolve_includes, shader_names
+from dermis.render.shader_source import (
+    assemble,
+    assemble_hlsl,
+    hlsl_names,
+    read_shader,
+    resolve_includes,
+    shader_names,
+)
 
 #: glslangValidator comes with Debian's glslang-tools, which scripts/setup.sh installs.
 VALIDATOR = shutil.which("glslangValidator") or "glslangValidator"

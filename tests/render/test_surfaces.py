@@ -17,9 +17,14 @@ import numpy as np
 import pytest
 
 from dermis.bake.preintegrated import bake_preintegrated, evaluate_preintegrated
-from dermis.render.pipeline import CONSTANT_CURVATURE_MAX, CONSTANT_LUT_HEIGHT, CONSTANT_LUT_WIDTH, render
-from dermis.render.scene import load_scene
 from dermis.profiles import profile
+from dermis.render.pipeline import (
+    CONSTANT_CURVATURE_MAX,
+    CONSTANT_LUT_HEIGHT,
+    CONSTANT_LUT_WIDTH,
+    render,
+)
+from dermis.render.scene import load_scene
 
 SIZE = 128
 

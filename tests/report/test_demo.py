@@ -3,7 +3,6 @@ headless Chromium (Debian's package, driven by Playwright with its executable pa
 
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 
 import pytest

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 import dermis
+from dermis import DermisError
 from dermis.bake.zh import bake_zh
 from dermis.cli.main import main
-from dermis import DermisError
 from dermis.sh import DATA_LAMBERT_ZH, read_probe, sh_render_equirect, write_probe
 
 COEFFICIENTS = np.random.default_rng(4).normal(size=(9, 3))

@@ -92,8 +92,9 @@ float4 main(float3 n : NORMAL) : SV_Target {
 
 
 def _render(sh, normals, curvature, lut_image, kappa_max, mode):
-    from dermis.render.context import gl_context
     import moderngl
+
+    from dermis.render.context import gl_context
 
     ctx = gl_context()
     vertex = "#version 330 core\nvoid main() { vec2 p = vec2((gl_VertexID & 1) * 4 - 1, (gl_VertexID & 2) * 2 - 1); gl_Position = vec4(p, 0.0, 1.0); }"

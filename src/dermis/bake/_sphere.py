@@ -48,8 +48,16 @@ import numba
 import numpy as np
 from scipy.special import i0e
 
-from dermis.bake._quadrature import ChebyshevCumulative, gauss_legendre_unit, graded_breaks
-from dermis.bake._quadrature_series import bessel_ratios, clamped_cosine_legendre, legendre_table
+from dermis.bake._quadrature import (
+    ChebyshevCumulative,
+    gauss_legendre_unit,
+    graded_breaks,
+)
+from dermis.bake._quadrature_series import (
+    bessel_ratios,
+    clamped_cosine_legendre,
+    legendre_table,
+)
 from dermis.bake._ring import FOURIER_ORDER, SERIES_LIMIT
 
 #: Nodes per panel of the polar rule.

@@ -43,8 +43,9 @@ import numbers
 import numpy as np
 
 from dermis.errors import DermisError
+from dermis.profiles import Profile
+from dermis.profiles import profile as resolve_profile
 from dermis.validation import rgb
-from dermis.profiles import Profile, profile as resolve_profile
 
 #: Default strength colour of the separable kernel (SeparableSSS demo and UE4 SubsurfaceColor) [1]_.
 CONSTANT_SEPARABLE_SSS_STRENGTH = (0.48, 0.41, 0.28)

@@ -31,14 +31,20 @@ from dermis.bake.kernel import (
     burley_disk_weights,
     kernel_from_profile,
 )
-from dermis.bake.penumbra import CONSTANT_FACEWORKS_SHARPENING, DEFAULT_MAX_INVERSE_WIDTH, bake_penumbra
-from dermis.bake.preintegrated import MAXIMUM_SIZE, bake_preintegrated
+from dermis.bake.penumbra import (
+    CONSTANT_FACEWORKS_SHARPENING,
+    DEFAULT_MAX_INVERSE_WIDTH,
+    bake_penumbra,
+)
+from dermis.bake.preintegrated import bake_preintegrated
 from dermis.bake.transmittance import DEFAULT_MAX_THICKNESS_MM, bake_transmittance
 from dermis.bake.zh import bake_zh, zh_lut_metadata, zh_texture_image
 from dermis.errors import DermisError
 from dermis.io import find_format, sidecar_path, texture_axis, write_output
 from dermis.io.float_text import float32_text
-from dermis.profiles import Profile, profile as resolve_profile, save_profile
+from dermis.profiles import Profile, save_profile
+from dermis.profiles import profile as resolve_profile
+from dermis.validation import largest_curvature, texel_count
 
 #: Default size of the kit's 2-D LUTs (width along N.L, height along curvature), texels.
 CONSTANT_KIT_SIZE = (256, 256)
@@ -508,16 +514,7 @@ def _check_settings(size, kappa_max) -> tuple[int, int, float]:
         width, height = (int(v) for v in size)
     except (TypeError, ValueError):
         raise DermisError(f"kit size must be (width, height) in texels, got {size!r}") from None
-    for value, what in ((width, "width"), (height, "height")):
-        if not 1 <= value <= MAXIMUM_SIZE:
-            raise DermisError(f"kit {what} must be between 1 and {MAXIMUM_SIZE} texels, got {value}")
-    try:
-        kappa_max = float(kappa_max)
-    except (TypeError, ValueError):
-        raise DermisError(f"kappa_max must be a number in 1/mm, got {kappa_max!r}") from None
-    if not np.isfinite(kappa_max) or kappa_max <= 0.0:
-        raise DermisError(f"kappa_max must be a finite curvature > 0 (1/mm), got {kappa_max}")
-    return width, height, kappa_max
+    return texel_count(width, "kit width"), texel_count(height, "kit height"), largest_curvature(kappa_max)
 
 
 def _prepare_folder(out_dir) -> Path:

@@ -44,9 +44,9 @@ from __future__ import annotations
 import numpy as np
 
 from dermis.bake._quadrature import ChebyshevCumulative, graded_breaks
-from dermis.bake.preintegrated import _check_size
 from dermis.errors import DermisError
 from dermis.profiles import profile as _lookup_profile
+from dermis.validation import texel_count
 
 #: FaceWorks' default penumbra sharpening (slope multiplier before the smoothstep).
 CONSTANT_FACEWORKS_SHARPENING = 10.0
@@ -199,8 +199,8 @@ def bake_penumbra(
     ndarray, shape (height, width, 3), float32
         Linear scattered shadow per RGB channel, in [0, 1], non-decreasing along u.
     """
-    width = _check_size(width, "width")
-    height = _check_size(height, "height")
+    width = texel_count(width, "width")
+    height = texel_count(height, "height")
     max_inverse_width = _check_positive(max_inverse_width, "max_inverse_width", "1/mm")
     if max_inverse_width > MAXIMUM_INVERSE_WIDTH:
         raise DermisError(

@@ -75,7 +75,13 @@ from dermis.bake._sphere import (
     sphere_window_lobes,
 )
 from dermis.errors import DermisError
-from dermis.profiles import Profile, profile as _lookup_profile
+from dermis.profiles import Profile
+from dermis.profiles import profile as _lookup_profile
+from dermis.validation import (
+    CONSTANT_MAXIMUM_TEXTURE_SIZE,
+    largest_curvature,
+    texel_count,
+)
 
 #: Geometries :func:`bake_preintegrated` understands.
 GEOMETRIES = ("ring", "sphere", "penner-book", "ue4")
@@ -87,7 +93,7 @@ CONSTANT_PENNER_BOOK_VARIANCE_SCALE = 1.414
 CONSTANT_REC709_LUMINANCE = np.array([0.2126, 0.7152, 0.0722])
 
 #: Largest width or height accepted, texels.
-MAXIMUM_SIZE = 8192
+MAXIMUM_SIZE = CONSTANT_MAXIMUM_TEXTURE_SIZE
 
 #: Kernel tail (fraction of the total reflectance) that the integrators may ignore.
 _SUPPORT_TOLERANCE = 1e-13
@@ -103,22 +109,6 @@ def _check_geometry(geometry) -> str:
     return geometry
 
 
-def _check_size(value, what: str) -> int:
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
-        raise DermisError(f"{what} must be an integer number of texels, got {value!r}")
-    if not 1 <= int(value) <= MAXIMUM_SIZE:
-        raise DermisError(f"{what} must be between 1 and {MAXIMUM_SIZE} texels, got {value}")
-    return int(value)
-
-
-def _check_kappa_max(kappa_max) -> float:
-    try:
-        value = float(kappa_max)
-    except (TypeError, ValueError):
-        raise DermisError(f"kappa_max must be a number in 1/mm, got {kappa_max!r}") from None
-    if not np.isfinite(value) or value <= 0.0:
-        raise DermisError(f"kappa_max must be a finite curvature > 0 (1/mm), got {kappa_max!r}")
-    return value
 
 
 def _ring_kernel(profile_: Profile, scale: float = 1.0):
@@ -376,9 +366,9 @@ def bake_preintegrated(profile, width: int, height: int, geometry: str = "ring",
     ((32, 64, 3), dtype('float32'))
     """
     geometry = _check_geometry(geometry)
-    width = _check_size(width, "width")
-    height = _check_size(height, "height")
-    kappa_max = _check_kappa_max(kappa_max)
+    width = texel_count(width, "width")
+    height = texel_count(height, "height")
+    kappa_max = largest_curvature(kappa_max)
     profile_ = _as_profile(profile)
     mu = 2.0 * (np.arange(width) + 0.5) / width - 1.0
     curvature = kappa_max * (np.arange(height) + 0.5) / height

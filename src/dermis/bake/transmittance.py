@@ -27,9 +27,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from dermis.bake.preintegrated import _check_size
 from dermis.errors import DermisError
 from dermis.profiles import profile as _lookup_profile
+from dermis.validation import texel_count
 
 #: Default thickness at the far edge of the LUT, mm (the top of Unity HDRP's skin thickness remap [3]_).
 DEFAULT_MAX_THICKNESS_MM = 8.15
@@ -58,7 +58,7 @@ def bake_transmittance(profile, size: int, max_thickness_mm: float = DEFAULT_MAX
     >>> bake_transmittance("burley-hdrp", 4, 8.0).shape
     (4, 3)
     """
-    size = _check_size(size, "size")
+    size = texel_count(size, "size")
     try:
         max_thickness = float(max_thickness_mm)
     except (TypeError, ValueError):

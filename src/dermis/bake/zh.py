@@ -62,9 +62,15 @@ from __future__ import annotations
 import numpy as np
 
 from dermis.errors import DermisError
-from dermis.profiles import Profile, profile as _lookup_profile
+from dermis.profiles import Profile
+from dermis.profiles import profile as _lookup_profile
 from dermis.sh.basis import DATA_ZH_NORMALISATION
 from dermis.sh.irradiance import DATA_LAMBERT_ZH
+from dermis.validation import (
+    CONSTANT_MAXIMUM_TEXTURE_SIZE,
+    largest_curvature,
+    texel_count,
+)
 
 #: Methods :func:`bake_zh` understands.
 METHODS = ("sphere", "ring", "seed-mc")
@@ -73,7 +79,7 @@ METHODS = ("sphere", "ring", "seed-mc")
 CONSTANT_SEED_MC_SAMPLES = 30000
 
 #: Largest LUT width accepted, texels.
-MAXIMUM_WIDTH = 8192
+MAXIMUM_WIDTH = CONSTANT_MAXIMUM_TEXTURE_SIZE
 
 #: Most Monte Carlo samples per texel accepted (about 300 MB of working arrays).
 MAXIMUM_SAMPLES = 10**7
@@ -369,25 +375,11 @@ def zh_transfer(profile, curvature, method: str = "sphere", samples: int = CONST
     return zh_seed_mc(profile, curvature, samples, seed)
 
 
-def _check_width(width) -> int:
-    if isinstance(width, bool) or not isinstance(width, (int, np.integer)) or not (1 <= width <= MAXIMUM_WIDTH):
-        raise DermisError(f"width must be an integer in 1..{MAXIMUM_WIDTH} texels, got {width!r}")
-    return int(width)
-
-
-def _check_kappa_max(kappa_max) -> float:
-    try:
-        value = float(kappa_max)
-    except (TypeError, ValueError):
-        raise DermisError(f"kappa_max must be a number in 1/mm, got {kappa_max!r}") from None
-    if not np.isfinite(value) or value <= 0.0:
-        raise DermisError(f"kappa_max must be a finite curvature > 0 (1/mm), got {kappa_max!r}")
-    return value
 
 
 def lut_curvatures(width: int, kappa_max: float = 0.5) -> np.ndarray:
     """Curvature at each LUT texel centre, kappa_max (i + 0.5) / width, 1/mm, shape (width,)."""
-    return _check_kappa_max(kappa_max) * (np.arange(_check_width(width)) + 0.5) / width
+    return largest_curvature(kappa_max) * (np.arange(texel_count(width, "width", MAXIMUM_WIDTH)) + 0.5) / width
 
 
 def bake_zh(
@@ -457,7 +449,7 @@ def zh_lookup(lut, curvature, kappa_max: float = 0.5) -> np.ndarray:
     if not np.all(np.isfinite(curvature)) or np.any(curvature < 0.0):
         raise DermisError("curvature must be finite and >= 0 (1/mm)")
     width = lut.shape[1]
-    position = np.clip(curvature / _check_kappa_max(kappa_max) * width - 0.5, 0.0, width - 1.0)
+    position = np.clip(curvature / largest_curvature(kappa_max) * width - 0.5, 0.0, width - 1.0)
     left = np.minimum(np.floor(position).astype(np.int64), max(width - 2, 0))
     right = np.minimum(left + 1, width - 1)
     t = (position - left)[..., None, None]
@@ -476,8 +468,8 @@ def zh_lut_metadata(profile, width: int, kappa_max: float, method: str = "sphere
     """Sidecar entries describing a ZH LUT texture (:func:`zh_texture_image`), for ``dermis.io``."""
     from dermis.io import texture_axis
 
-    width = _check_width(width)
-    kappa_max = _check_kappa_max(kappa_max)
+    width = texel_count(width, "width", MAXIMUM_WIDTH)
+    kappa_max = largest_curvature(kappa_max)
     method = _check_method(method)
     meta = {
         "texture": (

@@ -13,7 +13,8 @@ from rich.console import Console
 from rich.table import Table
 
 from dermis.errors import DermisError
-from dermis.profiles import REGISTRY, profile as load
+from dermis.profiles import REGISTRY
+from dermis.profiles import profile as load
 from dermis.profiles.fit import MAX_GAUSSIANS, fit_gaussians
 from dermis.profiles.plot import plot_profile
 from dermis.profiles.registry import save_profile

@@ -10,11 +10,25 @@ fits a sum of Gaussians to any of them.
 from __future__ import annotations
 
 from dermis.profiles.base import Profile
-from dermis.profiles.burley import Burley, profile_Burley2015_HDRP, profile_Burley2015_UE4
-from dermis.profiles.dipole import Dipole, profile_Jensen2001_skin1, profile_Jensen2001_skin2
+from dermis.profiles.burley import (
+    Burley,
+    profile_Burley2015_HDRP,
+    profile_Burley2015_UE4,
+)
+from dermis.profiles.dipole import (
+    Dipole,
+    profile_Jensen2001_skin1,
+    profile_Jensen2001_skin2,
+)
 from dermis.profiles.gaussian_sum import GaussianSum, profile_dEon2007
+from dermis.profiles.registry import (
+    REGISTRY,
+    from_dict,
+    load_profile,
+    profile,
+    save_profile,
+)
 from dermis.profiles.tabulated import Tabulated
-from dermis.profiles.registry import REGISTRY, from_dict, load_profile, profile, save_profile
 
 __all__ = [
     "Profile",

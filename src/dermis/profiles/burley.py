@@ -22,8 +22,8 @@ from __future__ import annotations
 import numpy as np
 
 from dermis.errors import DermisError
-from dermis.validation import rgb
 from dermis.profiles.base import Profile, as_radius, check_tolerance
+from dermis.validation import rgb
 
 
 def scaling_searchlight_diffuse_mfp(albedo) -> np.ndarray:
@@ -129,7 +129,9 @@ class Burley(Profile):
         Int exp(-sqrt(c^2 + y^2)/s) / sqrt(c^2 + y^2) dy = 2 K0(c/s). Diverges logarithmically at
         c = 0; ``c`` below 1e-12 mm is raised to it.
         """
-        from scipy.special import k0e  # imported here: scipy.special would slow `import dermis`
+        from scipy.special import (
+            k0e,  # imported here: scipy.special would slow `import dermis`
+        )
 
         c = np.maximum(as_radius(c), 1e-12)
         d = self.shape_distance

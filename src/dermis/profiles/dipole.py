@@ -37,8 +37,8 @@ from __future__ import annotations
 import numpy as np
 
 from dermis.errors import DermisError
-from dermis.validation import rgb
 from dermis.profiles.base import Profile, as_radius, check_tolerance
+from dermis.validation import rgb
 
 #: Jensen et al. (2001, figure 5) measured skin, "Skin1": reduced scattering sigma_s' (1/mm, RGB).
 DATA_JENSEN2001_SKIN1_SIGMA_S_PRIME = np.array([0.74, 0.88, 1.01])
@@ -189,7 +189,9 @@ class Dipole(Profile):
         From Int (s d + 1) e^{-s d} / d^3 dy = 2 s K1(s rho) / rho along a line at distance rho
         from the source, K1 the modified Bessel function of the second kind; finite at c = 0.
         """
-        from scipy.special import k1e  # imported here: scipy.special would slow `import dermis`
+        from scipy.special import (
+            k1e,  # imported here: scipy.special would slow `import dermis`
+        )
 
         c = as_radius(c)
         sigma = self.effective_transport

@@ -24,8 +24,16 @@ from typing import Callable
 
 from dermis.errors import DermisError
 from dermis.profiles.base import Profile
-from dermis.profiles.burley import Burley, profile_Burley2015_HDRP, profile_Burley2015_UE4
-from dermis.profiles.dipole import Dipole, profile_Jensen2001_skin1, profile_Jensen2001_skin2
+from dermis.profiles.burley import (
+    Burley,
+    profile_Burley2015_HDRP,
+    profile_Burley2015_UE4,
+)
+from dermis.profiles.dipole import (
+    Dipole,
+    profile_Jensen2001_skin1,
+    profile_Jensen2001_skin2,
+)
 from dermis.profiles.gaussian_sum import GaussianSum, profile_dEon2007
 from dermis.profiles.tabulated import Tabulated
 

@@ -38,7 +38,12 @@ from dermis.reference.sphere_quadrature import (
     sphere_band_factors,
     sphere_table,
 )
-from dermis.reference.tables import DEFAULT_LIGHT_ANGLES_DEG, DEFAULT_RADII_MM, ROW_KEYS, error_table
+from dermis.reference.tables import (
+    DEFAULT_LIGHT_ANGLES_DEG,
+    DEFAULT_RADII_MM,
+    ROW_KEYS,
+    error_table,
+)
 from dermis.reference.view import light_direction, sphere_view
 
 __all__ = [

@@ -36,7 +36,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from dermis.errors import DermisError
-from dermis.profiles import Burley, profile as _resolve_profile
+from dermis.profiles import Burley
+from dermis.profiles import profile as _resolve_profile
 from dermis.profiles.base import Profile
 
 #: Polynomial coefficients of Chiang et al.'s (2016) albedo inversion, exponent c1 A + c2 A^2 + c3 A^3 [1]_.

@@ -31,7 +31,11 @@ import numpy as np
 from dermis.errors import DermisError
 from dermis.profiles import profile as _resolve_profile
 from dermis.reference.random_walk import RandomWalkResult, random_walk_sphere
-from dermis.reference.sphere_quadrature import SphereTable, sphere_band_factors, sphere_table
+from dermis.reference.sphere_quadrature import (
+    SphereTable,
+    sphere_band_factors,
+    sphere_table,
+)
 from dermis.reference.view import check_size, sphere_view, unit_light
 
 #: Lights the reference images understand.

@@ -17,7 +17,12 @@ import numpy as np
 
 from dermis.errors import DermisError
 from dermis.profiles import profile as _resolve_profile
-from dermis.reference.ground_truth import REFERENCES, diffusion_image, diffusion_sh_image, random_walk_image
+from dermis.reference.ground_truth import (
+    REFERENCES,
+    diffusion_image,
+    diffusion_sh_image,
+    random_walk_image,
+)
 from dermis.reference.metrics import DEFAULT_EXPOSURE, compare_images
 from dermis.reference.models import DEFAULT_MODELS, MODELS, SphereModels, check_model
 from dermis.reference.random_walk import random_walk_sphere

@@ -12,7 +12,13 @@ units mm) with the GLSL shader library in ``dermis/shaders``. Public API:
 
 from dermis.render.compare import ComparisonSheet, assemble_sheet, compare, write_sheet
 from dermis.render.output import write_frame
-from dermis.render.pipeline import MODES, PROBE_MODES, Renderer, RenderResult, render_scene
+from dermis.render.pipeline import (
+    MODES,
+    PROBE_MODES,
+    Renderer,
+    RenderResult,
+    render_scene,
+)
 from dermis.render.scene import BUILTIN_SCENES, Scene, load_scene
 
 __all__ = [

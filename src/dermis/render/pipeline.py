@@ -36,12 +36,26 @@ from pathlib import Path
 import numpy as np
 
 from dermis.errors import DermisError
-from dermis.profiles import Profile, profile as resolve_profile
+from dermis.profiles import Profile
+from dermis.profiles import profile as resolve_profile
 from dermis.render.context import gl_context
-from dermis.render.meshes import Mesh, load_mesh_file, plane_mesh, slab_mesh, sphere_mesh
+from dermis.render.meshes import (
+    Mesh,
+    load_mesh_file,
+    plane_mesh,
+    slab_mesh,
+    sphere_mesh,
+)
 from dermis.render.scene import Scene, load_scene
 from dermis.render.shader_source import assemble
-from dermis.render.transforms import CUBE_FACES, gl_bytes, look_at, orthographic, perspective, translation
+from dermis.render.transforms import (
+    CUBE_FACES,
+    gl_bytes,
+    look_at,
+    orthographic,
+    perspective,
+    translation,
+)
 
 #: Shading modes and the surface file each uses for skin_diffuse.
 MODE_SURFACES = {

@@ -362,8 +362,8 @@ def scene_from_dict(data: dict, name: str = "scene", folder: Path | None = None)
 
 def _framing_scene(path: Path) -> Scene:
     """A scene around a bare mesh file: camera on +z fitted to its bounds, one key light."""
-    from dermis.render.meshes import load_mesh_file
     from dermis.render.material import material_values
+    from dermis.render.meshes import load_mesh_file
 
     meshes = load_mesh_file(path)
     low = np.min([m.bounds[0] for m in meshes], axis=0)

@@ -288,8 +288,8 @@ def _step_errors(run: DemoRun, progress: Progress) -> None:
 
 
 def _step_sphere_images(run: DemoRun, progress: Progress) -> None:
-    from dermis.reference import light_direction, model_image, reference_image, tone_map
     from dermis.io.atomic import atomic_write_bytes
+    from dermis.reference import light_direction, model_image, reference_image, tone_map
     from dermis.render.output import png_bytes
 
     settings = run.settings

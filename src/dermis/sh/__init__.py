@@ -13,7 +13,12 @@ from dermis.sh.irradiance import (
     sh_irradiance,
     sh_irradiance_zonal,
 )
-from dermis.sh.lights import sh_cone_light, sh_directional_light, sh_sphere_light, zh_cone
+from dermis.sh.lights import (
+    sh_cone_light,
+    sh_directional_light,
+    sh_sphere_light,
+    zh_cone,
+)
 from dermis.sh.probe_file import read_probe, write_probe
 from dermis.sh.projection import (
     cubemap_band_limited_weights,

@@ -33,9 +33,13 @@ from __future__ import annotations
 import numpy as np
 
 from dermis.errors import DermisError
-from dermis.sh.basis import DATA_ZH_NORMALISATION, sh_basis, unit_directions, zonal_to_sh
+from dermis.sh.basis import (
+    DATA_ZH_NORMALISATION,
+    sh_basis,
+    unit_directions,
+    zonal_to_sh,
+)
 from dermis.validation import rgb
-
 
 
 def _one_direction(direction) -> np.ndarray:

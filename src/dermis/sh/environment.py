@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from dermis.errors import DermisError
+from dermis.io.exr import decode_exr
 from dermis.sh.rgbe import read_hdr
 
 #: File name suffixes :func:`read_environment` understands.
@@ -20,23 +21,15 @@ ENVIRONMENT_SUFFIXES = (".exr", ".hdr", ".pic", ".npy")
 
 def read_exr(path) -> np.ndarray:
     """Read the R, G, B (or Y) channels of an OpenEXR image as float32 (H, W, 3), row 0 at the top."""
-    import OpenEXR
-
     path = Path(path)
-    if not path.is_file():
-        raise DermisError(f"environment file not found: {path}")
     try:
-        with OpenEXR.File(str(path), separate_channels=True) as exr:
-            channels = {name: channel.pixels for name, channel in exr.channels().items()}
-    except Exception as error:  # OpenEXR raises plain exceptions for unreadable files
-        raise DermisError(f"cannot read OpenEXR file {path}: {error}") from None
-    if all(name in channels for name in "RGB"):
-        planes = [channels[name] for name in "RGB"]
-    elif "Y" in channels:
-        planes = [channels["Y"]] * 3
-    else:
-        raise DermisError(f"{path} has no R, G, B (or Y) channels; found {', '.join(sorted(channels))}")
-    return np.stack([np.asarray(plane, dtype=np.float32) for plane in planes], axis=-1)
+        data = path.read_bytes()
+    except FileNotFoundError:
+        raise DermisError(f"environment file not found: {path}") from None
+    except OSError as error:
+        raise DermisError(f"cannot read {path}: {error.strerror}") from None
+    image, _ = decode_exr(data)
+    return np.repeat(image, 3, axis=-1) if image.shape[-1] == 1 else image[..., :3]
 
 
 def read_npy(path) -> np.ndarray:

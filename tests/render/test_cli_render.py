@@ -57,7 +57,7 @@ def test_compare_writes_a_labelled_sheet(renderer, tmp_path, capsys):
     [
         (["render", "no-such-scene", "-o", "x.png"], "unknown scene"),
         (["render", "sphere", "--mode", "phong", "-o", "x.png"], "--mode"),
-        (["render", "sphere", "--size", "0", "-o", "x.png"], "image size"),
+        (["render", "sphere", "--size", "0", "-o", "x.png"], "--size width"),
         (["render", "sphere", "--size", "big", "-o", "x.png"], "--size"),
         (["render", "sphere", "-o", "x.jpg"], ".exr or .png"),
         (["render", "sphere", "--probe", "lambert", "-o", "x.png"], "no [probe]"),

@@ -15,47 +15,18 @@ decorators below (:func:`profile_option`, :func:`size_option`, :func:`format_opt
 from __future__ import annotations
 
 import os
-import re
 from contextlib import contextmanager
 from pathlib import Path
 
 import click
 
 from dermis.bake.preintegrated import GEOMETRIES, MAXIMUM_SIZE
+from dermis.cli.options import parse_size, parse_triple
 from dermis.errors import DermisError
 from dermis.io.formats import CLI_FORMATS
 
-_SIZE = re.compile(r"^\s*(\d+)\s*[xX]\s*(\d+)\s*$")
-
 
 # --------------------------------------------------------------------------------------- parsing
-def parse_size(text: str) -> tuple[int, int]:
-    """``"WxH"`` (or ``"N"`` for N x N) as (width, height), each 1..8192 texels."""
-    match = _SIZE.match(text) or re.match(r"^\s*(\d+)\s*$", text)
-    if match is None:
-        raise DermisError(f"--size must look like 256x256 (width x height in texels), got {text!r}")
-    width = int(match.group(1))
-    height = int(match.group(2)) if match.re.groups == 2 else width
-    for value, what in ((width, "width"), (height, "height")):
-        if not 1 <= value <= MAXIMUM_SIZE:
-            raise DermisError(f"--size {what} must be between 1 and {MAXIMUM_SIZE} texels, got {value}")
-    return width, height
-
-
-def parse_rgb(text: str, what: str) -> tuple[float, float, float]:
-    """``"0.48,0.41,0.28"`` (or one number for all three) as an RGB triple."""
-    parts = [part for part in re.split(r"[,\s]+", text.strip()) if part]
-    try:
-        values = [float(part) for part in parts]
-    except ValueError:
-        raise DermisError(f"{what} must be three numbers like 0.48,0.41,0.28, got {text!r}") from None
-    if len(values) == 1:
-        values = values * 3
-    if len(values) != 3:
-        raise DermisError(f"{what} must be one number or three (R,G,B), got {text!r}")
-    return tuple(values)
-
-
 def load_profile_option(name_or_path: str):
     """The profile named by ``--profile`` (a registered name or a profile JSON file)."""
     from dermis.profiles import profile
@@ -319,8 +290,8 @@ def kernel(profile_name, samples, strength, falloff, radius_mm, format_name, out
     if profile_name is None:
         if radius_mm is not None:
             raise DermisError("--radius-mm applies to a profile's kernel; add --profile or drop it")
-        strength_rgb = parse_rgb(strength, "--strength") if strength else CONSTANT_SEPARABLE_SSS_STRENGTH
-        falloff_rgb = parse_rgb(falloff, "--falloff") if falloff else CONSTANT_SEPARABLE_SSS_FALLOFF
+        strength_rgb = parse_triple(strength, "--strength", broadcast=True) if strength else CONSTANT_SEPARABLE_SSS_STRENGTH
+        falloff_rgb = parse_triple(falloff, "--falloff", broadcast=True) if falloff else CONSTANT_SEPARABLE_SSS_FALLOFF
         result = bake_kernel(samples, strength=strength_rgb, falloff=falloff_rgb)
         parameters = {"strength": list(strength_rgb), "falloff": list(falloff_rgb)}
         meta = kernel_metadata(result, "Jimenez2015", parameters)
@@ -330,7 +301,7 @@ def kernel(profile_name, samples, strength, falloff, radius_mm, format_name, out
                 "--falloff shapes the Jimenez kernel only; a profile's kernel takes its width from the profile"
             )
         profile_ = load_profile_option(profile_name)
-        strength_rgb = parse_rgb(strength, "--strength") if strength else (1.0, 1.0, 1.0)
+        strength_rgb = parse_triple(strength, "--strength", broadcast=True) if strength else (1.0, 1.0, 1.0)
         result = kernel_from_profile(profile_, samples, radius_mm=radius_mm, strength=strength_rgb)
         radius = float(abs(result[:, 3]).max())
         meta = kernel_metadata(result, "profile 1-D marginal",

@@ -7,34 +7,10 @@ from __future__ import annotations
 
 import click
 
+from dermis.cli.options import parse_size, parse_triple
 from dermis.errors import DermisError
-from dermis.render.pipeline import LUT_GEOMETRIES, MODES, PROBE_MODES
+from dermis.render.pipeline import CONSTANT_MAX_SIZE, LUT_GEOMETRIES, MODES, PROBE_MODES
 from dermis.render.scene import CURVATURE_SOURCES, SSS_KERNELS, SSS_TAPS
-
-
-def _size(text: str) -> tuple[int, int]:
-    parts = text.lower().split("x")
-    try:
-        values = [int(p) for p in parts]
-    except ValueError:
-        raise DermisError(f"--size must be N or WIDTHxHEIGHT in pixels, got {text!r}") from None
-    if len(values) == 1:
-        values = values * 2
-    if len(values) != 2:
-        raise DermisError(f"--size must be N or WIDTHxHEIGHT in pixels, got {text!r}")
-    return values[0], values[1]
-
-
-def _triple(text: str | None, what: str):
-    if text is None:
-        return None
-    try:
-        values = [float(v) for v in text.split(",")]
-    except ValueError:
-        raise DermisError(f"{what} must be three numbers separated by commas, got {text!r}") from None
-    if len(values) != 3:
-        raise DermisError(f"{what} must be three numbers separated by commas, got {text!r}")
-    return tuple(values)
 
 
 def _material(assignments) -> dict:
@@ -65,7 +41,7 @@ def _scene(scene, exposure, curvature, sss_taps, sss_kernel, sss_width, camera_p
     if settings:
         loaded = loaded.with_settings(**settings)
     loaded = loaded.with_camera(
-        position=_triple(camera_position, "--camera-position"), target=_triple(camera_target, "--camera-target"), fov_y=fov
+        position=None if camera_position is None else parse_triple(camera_position, "--camera-position"), target=None if camera_target is None else parse_triple(camera_target, "--camera-target"), fov_y=fov
     )
     if light_scale is not None:
         loaded = loaded.with_light_scale(light_scale)
@@ -114,7 +90,7 @@ def _prepare(scene, options, default_size: str):
     return loaded, {
         "translucency": options["translucency"] == "on",
         "probe": options["probe"],
-        "size": _size(options["size"] or default_size),
+        "size": parse_size(options["size"] or default_size, unit="pixels", maximum=CONSTANT_MAX_SIZE),
         "profile": options["profile_name"],
         "lut_geometry": options["lut_geometry"],
     }

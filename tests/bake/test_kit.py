@@ -7,7 +7,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from dermis.bake.kit import KIT_STEPS, KitStep, bake_kit
+from dermis.bake.kit import KIT_SHADER_FUNCTIONS, KIT_STEPS, KitStep, bake_kit
 from dermis.errors import DermisError
 from dermis.io import read_sidecar, read_texture
 
@@ -66,8 +66,9 @@ def test_kit_holds_every_artefact_with_its_sidecar(kit):
     for name in [*EXPECTED_TEXTURES, *EXPECTED_SHADERS]:
         sidecar = read_sidecar(folder / name)
         assert sidecar is not None and sidecar["file"] == name, name
-    assert {"profile.json", "README.txt"} <= names
-    assert sorted(path.name for path in paths) == sorted(names)  # returned list = folder contents
+    assert {"profile.json", "README.txt", "shaders"} <= names
+    files = sorted(path.relative_to(folder) for path in folder.rglob("*") if path.is_file())
+    assert sorted(path.relative_to(folder) for path in paths) == files  # returned list = folder contents
 
 
 def test_kit_textures_carry_axes_and_the_profile(kit):
@@ -135,8 +136,8 @@ def test_two_kits_are_byte_identical(kit, tmp_path):
     folder, _, _ = kit
     again = tmp_path / "again"
     bake_kit("dEon2007", again, size=SIZE)
-    first = sorted(path.name for path in folder.iterdir())
-    assert sorted(path.name for path in again.iterdir()) == first
+    first = sorted(path.relative_to(folder) for path in folder.rglob("*") if path.is_file())
+    assert sorted(path.relative_to(again) for path in again.rglob("*") if path.is_file()) == first
     for name in first:
         assert (folder / name).read_bytes() == (again / name).read_bytes(), name
 
@@ -208,3 +209,22 @@ def test_kit_shader_snippets_compile_in_a_blur(kit, tmp_path, stem):
         capture_output=True, text=True, timeout=60,
     )
     assert done.returncode == 0, done.stdout + done.stderr
+
+
+@pytest.mark.skipif(GLSLANG is None, reason="glslangValidator is not installed")
+@pytest.mark.parametrize("stem", KIT_SHADER_FUNCTIONS)
+def test_kit_shader_functions_compile_as_pasted(kit, tmp_path, stem):
+    folder, _, _ = kit
+    glsl = "#version 330 core\n" + (folder / "shaders" / f"{stem}.glsl").read_text() + "\nvoid main() {}\n"
+    assert "#include" not in glsl
+    (tmp_path / "library.frag").write_text(glsl)
+    done = subprocess.run([GLSLANG, str(tmp_path / "library.frag")], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stdout + done.stderr
+    hlsl = (folder / "shaders" / "hlsl" / f"{stem}.hlsl").read_text() + "\nfloat4 main() : SV_Target { return 0; }\n"
+    (tmp_path / "library.hlsl").write_text(hlsl)
+    done = subprocess.run(
+        [GLSLANG, "-D", "-V", "-e", "main", "-S", "frag", "-o", str(tmp_path / "library.spv"), str(tmp_path / "library.hlsl")],
+        capture_output=True, text=True, timeout=60,
+    )
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert (folder / "shaders" / "post_sss_separable.frag").read_text().startswith("#version 330 core")

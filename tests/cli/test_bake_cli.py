@@ -135,8 +135,8 @@ def test_kit_writes_a_complete_folder(tmp_path, capsys):
     assert code == 0, err
     names = {path.name for path in target.iterdir()}
     assert {"README.txt", "profile.json", "preintegrated_ring.exr", "preintegrated_ring.ktx2",
-            "preintegrated_ring.dds", "preintegrated_ring.png", "kernel_jimenez2015_17.glsl"} <= names
-    assert f"wrote {len(names)} files" in out
+            "preintegrated_ring.dds", "preintegrated_ring.png", "kernel_jimenez2015_17.glsl", "shaders"} <= names
+    assert f"wrote {sum(1 for path in target.rglob('*') if path.is_file())} files" in out
     assert read_texture(target / "preintegrated_sphere.exr").shape == (8, 8, 3)
 
 

@@ -461,6 +461,45 @@ SKIN UNDER SH PROBES (zonal harmonics per curvature; Neubelt & Pettineo 2013)
 """
 
 
+#: Shading functions copied into the kit's shaders/ folder, as self-contained GLSL and HLSL.
+KIT_SHADER_FUNCTIONS = (
+    "surface_lambert",
+    "surface_ue4_preintegrated",
+    "surface_preintegrated",
+    "surface_preintegrated_normal_blur",
+    "common_specular",
+    "common_translucency",
+    "common_sh",
+)
+
+
+def _bake_shaders(kit: Kit):
+    from dermis.io.atomic import atomic_write_text
+    from dermis.render.shader_source import assemble, assemble_hlsl
+
+    folder = kit.folder / "shaders"
+    (folder / "hlsl").mkdir(parents=True, exist_ok=True)
+    for stem in KIT_SHADER_FUNCTIONS:
+        glsl = assemble(f"{stem}.glsl", target="330").split("\n", 1)[1]  # no #version: it is pasted
+        kit.written.append(atomic_write_text(folder / f"{stem}.glsl", glsl))
+        kit.written.append(atomic_write_text(folder / "hlsl" / f"{stem}.hlsl", assemble_hlsl(f"{stem}.hlsl")))
+    kit.written.append(atomic_write_text(folder / "post_sss_separable.frag", assemble("post_sss_separable.frag", target="330")))
+
+
+def _readme_shaders(kit: Kit) -> str:
+    names = "\n".join(f"  shaders/{stem}.glsl, shaders/hlsl/{stem}.hlsl" for stem in KIT_SHADER_FUNCTIONS)
+    return f"""\
+SHADER FUNCTIONS (GLSL 330 core / ES 3.00 subset, and HLSL)
+{names}
+  shaders/post_sss_separable.frag  the separable SSS blur pass (Jimenez et al. 2015), GLSL 330 core
+  Each file is self-contained (its includes resolved) and opens with what it provides, its inputs
+  (linear colour, mm, 1/mm) and its sources. Every shading model has the same entry point,
+  vec3 skin_diffuse(SkinSurface s, SkinLight l), so switching models swaps a file. The LUTs, the
+  transmittance table and the kernels above are the data these functions sample; their uniforms and
+  samplers are declared at the top of each file.
+"""
+
+
 def _readme_profile(kit: Kit) -> str:
     return """\
 PROFILE
@@ -487,6 +526,7 @@ KIT_STEPS: tuple[KitStep, ...] = (
     KitStep("separable kernels (profile)", _bake_profile_kernels, lambda kit: ""),
     KitStep("Burley disk samples", _bake_disks, _readme_disks),
     KitStep("skin ZH transfer for SH probes", _bake_zh, _readme_zh),
+    KitStep("shader functions", _bake_shaders, _readme_shaders),
     KitStep("profile file", _bake_profile_file, _readme_profile),
 )
 

@@ -46,6 +46,17 @@ def test_preintegrated_options_reach_the_baker(tmp_path, capsys):
     assert sidecar["axes"][1]["first_texel_centre"] == pytest.approx(0.25 * 0.5 / 4)
 
 
+def test_ue4_lut_as_png_is_clamped_like_an_unsigned_texture(tmp_path, capsys):
+    signed, unsigned = tmp_path / "ue4.exr", tmp_path / "ue4.png"
+    for target in (signed, unsigned):
+        code, _, err = run(capsys, "preintegrated", "--geometry", "ue4", "--size", "16x8", "-o", target)
+        assert code == 0, err
+    exact = read_texture(signed)
+    assert exact.min() < 0.0  # the lit side darkened by curvature
+    np.testing.assert_allclose(read_texture(unsigned), np.clip(exact, 0.0, 1.0), atol=1e-3)  # half vs 16-bit
+    assert "clamped" in read_sidecar(unsigned) and "clamped" not in read_sidecar(signed)
+
+
 def test_explicit_format_matching_the_suffix(tmp_path, capsys):
     target = tmp_path / "lut.exr"
     code, _, err = run(capsys, "preintegrated", "--size", "8x8", "--format", "exr", "-o", target)
@@ -163,7 +174,6 @@ ERROR_CASES = {
     "bad kappa": ["preintegrated", "--size", "8x8", "--kappa-max", "-1", "-o", "{out}/a.exr"],
     "unknown geometry": ["preintegrated", "--geometry", "cube", "-o", "{out}/a.exr"],
     "too many texels for glsl": ["preintegrated", "--size", "128x64", "-o", "{out}/a.glsl"],
-    "png of signed ue4 LUT": ["preintegrated", "--geometry", "ue4", "--size", "8x8", "-o", "{out}/a.png"],
     "penumbra bad sharpening": ["penumbra", "--size", "8x8", "--sharpening", "0", "-o", "{out}/p.exr"],
     "penumbra bad width": ["penumbra", "--size", "8x8", "--max-inverse-width", "0", "-o", "{out}/p.exr"],
     "penumbra size": ["penumbra", "--size", "8x0", "-o", "{out}/p.exr"],

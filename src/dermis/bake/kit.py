@@ -292,12 +292,21 @@ def _preintegrated(geometry: str, stem: str, formats):
     return bake
 
 
+#: Sidecar note on a UE4 LUT written to an unsigned format.
+UE4_CLAMP_NOTE = "negative values clamped to 0, as an unsigned texture format stores them"
+
+
+def unsigned_ue4_lut(lut: np.ndarray, metadata: dict) -> tuple[np.ndarray, dict]:
+    """The signed UE4 grey LUT as an unsigned texture stores it: clamped to [0, 1], and the note."""
+    return np.clip(lut, 0.0, 1.0), dict(metadata, clamped=UE4_CLAMP_NOTE)
+
+
 def _bake_ue4(kit: Kit):
     lut = bake_preintegrated(kit.profile, kit.width, kit.height, geometry="ue4", kappa_max=kit.kappa_max)
     meta = preintegrated_metadata(kit.profile, kit.width, kit.height, "ue4", kit.kappa_max)
     kit.write("preintegrated_ue4", lut, ["exr-half"], meta)
-    clamped = dict(meta, clamped="negative values clamped to 0, as an unsigned texture format stores them")
-    kit.write("preintegrated_ue4", np.clip(lut, 0.0, 1.0), ["png16"], clamped)
+    clamped, clamped_meta = unsigned_ue4_lut(lut, meta)
+    kit.write("preintegrated_ue4", clamped, ["png16"], clamped_meta)
 
 
 def _bake_penumbra(kit: Kit):

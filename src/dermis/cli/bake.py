@@ -204,7 +204,7 @@ def command() -> None:
 @output_option
 def preintegrated(profile_name, size, geometry, kappa_max, format_name, output) -> None:
     """Penner's pre-integrated LUT: u = N.L * 0.5 + 0.5, v = curvature / kappa-max."""
-    from dermis.bake.kit import preintegrated_metadata
+    from dermis.bake.kit import preintegrated_metadata, unsigned_ue4_lut
     from dermis.bake.preintegrated import bake_preintegrated
 
     width, height = parse_size(size)
@@ -212,7 +212,10 @@ def preintegrated(profile_name, size, geometry, kappa_max, format_name, output) 
     path, fmt = resolve_output(output, format_name, texels=width * height)
     with working(f"baking {width}x{height} {geometry} LUT"):
         lut = bake_preintegrated(profile_, width, height, geometry=geometry, kappa_max=kappa_max)
-    report(write_baked(path, fmt, lut, preintegrated_metadata(profile_, width, height, geometry, kappa_max)))
+    metadata = preintegrated_metadata(profile_, width, height, geometry, kappa_max)
+    if geometry == "ue4" and fmt.name in ("png16", "png8"):
+        lut, metadata = unsigned_ue4_lut(lut, metadata)  # PNG is unsigned, like UE4's own texture
+    report(write_baked(path, fmt, lut, metadata))
 
 
 @command.command("penumbra")

@@ -251,8 +251,8 @@ def _error_summary(run: DemoRun, section: Section, rows: list[dict], reference: 
         section.paragraph(
             f"The random walk's own noise (RMS standard error over the sphere) is at most {noise:.4f}; differences "
             "below that are not significant. It is a different physical model from the diffusion profile: a medium "
-            "with Chiang et al.'s coefficients for the Burley profile of the same total reflectance and mean exit "
-            "distance, Fresnel transmission at entry and exit, and exits binned by position (assumed diffuse). Even "
+            "with Chiang et al.'s coefficients for the Burley profile (for other families, the Burley profile of the same total reflectance and mean exit "
+            "distance), Fresnel transmission at entry and exit, and exits binned by position (assumed diffuse). Even "
             "flat skin therefore does not reach Lambert against it; read these rows for how the models rank, not "
             "for their absolute error."
         )

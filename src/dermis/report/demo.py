@@ -259,9 +259,9 @@ def _error_summary(run: DemoRun, section: Section, rows: list[dict], reference: 
     means = {model: float(np.mean(values)) for model, values in de2000.items()}
     winner = min(means, key=means.get)
     baseline = "lambert" if light == "directional" else "sh_lambert"
-    compared = f", {baseline} {means[baseline]:.2f}" if baseline in means and baseline != winner else ""
+    compared = f", {baseline} {means[baseline]:.3f}" if baseline in means and baseline != winner else ""
     run.summary.append(f"{_LIGHT_LABELS[light]} vs {_REFERENCE_LABELS[reference]}: best {winner} "
-                       f"(mean dE2000 {means[winner]:.2f}{compared})")
+                       f"(mean dE2000 {means[winner]:.3f}{compared})")
 
 
 def _step_errors(run: DemoRun, progress: Progress) -> None:

@@ -413,6 +413,8 @@ TRANSMITTANCE LUT (Jimenez et al. 2010; Christensen & Burley 2015 for Burley pro
           diffuse += albedo * lightColour * t * clamp(0.3 + dot(L, -N), 0.0, 1.0);
   thicknessMm from the shadow map (light-space distance of the occluder to the shrunk receiver),
   added without the shadow term (the light arrives through the occluder).
+  shaders/common_translucency.{{glsl,hlsl}} read this table: bind it as u_transmittance_lut with
+  u_transmittance_max = {float32_text(DEFAULT_MAX_THICKNESS_MM)}.
 """
 
 
@@ -481,6 +483,10 @@ KIT_SHADER_FUNCTIONS = (
     "common_sh",
 )
 
+#: Options the kit's copies are assembled with, so that they read the kit's own files: the
+#: translucency functions sample transmittance.* (texel centres, u = thickness / max).
+KIT_SHADER_DEFINES = {"common_translucency": {"TRANSMITTANCE_QUADRATIC": 0}}
+
 
 def _bake_shaders(kit: Kit):
     from dermis.io.atomic import atomic_write_text
@@ -489,9 +495,11 @@ def _bake_shaders(kit: Kit):
     folder = kit.folder / "shaders"
     (folder / "hlsl").mkdir(parents=True, exist_ok=True)
     for stem in KIT_SHADER_FUNCTIONS:
-        glsl = assemble(f"{stem}.glsl", target="330").split("\n", 1)[1]  # no #version: it is pasted
+        defines = KIT_SHADER_DEFINES.get(stem)
+        glsl = assemble(f"{stem}.glsl", target="330", defines=defines).split("\n", 1)[1]  # no #version: it is pasted
         kit.written.append(atomic_write_text(folder / f"{stem}.glsl", glsl))
-        kit.written.append(atomic_write_text(folder / "hlsl" / f"{stem}.hlsl", assemble_hlsl(f"{stem}.hlsl")))
+        hlsl = assemble_hlsl(f"{stem}.hlsl", defines=defines)
+        kit.written.append(atomic_write_text(folder / "hlsl" / f"{stem}.hlsl", hlsl))
     kit.written.append(atomic_write_text(folder / "post_sss_separable.frag", assemble("post_sss_separable.frag", target="330")))
 
 

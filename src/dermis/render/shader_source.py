@@ -130,12 +130,16 @@ def hlsl_names() -> list[str]:
     return sorted(entry.name for entry in folder.iterdir() if entry.name.endswith(".hlsl"))
 
 
-def assemble_hlsl(name: str, slots: dict[str, str] | None = None, stub_main: bool = False) -> str:
+def assemble_hlsl(
+    name: str, slots: dict[str, str] | None = None, stub_main: bool = False, defines: dict[str, object] | None = None
+) -> str:
     """One self-contained HLSL source of the port (includes resolved, material globals generated).
 
-    With ``stub_main`` a trivial pixel shader ``main`` is appended so the functions compile alone.
+    ``defines`` become ``#define NAME value`` lines at the top, as in :func:`assemble`. With
+    ``stub_main`` a trivial pixel shader ``main`` is appended so the functions compile alone.
     """
-    text = resolve_includes(read_shader(name, "hlsl"), slots, folder="hlsl")
+    head = "".join(f"#define {key} {value}\n" for key, value in (defines or {}).items())
+    text = head + resolve_includes(read_shader(name, "hlsl"), slots, folder="hlsl")
     if stub_main:
         text += "\nfloat4 main() : SV_Target { return float4(0.0, 0.0, 0.0, 1.0); }\n"
     return text

@@ -19,8 +19,11 @@ offsets from the innermost outwards. Columns are (r, g, b weight, offset). A pas
 
 Offsets are in millimetres of skin (the unit of the profile's variances, as in the reference code,
 where the profile is evaluated at the offset itself). ``SSSSBlurPS`` turns them into texture units
-with ``step = sssWidth / (3 tan(fovy / 2) linearDepth) * direction * strengthAlpha``: ``sssWidth``
-is the world size of three kernel units, so it also carries the scene's unit and the skin's scale.
+with ``step = sssWidth / (3 tan(fovy / 2) linearDepth) * direction * strengthAlpha``. Texture v spans
+the view's height, 2 tan(fovy / 2) linearDepth world units, so one kernel unit is 2 sssWidth / 3
+world units: offsets land at their own millimetres for sssWidth = 1.5 mm (in scene units), and
+``sssWidth`` also carries the scene's unit and the skin's scale. (The reference applies the same
+step horizontally, ignoring the aspect ratio; dermis's pass divides by it.)
 
 References
 ----------

@@ -24,7 +24,7 @@ Models (:data:`MODELS`)
     A CPU emulation of Jimenez et al.'s screen-space separable SSS pass: the Lambert irradiance
     image blurred horizontally then vertically with :func:`dermis.bake.kernel.bake_kernel`'s kernel
     (the reference kernel with its default strength and falloff; offsets are mm of skin, i.e.
-    ``sssWidth`` = 3 mm in the reference shader's units) at image-space offsets, each tap read with
+    ``sssWidth`` = 1.5 mm in the reference shader's units) at image-space offsets, each tap read with
     linear filtering. A tap that lands off the sphere takes the centre pixel's colour, which is what
     the shader's follow-surface term does at a depth discontinuity; the depth-based blend inside the
     disc is not emulated. Offsets are measured on the image plane, not on the surface, so the

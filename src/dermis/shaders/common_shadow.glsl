@@ -1,7 +1,7 @@
 // common_shadow.glsl: shadow maps that store linear light distance, for visibility and thickness.
 //
 // Provides: float light_distance(vec3 p), float shadow_map_distance(vec3 p),
-//           float shadow_visibility(vec3 p, float bias).
+//           float shadow_visibility(vec3 p, vec3 n, vec3 l, float bias).
 // The shadow pass (shadow.frag) writes, per texel, the linear distance from the light to the
 // nearest surface, in mm: the distance along the light's axis for a directional light
 // (orthographic map), the Euclidean distance |P - light| for spot lights (perspective map) and

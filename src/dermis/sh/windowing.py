@@ -18,7 +18,7 @@ lanczos     1, 0.827, 0.413           0.793        0.185       no ripple (monoto
 
 Both windows remove the ripple (the rebound behind the object) at the cost of a dimmer, wider lobe:
 a lower peak and a brighter terminator. Neither makes a single directional light non-negative
-everywhere (that needs w_1 <= 0.5); the values are tested in ``tests/sh/test_windowing.py``.
+everywhere (that needs w_1 <= 0.5); the values are tested in ``tests/sh/test_irradiance.py``.
 
 References
 ----------

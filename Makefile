@@ -11,4 +11,4 @@ test: setup
 	.venv/bin/python -m pytest -q
 
 bench: setup
-	for script in benchmarks/*.py; do echo "== $$script"; .venv/bin/python "$$script" || exit 1; done
+	for script in benchmarks/[!_]*.py; do echo "== $$script"; .venv/bin/python "$$script" || exit 1; done

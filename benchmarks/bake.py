@@ -24,7 +24,7 @@ import time
 
 import numpy as np
 from scipy.integrate import quad
-from timing import median_seconds
+from _timing import median_seconds
 
 import dermis
 from dermis.bake.penumbra import sharpened_penumbra

@@ -21,7 +21,7 @@ import tempfile
 
 import numpy as np
 from scipy import integrate, special
-from timing import median_seconds
+from _timing import median_seconds
 
 import dermis
 from dermis.bake.kernel import (

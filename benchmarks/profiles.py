@@ -8,7 +8,7 @@ the baseline, with the ratio and the largest relative difference between the two
 from __future__ import annotations
 
 import numpy as np
-from timing import median_seconds
+from _timing import median_seconds
 
 import dermis
 from dermis.profiles import Profile

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 from scipy import integrate
-from timing import median_seconds
+from _timing import median_seconds
 
 import dermis
 from dermis.reference import (

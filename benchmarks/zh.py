@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 from scipy import integrate
-from timing import median_seconds
+from _timing import median_seconds
 
 import dermis
 from dermis.bake.zh import bake_zh, lut_curvatures, zh_ring, zh_seed_mc

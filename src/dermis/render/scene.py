@@ -27,7 +27,7 @@ with :mod:`tomllib`) looks like::
     radius = 5.0                    # shape parameters (see dermis.render.meshes)
     position = [0.0, 0.0, 0.0]      # mm, translation
     albedo = [0.8, 0.52, 0.42]      # linear; an emitter's radiance
-    kind = "skin"                   # "skin" (SSS), "emitter" or "opaque"
+    kind = "skin"                   # "skin" (SSS), "emitter" or "opaque" (Lambert, no SSS)
 
     [material]                      # skin material, see dermis.render.material
     roughness = 0.3

@@ -5,7 +5,8 @@
 // skin material (generated MATERIAL_UNIFORMS). Slot SKIN_SURFACE selects the shading model: a
 // surface_*.glsl file providing vec3 skin_diffuse(SkinSurface, SkinLight).
 // Outputs (linear radiance, before exposure and tone mapping):
-//   0 diffuse  = albedo * (skin_diffuse + translucency), a = 1 on skin
+//   0 diffuse  = albedo * (skin_diffuse + translucency) on skin, a = 1; albedo * Lambert on opaque
+//                (non-skin) surfaces, a = 0: no scattering model, no transmitted light
 //   1 specular = skin_specular (common_specular.glsl)
 // Options: TRANSLUCENCY 1 adds common_translucency.glsl's transmitted light.
 // Attenuation: spot and point lights fall off as 1 / d^2 (d in mm); spot lights also by
@@ -71,9 +72,10 @@ void main() {
     l.radiance = radiance;
     l.shadow = u_casts_shadow != 0 ? shadow_visibility(s.position, s.normal_blurred, l.direction, u_shadow_bias) : 1.0;
 
-    vec3 diffuse = skin_diffuse(s, l);
+    bool skin = material_class == 1;
+    vec3 diffuse = skin ? skin_diffuse(s, l) : saturate(dot(s.normal, l.direction)) * l.radiance * l.shadow;
 #if TRANSLUCENCY
-    if (u_casts_shadow != 0) {
+    if (skin && u_casts_shadow != 0) {
         diffuse += skin_translucency(s, l);
     }
 #endif

@@ -4,8 +4,9 @@
 // - Emitters (material class 2): their radiance (stored as albedo) goes to the specular target,
 //   so the SSS blur leaves it alone.
 // - Skin and opaque surfaces, with PROBE_MODE 1: albedo * Lambert irradiance of the probe's
-//   order-2 SH (Ramamoorthi & Hanrahan 2001); PROBE_MODE 2: albedo * the skin diffusion transfer
-//   as zonal harmonics indexed by curvature (Ready at Dawn, Neubelt & Pettineo 2013), both from
+//   order-2 SH (Ramamoorthi & Hanrahan 2001); PROBE_MODE 2: on skin, albedo * the skin diffusion
+//   transfer as zonal harmonics indexed by curvature (Ready at Dawn, Neubelt & Pettineo 2013),
+//   on opaque (non-skin) surfaces Lambert as in mode 1; both from
 //   common_sh.glsl, divided by pi so that the probe term follows the same convention as the lights
 //   (see common_surface.glsl: a white Lambertian surface reflects E / pi).
 // Band-2 SH of a small bright source rings below zero away from it (Ramamoorthi & Hanrahan's
@@ -48,14 +49,15 @@ void main() {
     if (material_class == 1 || material_class == 3) {
         vec4 normal = texture(u_gbuffer_normal, v_uv);
         vec3 n = normalize(normal.xyz);
-#if PROBE_MODE == 1
         vec3 irradiance = sh_irradiance_lambert(n, u_probe_sh);
-#else
-        vec3 zh0;
-        vec3 zh1;
-        vec3 zh2;
-        sh_skin_zh_fetch(u_skin_zh_lut, normal.w, u_curvature_max, zh0, zh1, zh2);
-        vec3 irradiance = sh_irradiance_skin_zh(n, u_probe_sh, zh0, zh1, zh2);
+#if PROBE_MODE == 2
+        if (material_class == 1) {
+            vec3 zh0;
+            vec3 zh1;
+            vec3 zh2;
+            sh_skin_zh_fetch(u_skin_zh_lut, normal.w, u_curvature_max, zh0, zh1, zh2);
+            irradiance = sh_irradiance_skin_zh(n, u_probe_sh, zh0, zh1, zh2);
+        }
 #endif
         o_diffuse = vec4(albedo.rgb * max(irradiance, vec3(0.0)) / PI, 0.0);
     }

@@ -3,6 +3,7 @@ headless Chromium (Debian's package, driven by Playwright with its executable pa
 
 from __future__ import annotations
 
+import csv
 from pathlib import Path
 
 import pytest
@@ -46,6 +47,10 @@ def test_report_covers_every_model_and_step(quick_report):
         assert f">{title}</h2>" in page
     assert {"kit", "profiles", "renders", "accuracy against ground truth"} <= set(steps)
     assert (out / "kit" / "README.txt").is_file()
+    with open(out / "errors.csv", newline="") as stream:
+        table = list(csv.DictReader(stream))
+    assert len(table) == len(run.error_rows)
+    assert float(table[0]["rmse"]) == run.error_rows[0]["rmse"] and table[0]["model"] == run.error_rows[0]["model"]
     references = {row["reference"] for row in run.error_rows}
     radii = {row["radius_mm"] for row in run.error_rows}
     assert references == {"diffusion", "random_walk"} and radii == set(DemoSettings.quick().radii_mm)

@@ -264,6 +264,21 @@ def _error_summary(run: DemoRun, section: Section, rows: list[dict], reference: 
                        f"(mean dE2000 {means[winner]:.3f}{compared})")
 
 
+def _write_error_csv(path: Path, rows: list[dict]) -> Path:
+    """Every row of the error table as CSV (columns: dermis.reference.ROW_KEYS), written atomically."""
+    import csv
+    import io
+
+    from dermis.reference import ROW_KEYS
+
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=list(ROW_KEYS), lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({key: (repr(float(value)) if isinstance(value, float) else value) for key, value in row.items()})
+    return atomic_write_text(path, buffer.getvalue())
+
+
 def _step_errors(run: DemoRun, progress: Progress) -> None:
     from dermis.reference import error_table
 
@@ -275,6 +290,7 @@ def _step_errors(run: DemoRun, progress: Progress) -> None:
         zh_width=settings.zh_width, progress=lambda done, total: progress("accuracy against ground truth", done, total),
     )
     run.error_rows = rows
+    _write_error_csv(run.out_dir / "errors.csv", rows)
     section = run.document.section("Accuracy against ground truth")
     section.paragraph(
         "Each model shades spheres of several radii. The diffusion ground truth is the exact surface integral of the "
@@ -289,7 +305,7 @@ def _step_errors(run: DemoRun, progress: Progress) -> None:
         ["model", "radius (mm)", "light angle (deg)", "light", "reference", "RMSE", "max |error|", "mean dE2000"],
         [[row["model"], row["radius_mm"], row["light_angle_deg"], row["light"], row["reference"], row["rmse"],
           row["max_abs"], row["mean_de2000"]] for row in rows],
-        caption="Every configuration.",
+        caption="Every configuration (also in errors.csv next to this page).",
     )
 
 

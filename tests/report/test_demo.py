@@ -40,7 +40,7 @@ def test_report_covers_every_model_and_step(quick_report):
     out, run, steps = quick_report
     page = (out / "report.html").read_text(encoding="utf-8")
     for model in ("lambert", "ue4_preintegrated", "preintegrated_ring", "preintegrated_sphere",
-                  "ssss_11", "ssss_17", "ssss_25", "sh_lambert", "sh_skin_zh"):
+                  "ssss_11", "ssss_17", "ssss_25", "ssss_profile_17", "sh_lambert", "sh_skin_zh"):
         assert f">{model}<" in page, model
     for title in ("Skin kit", "Diffusion profiles", "Pre-integrated skin", "Skin under light probes", "Renders",
                   "Accuracy against ground truth", "Settings"):

@@ -285,7 +285,7 @@ def _step_errors(run: DemoRun, progress: Progress) -> None:
     settings = run.settings
     rows = error_table(
         settings.profile, radii=settings.radii_mm, light_angles_deg=settings.light_angles_deg,
-        size=settings.reference_size, references=("diffusion", "random_walk"),
+        size=settings.reference_size, models=settings.error_models, references=("diffusion", "random_walk"),
         photons=settings.random_walk_photons, lut_size=settings.lut_size, kappa_max=settings.kappa_max,
         zh_width=settings.zh_width, progress=lambda done, total: progress("accuracy against ground truth", done, total),
     )

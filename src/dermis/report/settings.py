@@ -33,6 +33,10 @@ class DemoSettings:
         Angles between the view direction and the light, degrees.
     random_walk_photons : int
         Photons of the volumetric Monte Carlo reference per configuration.
+    compare_modes : tuple of str
+        Renderer modes of the sphere comparison sheet (:data:`dermis.render.MODES`).
+    error_models : tuple of str
+        Models of the error tables (:data:`dermis.reference.MODELS`).
     """
 
     profile: str = "dEon2007"
@@ -46,6 +50,10 @@ class DemoSettings:
     random_walk_photons: int = 400_000
     compare_modes: tuple[str, ...] = field(
         default=("lambert", "ue4_preintegrated", "preintegrated", "preintegrated_normal_blur", "ssss")
+    )
+    error_models: tuple[str, ...] = field(
+        default=("lambert", "ue4_preintegrated", "preintegrated_ring", "preintegrated_sphere", "ssss_11", "ssss_17",
+                 "ssss_25", "ssss_profile_17", "sh_lambert", "sh_skin_zh")
     )
 
     @classmethod

@@ -15,7 +15,9 @@ Models (:data:`MODELS`)
     :func:`dermis.bake.preintegrated.bake_preintegrated` clamped at 0 as UE's unsigned texture
     stores it, so it only adds light (mostly on the shadowed side). v is the curvature coordinate
     kappa / kappa_max (UE feeds 1 - Opacity there; here it is the sphere's curvature, which is
-    what the texture encodes). SubsurfaceColor defaults to white.
+    what the texture encodes). SubsurfaceColor defaults to white. The albedo multiplies the whole
+    image at display, so the transmission term is tinted by it too, where UE4 adds
+    LUT * SubsurfaceColor without the base colour: UE4's SubsurfaceColor is albedo x this one.
 ``preintegrated_ring``, ``preintegrated_sphere``, ``preintegrated_penner_book``
     Penner's LUT of that geometry baked at ``lut_size`` x ``lut_size`` texels and read as a GPU
     does: bilinear filtering between texel centres, clamp to edge, at

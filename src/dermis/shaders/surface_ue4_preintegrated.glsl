@@ -9,7 +9,9 @@
 // 1 - Opacity, a per-material constant; dermis feeds the same curvature / u_curvature_max as the
 // other pre-integrated models so that the images are comparable. The LUT (dermis.bake
 // geometry "ue4": luminance of the ring LUT minus Lambert) is clamped at 0 on upload, as UE4's
-// unsigned texture clamps it.
+// unsigned texture clamps it. Albedo: UE4 multiplies only the Lambert term by the base colour and
+// adds LUT * SubsurfaceColor as it is; here the caller multiplies both terms by the albedo, as for
+// every skin_diffuse, so UE4's SubsurfaceColor corresponds to albedo * u_subsurface_color.
 // Source: Epic Games, UE4 ShadingModels.ush, SHADINGMODELID_PREINTEGRATED_SKIN.
 
 #include "common_surface.glsl"

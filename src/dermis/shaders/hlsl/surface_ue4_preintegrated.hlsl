@@ -1,6 +1,9 @@
 // surface_ue4_preintegrated.hlsl: HLSL port of surface_ue4_preintegrated.glsl (UE4's
 // "Preintegrated Skin": default-lit Lambert plus an unshadowed grey-LUT transmission term tinted by
-// u_subsurface_color). Source: Epic Games, UE4 ShadingModels.ush.
+// u_subsurface_color). UE4 adds LUT * SubsurfaceColor without the base colour; like every
+// skin_diffuse this returns light before albedo, so with the caller's albedo multiplied in, UE4's
+// SubsurfaceColor corresponds to albedo * u_subsurface_color. Source: Epic Games, UE4
+// ShadingModels.ush.
 
 #include "common_surface.hlsl"
 

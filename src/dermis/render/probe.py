@@ -46,13 +46,11 @@ def _environment_sh(path: str) -> np.ndarray:
     return sh_project(path)
 
 
-def zh_texture_image(profile_, kappa_max: float) -> np.ndarray:
-    """(3, width, 3) float32 texture data: row l holds z_l / z_l(Lambert) per curvature texel."""
-    from dermis.bake.zh import bake_zh
-    from dermis.sh import DATA_LAMBERT_ZH
+def skin_zh_texture(profile_, kappa_max: float) -> np.ndarray:
+    """The probe pass's ZH table: :func:`dermis.bake.zh.zh_texture_image` of the exact (sphere) ZH LUT."""
+    from dermis.bake.zh import bake_zh, zh_texture_image
 
-    lut = bake_zh(profile_, CONSTANT_ZH_TEXELS, kappa_max)
-    return (lut / np.asarray(DATA_LAMBERT_ZH)[:, None, None]).astype(np.float32)
+    return zh_texture_image(bake_zh(profile_, CONSTANT_ZH_TEXELS, kappa_max))
 
 
 def probe_uniforms(renderer, program, scene, probe: str, profile_, kappa_max: float) -> None:
@@ -63,7 +61,7 @@ def probe_uniforms(renderer, program, scene, probe: str, profile_, kappa_max: fl
     renderer.set_uniform(program, "u_probe_sh", sh.tobytes())
     if probe == "skin-zh":
         texture = renderer.cached(
-            ("zh", _profile_key(profile_), kappa_max), lambda: renderer.float_texture(zh_texture_image(profile_, kappa_max))
+            ("zh", _profile_key(profile_), kappa_max), lambda: renderer.float_texture(skin_zh_texture(profile_, kappa_max))
         )
         texture.use(location=7)
         renderer.set_uniform(program, "u_skin_zh_lut", 7)

@@ -94,14 +94,15 @@ def _step_profiles(run: DemoRun, progress: Progress) -> None:
         curves[name] = radii[:, None] * shown.reflectance(radii)
         _, report = fit_gaussians(shown, 4)
         rows.append([name, shown.kind, *np.round(shown.total_reflectance(), 4).tolist(),
-                     float(np.max(report.relative_max))])
+                     float(np.max(report.relative_l1))])
     path, relative = run.image("profiles.png")
     figures.plot_profiles(path, radii, curves)
     section = run.document.section("Diffusion profiles")
     section.paragraph("r R(r) per channel: the density of light leaving the skin at distance r (mm) from where it entered.")
     section.figure(relative, "r R(r) per channel for d'Eon's six Gaussians, Burley's normalised diffusion (HDRP skin) and Jensen's dipole (skin1).")
-    section.table(["profile", "family", "A red", "A green", "A blue", "4-Gaussian fit, max rel. error"], rows,
-                  caption="Total diffuse reflectance A per channel, and how well four Gaussians fit each profile.")
+    section.table(["profile", "family", "A red", "A green", "A blue", "4-Gaussian fit error"], rows,
+                  caption="Total diffuse reflectance A per channel, and how well four Gaussians fit each profile: the "
+                          "fraction of the light the fit puts at the wrong distance (L1 error of r R(r)), worst channel.")
 
 
 def _step_luts(run: DemoRun, progress: Progress) -> None:

@@ -23,8 +23,8 @@ import argparse
 import time
 
 import numpy as np
-from scipy.integrate import quad
 from _timing import median_seconds
+from scipy.integrate import quad
 
 import dermis
 from dermis.bake.penumbra import sharpened_penumbra

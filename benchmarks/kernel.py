@@ -20,8 +20,8 @@ import math
 import tempfile
 
 import numpy as np
-from scipy import integrate, special
 from _timing import median_seconds
+from scipy import integrate, special
 
 import dermis
 from dermis.bake.kernel import (

@@ -13,8 +13,8 @@ warm-up. Each fast path is timed next to its baseline in the same run:
 from __future__ import annotations
 
 import numpy as np
-from scipy import integrate
 from _timing import median_seconds
+from scipy import integrate
 
 import dermis
 from dermis.reference import (

@@ -21,8 +21,8 @@ to the ring transfer restricted to the upper hemisphere).
 from __future__ import annotations
 
 import numpy as np
-from scipy import integrate
 from _timing import median_seconds
+from scipy import integrate
 
 import dermis
 from dermis.bake.zh import bake_zh, lut_curvatures, zh_ring, zh_seed_mc

@@ -9,7 +9,7 @@ import pytest
 from scipy.integrate import quad, quad_vec
 
 import dermis
-from dermis.bake.preintegrated import bake_preintegrated, evaluate_preintegrated
+from dermis.bake.preintegrated import bake_preintegrated, evaluate_preintegrated, evaluate_preintegrated_grid
 
 PROFILES = ["dEon2007", "burley-hdrp"]
 
@@ -305,6 +305,50 @@ def test_evaluate_accepts_any_shape():
     out = evaluate_preintegrated("dEon2007", np.zeros((2, 3, 4)), 0.5, "sphere")
     assert out.shape == (2, 3, 4, 3) and out.dtype == np.float64
     assert evaluate_preintegrated("dEon2007", 0.2, 0.5, "ue4").shape == (1,)
+
+
+@pytest.mark.parametrize(
+    "name, geometry",
+    [("dEon2007", "ring"), ("dEon2007", "sphere"), ("dEon2007", "penner-book"), ("dEon2007", "ue4"), ("burley-hdrp", "ring")],
+)
+def test_grid_evaluation_equals_point_evaluation(name, geometry):
+    rng = np.random.default_rng(11)
+    # Unsorted N.L on both sides of the terminator, the ends, and flat to sharp curvatures.
+    n_dot_l = np.concatenate([rng.uniform(-1.0, 1.0, 60), [-1.0, -1e-9, 0.0, 1e-9, 1.0]])
+    curvature = np.concatenate([[0.0, 0.5], 10.0 ** rng.uniform(-5.0, 1.0, 12)])
+    grid = evaluate_preintegrated_grid(name, n_dot_l, curvature, geometry)
+    points = evaluate_preintegrated(name, n_dot_l[None, :], curvature[:, None], geometry)
+    assert grid.shape == points.shape
+    np.testing.assert_allclose(grid, points, rtol=0, atol=1e-13)
+
+
+@pytest.mark.parametrize("name", PROFILES)
+def test_grid_evaluation_matches_adaptive_quadrature(name):
+    n_dot_l, curvature = np.array([-0.3, 0.05, 0.7]), np.array([0.05, 0.8])
+    got = evaluate_preintegrated_grid(name, n_dot_l, curvature, "ring")
+    profile = dermis.profile(name)
+    for j, kappa in enumerate(curvature):
+        for i, mu in enumerate(n_dot_l):
+            np.testing.assert_allclose(got[j, i], ring_quad(profile, mu, kappa), rtol=0, atol=1e-8)
+
+
+@pytest.mark.parametrize("name", ["burley-hdrp", "jensen-skin1"])
+def test_kernel_interpolant_reproduces_the_line_integrated_profile(name):
+    from dermis.bake._quadrature import ChebyshevCumulative, graded_breaks
+
+    profile = dermis.profile(name)
+    support = float(np.max(profile.support_radius(1e-13)))
+    table = ChebyshevCumulative(profile.line_integrated, graded_breaks(support, smallest=1e-18))
+    chord = support * 10.0 ** np.random.default_rng(3).uniform(-12.0, 0.0, 400)
+    exact = profile.line_integrated(chord)
+    # 1e-10 relative where K matters, 1e-13 /mm absolute in the far tail where it is tiny.
+    np.testing.assert_allclose(table.interpolate(chord), exact, rtol=1e-10, atol=1e-13)
+
+
+def test_bad_grid_input_raises_dermis_error():
+    for n_dot_l, curvature in [(np.zeros((2, 2)), [0.5]), ([0.0], 0.5), ([1.5], [0.5]), ([0.0], [-1.0])]:
+        with pytest.raises(dermis.DermisError):
+            evaluate_preintegrated_grid("dEon2007", n_dot_l, curvature)
 
 
 def test_public_names_resolve_lazily():

@@ -205,6 +205,40 @@ def test_seed_mc_error_halves_when_samples_quadruple():
     assert np.all((ratios > 1.6) & (ratios < 2.5)), ratios
 
 
+def _seed_mc_per_row(profile, curvature, samples, seed):
+    """The 2017 blog's estimator spelled out row by row: the ring D from point evaluation on 2049
+    uniform theta, np.interp at each row's own block of uniform draws, then the Monte Carlo sum."""
+    rng = np.random.default_rng(seed)
+    grid = np.linspace(0.0, 0.5 * np.pi, 2049)
+    out = np.empty((3, curvature.size, 3))
+    for row, kappa in enumerate(curvature):
+        table = evaluate_preintegrated(profile, np.cos(grid), kappa, "ring")
+        theta = rng.uniform(0.0, 0.5 * np.pi, samples)
+        values = np.stack([np.interp(theta, grid, table[:, c]) for c in range(3)], axis=-1)
+        for band in range(3):
+            legendre = LEGENDRE[band](np.cos(theta)) * np.ones(samples)
+            integrand = (legendre * np.sin(theta))[:, None] * values
+            out[band, row] = 2.0 * np.pi * ZH_NORM[band] * (0.5 * np.pi / samples) * integrand.sum(axis=0)
+    return out
+
+
+@pytest.mark.parametrize("name", ["dEon2007", "burley-hdrp"])
+def test_seed_mc_equals_the_row_by_row_estimator(name):
+    curvature = np.array([0.0, 0.02, 0.3, 1.5])
+    expected = _seed_mc_per_row(dermis.profile(name), curvature, 5000, 4)
+    np.testing.assert_allclose(zh_seed_mc(name, curvature, 5000, 4), expected, rtol=0, atol=1e-12)
+
+
+def test_ring_zh_equals_point_evaluation_of_the_ring():
+    from dermis.bake.zh import _ring_transfer, _terminator_rule
+
+    theta, _ = _terminator_rule(np.pi)
+    curvature = np.array([0.0, 0.01, 0.4, 0.4, 2.0])
+    got = _ring_transfer(dermis.profile("dEon2007"), np.cos(theta), curvature)
+    expected = evaluate_preintegrated("dEon2007", np.cos(theta)[None, :], curvature[:, None], "ring")
+    np.testing.assert_allclose(got, expected, rtol=0, atol=1e-13)
+
+
 def test_seed_mc_is_reproducible_and_seeded():
     a = bake_zh("dEon2007", 4, method="seed-mc", samples=1000, seed=7)
     b = bake_zh("dEon2007", 4, method="seed-mc", samples=1000, seed=7)

@@ -119,6 +119,7 @@ class ChebyshevCumulative:
         #: interpolant, for integrands that need g at their own nodes.
         self.interpolant = np.ascontiguousarray(interpolant.reshape((-1,) + interpolant.shape[-3:]))
         self.order = order
+        self._no_offsets = None
 
     @property
     def total(self) -> np.ndarray:
@@ -144,6 +145,21 @@ class ChebyshevCumulative:
         values = _read_chebyshev(
             self.coefficients, self.offsets, which.reshape(-1), panel.reshape(-1), t.reshape(-1)
         )
+        return values.reshape(y.shape + (self.offsets.shape[-1],))
+
+    def interpolate(self, y) -> np.ndarray:
+        """The interpolant of g itself at ``y`` (clamped to the panels' range), shape y.shape + (F,).
+
+        Only without ``scale``. Costs one short Chebyshev series per query, so a function that is
+        expensive to evaluate can be sampled once on the panels and read back wherever needed.
+        """
+        y = np.clip(np.asarray(y, dtype=np.float64), self.breaks[0], self.breaks[-1])
+        panel = np.clip(np.searchsorted(self.breaks, y, side="right") - 1, 0, self.half.size - 1)
+        t = np.clip((y - self.middle[panel]) / self.half[panel], -1.0, 1.0)
+        if self._no_offsets is None:
+            self._no_offsets = np.zeros_like(self.offsets)
+        which = np.zeros(y.size, dtype=np.int64)
+        values = _read_chebyshev(self.interpolant, self._no_offsets, which, panel.reshape(-1), t.reshape(-1))
         return values.reshape(y.shape + (self.offsets.shape[-1],))
 
 

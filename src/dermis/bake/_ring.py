@@ -13,7 +13,10 @@ pi/2 - theta] (mod 2 pi) and cos(theta + x) = cos(theta) cos(x) - sin(theta) sin
 
 The three indefinite integrals depend on r only; they are sampled once per radius on panels graded
 towards x = 0 (Burley's line-integrated kernel has a log singularity there) and read back at every
-texel's interval ends (:class:`ChebyshevCumulative`): about 1e-12 from adaptive quadrature.
+texel's interval ends (:class:`ChebyshevCumulative`): about 1e-12 from adaptive quadrature. K
+itself, often costly (Bessel functions, or a quadrature per chord), is evaluated only once per
+bake, on panels graded towards chord 0, and its Chebyshev interpolant is read at every radius's
+nodes.
 
 Gaussian sums. One 1-D Gaussian of variance v seen round a ring of radius r is, in x,
 exp(k (cos x - 1)) with k = r^2 / v: a von Mises density with normaliser 2 pi e^{-k} I_0(k). Its
@@ -53,6 +56,11 @@ from dermis.bake._quadrature import ChebyshevCumulative, graded_breaks
 from dermis.bake._quadrature_series import bessel_ratios, clamped_cosine_fourier
 
 
+#: Smallest panel of the kernel's interpolant in chord, as a fraction of the support: below
+#: 1e-15 mm for any support under a metre, where a log-singular kernel's share is negligible.
+_KERNEL_SMALLEST = 1e-18
+
+
 def _angular_support(support_mm: float, radius_mm: np.ndarray, limit: float) -> np.ndarray:
     """Largest |x| (radians, <= limit) at which the kernel can be non-negligible, per radius."""
     half_chord = support_mm / (2.0 * np.asarray(radius_mm, dtype=np.float64))
@@ -86,9 +94,12 @@ def ring_general(kernel, support_mm: float, radius_mm: np.ndarray, theta: np.nda
     radius_mm = np.asarray(radius_mm, dtype=np.float64)
     x_max = _angular_support(support_mm, radius_mm, half_range)
     chord_scale = 2.0 * radius_mm[:, None, None]
+    # No chord exceeds the support; the kernel is sampled once on graded panels in chord and read
+    # back at every radius's nodes, instead of being evaluated R times over.
+    kernel_table = ChebyshevCumulative(kernel, graded_breaks(support_mm, smallest=_KERNEL_SMALLEST))
 
     def moments(x):  # x (R, P, n)
-        k = kernel(chord_scale * np.sin(0.5 * x))  # (R, P, n, 3)
+        k = kernel_table.interpolate(chord_scale * np.sin(0.5 * x))  # (R, P, n, 3)
         return np.concatenate([k * np.cos(x)[..., None], k * np.sin(x)[..., None], k], axis=-1)
 
     cumulative = ChebyshevCumulative(moments, graded_breaks(1.0), scale=x_max)

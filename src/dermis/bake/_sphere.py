@@ -128,55 +128,115 @@ def sphere_general(reflectance, support_mm: float, radius_mm: np.ndarray, theta:
 
 
 @numba.njit(cache=True, nogil=True)
+def _azimuthal_mean(along, across):
+    """:func:`azimuthal_mean` of one node from A = cos(theta) cos(a) and B = sin(theta) sin(a)."""
+    if along >= across:
+        return along
+    if along <= -across:
+        return 0.0
+    cut = math.acos(min(max(-along / across, -1.0), 1.0))
+    return (along * cut + across * math.sin(cut)) / math.pi
+
+
+@numba.njit(cache=True, nogil=True)
+def _kernel_at(interpolant, r, p, t, out):
+    """w at t in [-1, 1] of panel p of row r (columns 3..5 of ``interpolant``) into out (3,)."""
+    previous, current = 1.0, t
+    for c in range(3):
+        out[c] = interpolant[r, p, 0, 3 + c] + interpolant[r, p, 1, 3 + c] * t
+    for j in range(2, interpolant.shape[2]):
+        previous, current = current, 2.0 * t * current - previous
+        for c in range(3):
+            out[c] += interpolant[r, p, j, 3 + c] * current
+
+
+@numba.njit(cache=True, nogil=True)
 def _terminator_band(interpolant, pattern, a_max, theta, lo, hi, unit_nodes, unit_weights):
     """Int_lo^hi f(a, theta) w(a) da for every row r and texel i, shape (R, m, 3).
 
     Row r's kernel w is read from its Chebyshev interpolant on the panels pattern * a_max[r]
     (columns 3..5 of ``interpolant`` (R, P, n, 6)); the band [lo[r, i], hi[r, i]] is cut at those
     panels' ends, and each piece gets the cosine-substituted rule (unit_nodes, unit_weights) on
-    [0, 1], smooth at the band's kinked ends.
+    [0, 1], smooth at the band's kinked ends. Most pieces are whole panels, whose nodes are the
+    same for every texel of a row: their cos a, sin a and weighted w are tabulated once per row,
+    and f at their nodes once per texel for all rows that share a_max (every row whose support
+    reaches round the sphere, a_max = pi).
     """
     rows, count = lo.shape
-    panels, terms = pattern.size - 1, interpolant.shape[2]
+    panels, nodes = pattern.size - 1, unit_nodes.size
     out = np.zeros((rows, count, 3))
+    whole_cos = np.empty((panels, nodes))
+    whole_sin = np.empty((panels, nodes))
+    whole_w = np.empty((panels, nodes, 3))
+    w = np.empty(3)
+    whole_lit = np.empty((count, panels, nodes))
+    stamp = np.full((count, panels), -1)
+    # The (at most two) partial pieces of each texel's band: their panel, ends, weighted f and
+    # Chebyshev abscissae, shared by the rows of one a_max like whole_lit.
+    part_stamp = np.full((count, 2), -1)
+    part_panel = np.zeros((count, 2), dtype=np.int64)
+    part_ends = np.zeros((count, 2, 2))
+    part_weight = np.empty((count, 2, nodes))
+    part_t = np.empty((count, 2, nodes))
+    epoch = -1
     for r in range(rows):
         scale = a_max[r]
+        if r == 0 or scale != a_max[r - 1]:
+            epoch += 1
+        for p in range(panels):
+            middle = 0.5 * (pattern[p] + pattern[p + 1])
+            half = 0.5 * (pattern[p + 1] - pattern[p])
+            for k in range(nodes):
+                u = pattern[p] + (pattern[p + 1] - pattern[p]) * unit_nodes[k]
+                a = u * scale
+                whole_cos[p, k], whole_sin[p, k] = math.cos(a), math.sin(a)
+                _kernel_at(interpolant, r, p, min(max((u - middle) / half, -1.0), 1.0), w)
+                weight = (pattern[p + 1] - pattern[p]) * scale * unit_weights[k]
+                for c in range(3):
+                    whole_w[p, k, c] = weight * w[c]
         for i in range(count):
             if hi[r, i] <= lo[r, i]:
                 continue
             cos_theta, sin_theta = math.cos(theta[i]), math.sin(theta[i])
             u_lo, u_hi = lo[r, i] / scale, hi[r, i] / scale
             p = min(max(np.searchsorted(pattern, u_lo, side="right") - 1, 0), panels - 1)
+            slot = 0
             while True:
                 left, right = max(pattern[p], u_lo), min(pattern[p + 1], u_hi)
-                if right > left:
-                    middle = 0.5 * (pattern[p] + pattern[p + 1])
-                    half = 0.5 * (pattern[p + 1] - pattern[p])
-                    for k in range(unit_nodes.size):
-                        u = left + (right - left) * unit_nodes[k]
-                        a = u * scale
-                        along, across = cos_theta * math.cos(a), sin_theta * math.sin(a)
-                        if along >= across:
-                            lit = along
-                        elif along <= -across:
+                whole = left == pattern[p] and right == pattern[p + 1]
+                if whole and right > left:
+                    if stamp[i, p] != epoch:
+                        stamp[i, p] = epoch
+                        for k in range(nodes):
+                            whole_lit[i, p, k] = _azimuthal_mean(
+                                cos_theta * whole_cos[p, k], sin_theta * whole_sin[p, k]
+                            )
+                    for k in range(nodes):
+                        for c in range(3):
+                            out[r, i, c] += whole_lit[i, p, k] * whole_w[p, k, c]
+                elif right > left:
+                    fresh = (
+                        part_stamp[i, slot] == epoch and part_panel[i, slot] == p
+                        and part_ends[i, slot, 0] == left and part_ends[i, slot, 1] == right
+                    )
+                    if not fresh:
+                        part_stamp[i, slot], part_panel[i, slot] = epoch, p
+                        part_ends[i, slot, 0], part_ends[i, slot, 1] = left, right
+                        middle = 0.5 * (pattern[p] + pattern[p + 1])
+                        half = 0.5 * (pattern[p + 1] - pattern[p])
+                        for k in range(nodes):
+                            u = left + (right - left) * unit_nodes[k]
+                            a = u * scale
+                            lit = _azimuthal_mean(cos_theta * math.cos(a), sin_theta * math.sin(a))
+                            part_weight[i, slot, k] = lit * (right - left) * scale * unit_weights[k]
+                            part_t[i, slot, k] = min(max((u - middle) / half, -1.0), 1.0)
+                    for k in range(nodes):
+                        if part_weight[i, slot, k] == 0.0:
                             continue
-                        else:
-                            cut = math.acos(min(max(-along / across, -1.0), 1.0))
-                            lit = (along * cut + across * math.sin(cut)) / math.pi
-                        weight = lit * (right - left) * scale * unit_weights[k]
-                        t = min(max((u - middle) / half, -1.0), 1.0)
-                        previous, current = 1.0, t
-                        w0 = interpolant[r, p, 0, 3] + interpolant[r, p, 1, 3] * t
-                        w1 = interpolant[r, p, 0, 4] + interpolant[r, p, 1, 4] * t
-                        w2 = interpolant[r, p, 0, 5] + interpolant[r, p, 1, 5] * t
-                        for j in range(2, terms):
-                            previous, current = current, 2.0 * t * current - previous
-                            w0 += interpolant[r, p, j, 3] * current
-                            w1 += interpolant[r, p, j, 4] * current
-                            w2 += interpolant[r, p, j, 5] * current
-                        out[r, i, 0] += weight * w0
-                        out[r, i, 1] += weight * w1
-                        out[r, i, 2] += weight * w2
+                        _kernel_at(interpolant, r, p, part_t[i, slot, k], w)
+                        for c in range(3):
+                            out[r, i, c] += part_weight[i, slot, k] * w[c]
+                    slot = 1
                 if right >= u_hi or p == panels - 1:
                     break
                 p += 1

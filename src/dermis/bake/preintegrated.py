@@ -232,6 +232,34 @@ def _gaussian_points(geometry: str, variances, weights, mu: np.ndarray, radius: 
     return result[0].T
 
 
+def _gaussian_rows(geometry: str, variances, weights, mu: np.ndarray, radius: np.ndarray) -> np.ndarray:
+    """D of a Gaussian sum at every mu (m,) for every radius (R,), unclamped, shape (R, m, 3).
+
+    The grid form of :func:`_gaussian_points`: the basis is built once for all rows and the lobe
+    constants once per row. The mu are visited in order of |sin(b/2)|, so that every lobe's
+    terminator window is a prefix of them (the window test is |sin(b/2)| < its half-width).
+    """
+    b_half_sine = np.sin(0.5 * np.arcsin(mu))
+    order = np.argsort(np.abs(b_half_sine), kind="stable")
+    mu_sorted, sine_sorted = mu[order], b_half_sine[order]
+    basis_t = np.ascontiguousarray((ring_basis(mu_sorted) if geometry == "ring" else sphere_basis(mu_sorted)).T)
+    out = np.empty((radius.size, mu.size, 3))
+    rows_per_chunk = max(1, _TEXELS_PER_CHUNK // max(mu.size, 1))
+    for start in range(0, radius.size, rows_per_chunk):
+        radii = radius[start:start + rows_per_chunk]
+        mixed, window_k, window_weight = _gaussian_lobes(geometry, variances, weights, radii)
+        table = (mixed.reshape(radii.size * 3, -1) @ basis_t).reshape(radii.size, 3, mu.size)
+        row, lobe = np.nonzero(np.any(window_weight > 0.0, axis=-1))
+        lobe_k = window_k[row, lobe]
+        lobe_hi = np.searchsorted(np.abs(sine_sorted), window_half_sine(lobe_k), side="left")
+        accumulate_windows(
+            table, mu_sorted, sine_sorted, row, np.zeros_like(row), lobe_hi,
+            lobe_constants(lobe_k), window_weight[row, lobe],
+        )
+        out[start:start + radii.size, order] = table.transpose(0, 2, 1)
+    return out
+
+
 def _general_rows(profile_: Profile, geometry: str, mu: np.ndarray, curvature: np.ndarray):
     """D by quadrature for every curvature (h,) at every mu (m,).
 
@@ -288,6 +316,59 @@ def _to_ue4(rgb: np.ndarray, mu: np.ndarray) -> np.ndarray:
     return (rgb @ CONSTANT_REC709_LUMINANCE - np.maximum(mu, 0.0))[..., None]
 
 
+def _check_points(mu: np.ndarray, kappa: np.ndarray) -> None:
+    if not np.all(np.isfinite(mu)) or np.any(np.abs(mu) > 1.0):
+        raise DermisError("n_dot_l must be finite and within [-1, 1]")
+    if not np.all(np.isfinite(kappa)) or np.any(kappa < 0.0):
+        raise DermisError("curvature must be finite and >= 0 (1/mm)")
+
+
+def evaluate_preintegrated_grid(profile, n_dot_l, curvature, geometry: str = "ring") -> np.ndarray:
+    """D on the grid curvature x N.L, without a texture's discretisation.
+
+    Equal to ``evaluate_preintegrated(profile, n_dot_l[None, :], curvature[:, None], geometry)``
+    to rounding (about 1e-15), and much faster for many points: the per-row machinery of the
+    bakers (series basis, lobe constants, kernel integrals) is set up once per curvature and once
+    per N.L instead of once per point.
+
+    Parameters
+    ----------
+    profile : Profile or str
+        Diffusion profile or a name for :func:`dermis.profile`.
+    n_dot_l : array_like, shape (q,)
+        Cosines between the normal and the light, in [-1, 1], in any order.
+    curvature : array_like, shape (n,)
+        Curvatures kappa = 1 / r in 1/mm, >= 0 (0 gives Lambert).
+    geometry : {"ring", "sphere", "penner-book", "ue4"}
+        As in :func:`bake_preintegrated`.
+
+    Returns
+    -------
+    ndarray, shape (n, q, 3) (shape (n, q, 1) for ``"ue4"``), float64
+        D clamped to [0, 1] (``"ue4"``: luminance minus Lambert).
+    """
+    geometry = _check_geometry(geometry)
+    profile_ = _as_profile(profile)
+    mu = np.asarray(n_dot_l, dtype=np.float64)
+    kappa = np.asarray(curvature, dtype=np.float64)
+    if mu.ndim != 1 or kappa.ndim != 1:
+        raise DermisError(f"n_dot_l and curvature must be 1-D, got shapes {mu.shape} and {kappa.shape}")
+    _check_points(mu, kappa)
+    base = "ring" if geometry == "ue4" else geometry
+    if _has_fast_path(profile_, base):
+        variances, weights = profile_.gaussians
+        result = np.empty((kappa.size, mu.size, 3))
+        curved = kappa > 0.0
+        result[curved] = _gaussian_rows(base, variances, weights, mu, 1.0 / kappa[curved])
+        result[~curved] = np.maximum(mu, 0.0)[:, None]
+    else:
+        result = _general_rows(profile_, base, mu, kappa)[0]
+    np.clip(result, 0.0, 1.0, out=result)
+    if geometry == "ue4":
+        result = _to_ue4(result, mu)
+    return result
+
+
 def evaluate_preintegrated(profile, n_dot_l, curvature, geometry: str = "ring") -> np.ndarray:
     """D at arbitrary (N.L, curvature) points, without a texture's discretisation.
 
@@ -313,10 +394,7 @@ def evaluate_preintegrated(profile, n_dot_l, curvature, geometry: str = "ring") 
         mu, kappa = np.broadcast_arrays(np.asarray(n_dot_l, dtype=np.float64), np.asarray(curvature, dtype=np.float64))
     except ValueError as error:
         raise DermisError(f"n_dot_l and curvature must broadcast together: {error}") from None
-    if not np.all(np.isfinite(mu)) or np.any(np.abs(mu) > 1.0):
-        raise DermisError("n_dot_l must be finite and within [-1, 1]")
-    if not np.all(np.isfinite(kappa)) or np.any(kappa < 0.0):
-        raise DermisError("curvature must be finite and >= 0 (1/mm)")
+    _check_points(mu, kappa)
     flat_mu, flat_kappa = mu.reshape(-1), kappa.reshape(-1)
     base = "ring" if geometry == "ue4" else geometry
     result = np.empty((flat_mu.size, 3))

@@ -28,7 +28,7 @@ Methods
     The ZH projection of Penner's ring-geometry D over the whole sphere of light directions,
     theta in [0, pi] (the transfer is not zero past 90 degrees), by Gauss-Legendre in theta on
     panels graded towards the terminator, with D from
-    :func:`dermis.bake.preintegrated.evaluate_preintegrated` (the LUT baker's own integrator).
+    :func:`dermis.bake.preintegrated.evaluate_preintegrated_grid` (the LUT baker's own integrator).
 ``"seed-mc"``
     The 2017 blog's Monte Carlo baseline, kept to measure it: N uniform random theta in
     [0, pi/2] per texel, z_l = (pi/2 / N) sum 2 pi D(theta) Y_l0(theta) sin(theta), D the ring
@@ -59,6 +59,9 @@ References
 
 from __future__ import annotations
 
+import math
+
+import numba
 import numpy as np
 
 from dermis.errors import DermisError
@@ -106,6 +109,9 @@ _TERMINATOR_SMALLEST = 1e-6
 
 #: theta samples (on [0, pi/2]) of the exact ring D that ``"seed-mc"`` interpolates.
 _SEED_MC_TABLE = 2049
+
+#: Random draws of ``"seed-mc"`` held in memory at once (rows x samples).
+_SEED_MC_DRAWS_PER_CHUNK = 1 << 20
 
 
 def _as_profile(profile_) -> Profile:
@@ -261,12 +267,13 @@ def zh_sphere(profile, curvature) -> np.ndarray:
 def _ring_transfer(profile_: Profile, cos_theta: np.ndarray, curvature: np.ndarray) -> np.ndarray:
     """Penner's ring D at cos(theta) (q,) for curvatures (n,): shape (n, q, 3).
 
-    Each distinct curvature is integrated once (repeated texels share the result).
+    Each distinct curvature is integrated once (repeated texels share the result), on the LUT
+    baker's grid evaluation.
     """
-    from dermis.bake.preintegrated import evaluate_preintegrated
+    from dermis.bake.preintegrated import evaluate_preintegrated_grid
 
     unique, inverse = np.unique(curvature, return_inverse=True)
-    values = evaluate_preintegrated(profile_, cos_theta[None, :], unique[:, None], geometry="ring")
+    values = evaluate_preintegrated_grid(profile_, cos_theta, unique, geometry="ring")
     return values[inverse.reshape(-1)]
 
 
@@ -337,14 +344,42 @@ def zh_seed_mc(profile, curvature, samples: int = CONSTANT_SEED_MC_SAMPLES, seed
     samples = _check_samples(samples)
     rng = np.random.default_rng(seed)
     grid = np.linspace(0.0, 0.5 * np.pi, _SEED_MC_TABLE)
-    table = _ring_transfer(profile_, np.cos(grid), curvature)
+    table = np.ascontiguousarray(_ring_transfer(profile_, np.cos(grid), curvature))
+    step = grid[1] - grid[0]
+    weight = 0.5 * np.pi / samples
+    kernel_scale = 2.0 * np.pi * DATA_ZH_NORMALISATION[:, None, None] * weight
     result = np.empty((3, curvature.size, 3))
-    for row in range(curvature.size):
-        theta = rng.uniform(0.0, 0.5 * np.pi, samples)
-        values = np.stack([np.interp(theta, grid, table[row, :, c]) for c in range(3)], axis=-1)
-        weights = np.full(samples, 0.5 * np.pi / samples)
-        result[:, row] = _project_zonal(values[None], theta, weights)[:, 0]
+    rows_per_chunk = max(1, _SEED_MC_DRAWS_PER_CHUNK // samples)
+    for start in range(0, curvature.size, rows_per_chunk):
+        stop = min(start + rows_per_chunk, curvature.size)
+        # One call draws the same stream as one call per row: texel i still gets the i-th block.
+        theta = rng.uniform(0.0, 0.5 * np.pi, (stop - start, samples))
+        result[:, start:stop] = kernel_scale * _sample_moments(table[start:stop], theta, step)
     return result
+
+
+@numba.njit(cache=True, nogil=True)
+def _sample_moments(table, theta, step):
+    """sum_s f(theta_s) P_l(cos theta_s) sin(theta_s) per row, shape (3, r, 3).
+
+    f is read from ``table`` (r, g, 3), samples of the ring D on the uniform grid
+    theta = 0, step, ..., by linear interpolation (as :func:`numpy.interp`); theta is (r, s).
+    """
+    rows, samples = theta.shape
+    last = table.shape[1] - 2
+    out = np.zeros((3, rows, 3))
+    for r in range(rows):
+        for s in range(samples):
+            angle = theta[r, s]
+            cell = min(int(angle / step), last)
+            fraction = (angle - cell * step) / step
+            mu, sine = math.cos(angle), math.sin(angle)
+            legendre = (sine, mu * sine, 0.5 * (3.0 * mu * mu - 1.0) * sine)
+            for c in range(3):
+                value = table[r, cell, c] + fraction * (table[r, cell + 1, c] - table[r, cell, c])
+                for band in range(3):
+                    out[band, r, c] += legendre[band] * value
+    return out
 
 
 # ----------------------------------------------------------------------------------- public

@@ -108,18 +108,25 @@ class ChebyshevCumulative:
         flat = stacked.reshape(order, -1)
         coefficients = (matrix @ flat).reshape((order + 1,) + stacked.shape[1:])
         coefficients = np.moveaxis(coefficients, 0, -2) * half[..., None, None]
-        interpolant = np.moveaxis((to_coefficients @ flat).reshape(stacked.shape), 0, -2)
         totals = coefficients.sum(axis=-2)  # T_i(1) = 1
         zeros = np.zeros(totals.shape[:-2] + (1, totals.shape[-1]))
         offsets = np.concatenate([zeros, np.cumsum(totals, axis=-2)], axis=-2)
         # Stored with a leading axis of integrals (1 without ``scale``) for the read-back loop.
         self.coefficients = np.ascontiguousarray(coefficients.reshape((-1,) + coefficients.shape[-3:]))
         self.offsets = np.ascontiguousarray(offsets.reshape((-1,) + offsets.shape[-2:]))
-        #: Chebyshev coefficients of g itself on every panel, shape (R or 1, P, n, F): the
-        #: interpolant, for integrands that need g at their own nodes.
-        self.interpolant = np.ascontiguousarray(interpolant.reshape((-1,) + interpolant.shape[-3:]))
+        self._samples = (to_coefficients, flat, stacked.shape)
+        self._interpolant = None
         self.order = order
-        self._no_offsets = None
+
+    @property
+    def interpolant(self) -> np.ndarray:
+        """Chebyshev coefficients of g itself on every panel, shape (R or 1, P, n, F): the
+        interpolant, for integrands that need g at their own nodes (computed on first use)."""
+        if self._interpolant is None:
+            to_coefficients, flat, shape = self._samples
+            interpolant = np.moveaxis((to_coefficients @ flat).reshape(shape), 0, -2)
+            self._interpolant = np.ascontiguousarray(interpolant.reshape((-1,) + interpolant.shape[-3:]))
+        return self._interpolant
 
     @property
     def total(self) -> np.ndarray:
@@ -153,13 +160,10 @@ class ChebyshevCumulative:
         Only without ``scale``. Costs one short Chebyshev series per query, so a function that is
         expensive to evaluate can be sampled once on the panels and read back wherever needed.
         """
-        y = np.clip(np.asarray(y, dtype=np.float64), self.breaks[0], self.breaks[-1])
-        panel = np.clip(np.searchsorted(self.breaks, y, side="right") - 1, 0, self.half.size - 1)
-        t = np.clip((y - self.middle[panel]) / self.half[panel], -1.0, 1.0)
-        if self._no_offsets is None:
-            self._no_offsets = np.zeros_like(self.offsets)
-        which = np.zeros(y.size, dtype=np.int64)
-        values = _read_chebyshev(self.interpolant, self._no_offsets, which, panel.reshape(-1), t.reshape(-1))
+        if self.scale is not None:
+            raise ValueError("interpolate() reads an integral built without scale")
+        y = np.asarray(y, dtype=np.float64)
+        values = _read_interpolant(self.interpolant[0], self.breaks, np.ascontiguousarray(y.reshape(-1)))
         return values.reshape(y.shape + (self.offsets.shape[-1],))
 
 
@@ -169,15 +173,42 @@ def _read_chebyshev(coefficients, offsets, which, panel, t):
     count, functions = t.size, offsets.shape[-1]
     terms = coefficients.shape[2]
     out = np.empty((count, functions))
+    chebyshev = np.empty(terms)
     for q in range(count):
         w, p, x = which[q], panel[q], t[q]
-        for f in range(functions):
-            out[q, f] = offsets[w, p, f] + coefficients[w, p, 0, f] + coefficients[w, p, 1, f] * x
-        previous, current = 1.0, x
+        chebyshev[0], chebyshev[1] = 1.0, x
         for i in range(2, terms):
-            previous, current = current, 2.0 * x * current - previous
-            for f in range(functions):
-                out[q, f] += coefficients[w, p, i, f] * current
+            chebyshev[i] = 2.0 * x * chebyshev[i - 1] - chebyshev[i - 2]
+        for f in range(functions):
+            # One scalar accumulator per function keeps the sum in a register.
+            total = offsets[w, p, f] + coefficients[w, p, 0, f] + coefficients[w, p, 1, f] * x
+            for i in range(2, terms):
+                total += coefficients[w, p, i, f] * chebyshev[i]
+            out[q, f] = total
+    return out
+
+
+@numba.njit(cache=True, nogil=True)
+def _read_interpolant(interpolant, breaks, y):
+    """sum_i interpolant[p, i] T_i(t) at each y (clamped to the breaks), p its panel and t its
+    position there in [-1, 1]; shape (y.size, F)."""
+    count, functions = y.size, interpolant.shape[-1]
+    terms, panels = interpolant.shape[1], breaks.size - 1
+    out = np.empty((count, functions))
+    chebyshev = np.empty(terms)
+    for q in range(count):
+        value = min(max(y[q], breaks[0]), breaks[-1])
+        p = min(max(np.searchsorted(breaks, value, side="right") - 1, 0), panels - 1)
+        x = (value - 0.5 * (breaks[p] + breaks[p + 1])) / (0.5 * (breaks[p + 1] - breaks[p]))
+        x = min(max(x, -1.0), 1.0)
+        chebyshev[0], chebyshev[1] = 1.0, x
+        for i in range(2, terms):
+            chebyshev[i] = 2.0 * x * chebyshev[i - 1] - chebyshev[i - 2]
+        for f in range(functions):
+            total = interpolant[p, 0, f] + interpolant[p, 1, f] * x
+            for i in range(2, terms):
+                total += interpolant[p, i, f] * chebyshev[i]
+            out[q, f] = total
     return out
 
 

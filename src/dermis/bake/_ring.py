@@ -99,8 +99,12 @@ def ring_general(kernel, support_mm: float, radius_mm: np.ndarray, theta: np.nda
     kernel_table = ChebyshevCumulative(kernel, graded_breaks(support_mm, smallest=_KERNEL_SMALLEST))
 
     def moments(x):  # x (R, P, n)
-        k = kernel_table.interpolate(chord_scale * np.sin(0.5 * x))  # (R, P, n, 3)
-        return np.concatenate([k * np.cos(x)[..., None], k * np.sin(x)[..., None], k], axis=-1)
+        out = np.empty(x.shape + (9,))
+        k = out[..., 6:9]
+        k[...] = kernel_table.interpolate(chord_scale * np.sin(0.5 * x))  # (R, P, n, 3)
+        np.multiply(k, np.cos(x)[..., None], out=out[..., 0:3])
+        np.multiply(k, np.sin(x)[..., None], out=out[..., 3:6])
+        return out
 
     cumulative = ChebyshevCumulative(moments, graded_breaks(1.0), scale=x_max)
     total = cumulative.total  # (R, 9)

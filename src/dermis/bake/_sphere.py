@@ -121,8 +121,9 @@ def sphere_general(reflectance, support_mm: float, radius_mm: np.ndarray, theta:
     cut_lo = np.minimum(np.abs(0.5 * np.pi - theta), limit)  # (R, m)
     cut_hi = np.minimum(np.minimum(0.5 * np.pi + theta, 1.5 * np.pi - theta), limit)
     nodes, weights = gauss_legendre_unit(_ORDER, cosine_substitution=True)
+    kernel_series = np.ascontiguousarray(np.moveaxis(cumulative.interpolant[..., 3:], -1, -2))  # (R, P, 3, n)
     band = _terminator_band(
-        cumulative.interpolant, pattern, a_max, theta, cut_lo, cut_hi, np.asarray(nodes), np.asarray(weights)
+        kernel_series, pattern, a_max, theta, cut_lo, cut_hi, np.asarray(nodes), np.asarray(weights)
     )
     return (result + band) / total[:, None, 3:], total[:, :3] / total[:, 3:]
 
@@ -139,104 +140,64 @@ def _azimuthal_mean(along, across):
 
 
 @numba.njit(cache=True, nogil=True)
-def _kernel_at(interpolant, r, p, t, out):
-    """w at t in [-1, 1] of panel p of row r (columns 3..5 of ``interpolant``) into out (3,)."""
-    previous, current = 1.0, t
-    for c in range(3):
-        out[c] = interpolant[r, p, 0, 3 + c] + interpolant[r, p, 1, 3 + c] * t
-    for j in range(2, interpolant.shape[2]):
-        previous, current = current, 2.0 * t * current - previous
-        for c in range(3):
-            out[c] += interpolant[r, p, j, 3 + c] * current
-
-
-@numba.njit(cache=True, nogil=True)
-def _terminator_band(interpolant, pattern, a_max, theta, lo, hi, unit_nodes, unit_weights):
+def _terminator_band(kernel_series, pattern, a_max, theta, lo, hi, unit_nodes, unit_weights):
     """Int_lo^hi f(a, theta) w(a) da for every row r and texel i, shape (R, m, 3).
 
-    Row r's kernel w is read from its Chebyshev interpolant on the panels pattern * a_max[r]
-    (columns 3..5 of ``interpolant`` (R, P, n, 6)); the band [lo[r, i], hi[r, i]] is cut at those
-    panels' ends, and each piece gets the cosine-substituted rule (unit_nodes, unit_weights) on
-    [0, 1], smooth at the band's kinked ends. Most pieces are whole panels, whose nodes are the
-    same for every texel of a row: their cos a, sin a and weighted w are tabulated once per row,
-    and f at their nodes once per texel for all rows that share a_max (every row whose support
-    reaches round the sphere, a_max = pi).
+    Row r's kernel w is read from its Chebyshev series on the panels pattern * a_max[r]
+    (``kernel_series`` (R, P, 3, n), coefficients last); the band [lo[r, i], hi[r, i]] is cut at
+    those panels' ends, and each piece gets the cosine-substituted rule (unit_nodes,
+    unit_weights) on [0, 1], smooth at the band's kinked ends.
+
+    On a piece of panel p, sum_k weight_k f(a_k) w(a_k) = sum_j c_j V_j with c the panel's
+    Chebyshev coefficients of w and V_j = sum_k weight_k f(a_k) T_j(t_k). V depends on the texel
+    and the piece but not on the row's kernel, so it is computed once for all rows that share
+    a_max (every row whose support reaches round the sphere, a_max = pi), and each row costs one
+    short dot product per piece.
     """
     rows, count = lo.shape
-    panels, nodes = pattern.size - 1, unit_nodes.size
+    panels, nodes, terms = pattern.size - 1, unit_nodes.size, kernel_series.shape[3]
     out = np.zeros((rows, count, 3))
-    whole_cos = np.empty((panels, nodes))
-    whole_sin = np.empty((panels, nodes))
-    whole_w = np.empty((panels, nodes, 3))
-    w = np.empty(3)
-    whole_lit = np.empty((count, panels, nodes))
+    moments = np.empty((count, panels, terms))
     stamp = np.full((count, panels), -1)
-    # The (at most two) partial pieces of each texel's band: their panel, ends, weighted f and
-    # Chebyshev abscissae, shared by the rows of one a_max like whole_lit.
-    part_stamp = np.full((count, 2), -1)
-    part_panel = np.zeros((count, 2), dtype=np.int64)
-    part_ends = np.zeros((count, 2, 2))
-    part_weight = np.empty((count, 2, nodes))
-    part_t = np.empty((count, 2, nodes))
+    ends = np.zeros((count, panels, 2))
     epoch = -1
     for r in range(rows):
         scale = a_max[r]
         if r == 0 or scale != a_max[r - 1]:
             epoch += 1
-        for p in range(panels):
-            middle = 0.5 * (pattern[p] + pattern[p + 1])
-            half = 0.5 * (pattern[p + 1] - pattern[p])
-            for k in range(nodes):
-                u = pattern[p] + (pattern[p + 1] - pattern[p]) * unit_nodes[k]
-                a = u * scale
-                whole_cos[p, k], whole_sin[p, k] = math.cos(a), math.sin(a)
-                _kernel_at(interpolant, r, p, min(max((u - middle) / half, -1.0), 1.0), w)
-                weight = (pattern[p + 1] - pattern[p]) * scale * unit_weights[k]
-                for c in range(3):
-                    whole_w[p, k, c] = weight * w[c]
         for i in range(count):
             if hi[r, i] <= lo[r, i]:
                 continue
             cos_theta, sin_theta = math.cos(theta[i]), math.sin(theta[i])
             u_lo, u_hi = lo[r, i] / scale, hi[r, i] / scale
             p = min(max(np.searchsorted(pattern, u_lo, side="right") - 1, 0), panels - 1)
-            slot = 0
             while True:
                 left, right = max(pattern[p], u_lo), min(pattern[p + 1], u_hi)
-                whole = left == pattern[p] and right == pattern[p + 1]
-                if whole and right > left:
-                    if stamp[i, p] != epoch:
-                        stamp[i, p] = epoch
-                        for k in range(nodes):
-                            whole_lit[i, p, k] = _azimuthal_mean(
-                                cos_theta * whole_cos[p, k], sin_theta * whole_sin[p, k]
-                            )
-                    for k in range(nodes):
-                        for c in range(3):
-                            out[r, i, c] += whole_lit[i, p, k] * whole_w[p, k, c]
-                elif right > left:
-                    fresh = (
-                        part_stamp[i, slot] == epoch and part_panel[i, slot] == p
-                        and part_ends[i, slot, 0] == left and part_ends[i, slot, 1] == right
-                    )
-                    if not fresh:
-                        part_stamp[i, slot], part_panel[i, slot] = epoch, p
-                        part_ends[i, slot, 0], part_ends[i, slot, 1] = left, right
+                if right > left:
+                    if stamp[i, p] != epoch or ends[i, p, 0] != left or ends[i, p, 1] != right:
+                        stamp[i, p], ends[i, p, 0], ends[i, p, 1] = epoch, left, right
                         middle = 0.5 * (pattern[p] + pattern[p + 1])
                         half = 0.5 * (pattern[p + 1] - pattern[p])
+                        moments[i, p, :] = 0.0
                         for k in range(nodes):
                             u = left + (right - left) * unit_nodes[k]
                             a = u * scale
-                            lit = _azimuthal_mean(cos_theta * math.cos(a), sin_theta * math.sin(a))
-                            part_weight[i, slot, k] = lit * (right - left) * scale * unit_weights[k]
-                            part_t[i, slot, k] = min(max((u - middle) / half, -1.0), 1.0)
-                    for k in range(nodes):
-                        if part_weight[i, slot, k] == 0.0:
-                            continue
-                        _kernel_at(interpolant, r, p, part_t[i, slot, k], w)
-                        for c in range(3):
-                            out[r, i, c] += part_weight[i, slot, k] * w[c]
-                    slot = 1
+                            weight = _azimuthal_mean(cos_theta * math.cos(a), sin_theta * math.sin(a))
+                            if weight == 0.0:
+                                continue
+                            weight *= (right - left) * scale * unit_weights[k]
+                            t = min(max((u - middle) / half, -1.0), 1.0)
+                            previous, current = 1.0, t
+                            moments[i, p, 0] += weight
+                            moments[i, p, 1] += weight * t
+                            for j in range(2, terms):
+                                previous, current = current, 2.0 * t * current - previous
+                                moments[i, p, j] += weight * current
+                    for c in range(3):
+                        total = 0.0
+                        for j in range(terms):
+                            total += kernel_series[r, p, c, j] * moments[i, p, j]
+                        out[r, i, c] += total
                 if right >= u_hi or p == panels - 1:
                     break
                 p += 1

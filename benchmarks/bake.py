@@ -174,10 +174,10 @@ def main():
     parser.add_argument("--quick", action="store_true", help="fewer repeats and quadrature texels")
     args = parser.parse_args()
     repeats, texels = (3, 40) if args.quick else (9, 200)
-    deon, burley = dermis.profile("dEon2007"), dermis.profile("burley-hdrp")
+    deon, burley, dipole = dermis.profile("dEon2007"), dermis.profile("burley-hdrp"), dermis.profile("jensen-skin1")
 
     print(f"Median of {repeats} runs after one warm-up call ('first' includes loading/compiling the Numba")
-    print(f"kernel on a cold cache); errors are max |LUT - quad| over {texels} random texels (fewer for Burley).")
+    print(f"kernel on a cold cache); errors are max |LUT - quad| over {texels} random texels (fewer for Burley and the dipole).")
     print()
     print("| baker                      |      size | median ms |  first ms | base ms    |  speed-up | max error | base error |")
     print("|----------------------------|-----------|-----------|-----------|------------|-----------|-----------|------------|")
@@ -202,6 +202,8 @@ def main():
     )
     lut_case("ring burley-hdrp", burley, "ring", 256, ring_baseline, lambda m, k: ring_quad(burley, m, k), texels // 5)
     lut_case("sphere burley-hdrp", burley, "sphere", 256, sphere_baseline, lambda m, k: sphere_quad(burley, m, k), texels // 5)
+    lut_case("ring jensen-skin1", dipole, "ring", 256, ring_baseline, lambda m, k: ring_quad(dipole, m, k), texels // 5)
+    lut_case("sphere jensen-skin1", dipole, "sphere", 256, sphere_baseline, lambda m, k: sphere_quad(dipole, m, k), texels // 5)
 
     size = 256
     lut, first, fast = timed(lambda: dermis.bake_penumbra(deon, size, size), repeats)

@@ -13,6 +13,10 @@ by adaptive quadrature (scipy.integrate.quad, tolerance 1e-12):
   projection g_l of the clamped cosine; integration order swapped relative to the method), at 8
   texels spread over the LUT.
 
+The last two rows time the same ring and seed-mc transfers built the way dermis did before its
+grid evaluation (``evaluate_preintegrated`` point by point, ``np.interp`` row by row), and give the
+largest difference to the current path.
+
 For ``seed-mc`` the table splits the error into its bias (the part of the ring transfer past
 theta = 90 degrees that it never samples) and its noise (RMS over several seeds of the difference
 to the ring transfer restricted to the upper hemisphere).
@@ -25,7 +29,8 @@ from _timing import median_seconds
 from scipy import integrate
 
 import dermis
-from dermis.bake.zh import bake_zh, lut_curvatures, zh_ring, zh_seed_mc
+from dermis.bake.preintegrated import evaluate_preintegrated
+from dermis.bake.zh import _project_zonal, _terminator_rule, bake_zh, lut_curvatures, zh_ring, zh_seed_mc
 from dermis.sh import DATA_LAMBERT_ZH
 
 WIDTH = 256
@@ -87,6 +92,26 @@ def ring_reference(profile, curvature: np.ndarray) -> np.ndarray:
     return out
 
 
+def ring_by_points(profile, curvature: np.ndarray) -> np.ndarray:
+    """zh_ring from point evaluation of D at every (curvature, theta node)."""
+    theta, weights = _terminator_rule(np.pi)
+    values = evaluate_preintegrated(profile, np.cos(theta)[None, :], curvature[:, None], geometry="ring")
+    return _project_zonal(values, theta, weights)
+
+
+def seed_mc_by_rows(profile, curvature: np.ndarray, samples: int, seed: int) -> np.ndarray:
+    """zh_seed_mc with a point-evaluated table and np.interp per row and channel."""
+    rng = np.random.default_rng(seed)
+    grid = np.linspace(0.0, 0.5 * np.pi, 2049)
+    table = evaluate_preintegrated(profile, np.cos(grid)[None, :], curvature[:, None], geometry="ring")
+    out = np.empty((3, curvature.size, 3))
+    for row in range(curvature.size):
+        theta = rng.uniform(0.0, 0.5 * np.pi, samples)
+        values = np.stack([np.interp(theta, grid, table[row, :, c]) for c in range(3)], axis=-1)
+        out[:, row] = _project_zonal(values[None], theta, np.full(samples, 0.5 * np.pi / samples))[:, 0]
+    return out
+
+
 def main() -> None:
     profile = dermis.profile("dEon2007")
     curvature = lut_curvatures(WIDTH, KAPPA_MAX)
@@ -106,6 +131,11 @@ def main() -> None:
     t_ring = median_seconds(lambda: bake_zh(profile, WIDTH, KAPPA_MAX, method="ring"), repeats=3)
     t_mc = median_seconds(lambda: bake_zh(profile, WIDTH, KAPPA_MAX, method="seed-mc", samples=SAMPLES), repeats=3)
 
+    t_ring_points = median_seconds(lambda: ring_by_points(profile, curvature), repeats=3)
+    t_mc_rows = median_seconds(lambda: seed_mc_by_rows(profile, curvature, SAMPLES, 0), repeats=1)
+    ring_change = np.abs(ring_by_points(profile, curvature) - ring).max()
+    mc_change = np.abs(seed_mc_by_rows(profile, curvature, SAMPLES, 0) - seeds[0]).max()
+
     sphere_error = np.abs(sphere - sphere_ref).max()
     sphere_error_f64 = np.abs(dermis.bake.zh.zh_sphere(profile, curvature) - sphere_ref).max()
     ring_error = np.abs(ring[:, subset] - ring_ref).max()
@@ -119,6 +149,8 @@ def main() -> None:
         ("sphere (exact band factors)", t_sphere, f"{sphere_error:.1e} as float32, {sphere_error_f64:.1e} in float64 (256 texels)"),
         ("ring (Gauss-Legendre in theta)", t_ring, f"{ring_error:.1e} (8 texels)"),
         (f"seed-mc, {SAMPLES} samples (2017)", t_mc, f"{mc_vs_ring:.1e} vs ring, {mc_vs_sphere:.1e} vs sphere ({SEEDS} seeds)"),
+        ("ring, point evaluation (before)", t_ring_points, f"differs from ring by {ring_change:.1e}"),
+        ("seed-mc, row by row (before)", t_mc_rows, f"differs from seed-mc by {mc_change:.1e} (seed 0)"),
     ]
     print()
     print(f"| {'method':<32} | {'time (ms)':>10} | {'seed-mc / this':>14} | {'max error vs quadrature reference':<52} |")

@@ -332,19 +332,6 @@ def test_grid_evaluation_matches_adaptive_quadrature(name):
             np.testing.assert_allclose(got[j, i], ring_quad(profile, mu, kappa), rtol=0, atol=1e-8)
 
 
-@pytest.mark.parametrize("name", ["burley-hdrp", "jensen-skin1"])
-def test_kernel_interpolant_reproduces_the_line_integrated_profile(name):
-    from dermis.bake._quadrature import ChebyshevCumulative, graded_breaks
-
-    profile = dermis.profile(name)
-    support = float(np.max(profile.support_radius(1e-13)))
-    table = ChebyshevCumulative(profile.line_integrated, graded_breaks(support, smallest=1e-18))
-    chord = support * 10.0 ** np.random.default_rng(3).uniform(-12.0, 0.0, 400)
-    exact = profile.line_integrated(chord)
-    # 1e-10 relative where K matters, 1e-13 /mm absolute in the far tail where it is tiny.
-    np.testing.assert_allclose(table.interpolate(chord), exact, rtol=1e-10, atol=1e-13)
-
-
 def test_bad_grid_input_raises_dermis_error():
     for n_dot_l, curvature in [(np.zeros((2, 2)), [0.5]), ([0.0], 0.5), ([1.5], [0.5]), ([0.0], [-1.0])]:
         with pytest.raises(dermis.DermisError):

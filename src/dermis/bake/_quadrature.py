@@ -49,7 +49,7 @@ def gauss_legendre_unit(order: int, cosine_substitution: bool = False) -> tuple[
 
 
 @lru_cache(maxsize=None)
-def _chebyshev_matrices(order: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def chebyshev_matrices(order: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Chebyshev points of the first kind (n,), and the matrices mapping samples there to the
     Chebyshev coefficients of the interpolant (n, n) and of its antiderivative that vanishes at
     t = -1 (n + 1, n)."""
@@ -92,7 +92,7 @@ class ChebyshevCumulative:
 
     def __init__(self, func, breaks: np.ndarray, order: int = 16, scale=None):
         breaks = np.asarray(breaks, dtype=np.float64)
-        points, to_coefficients, matrix = _chebyshev_matrices(order)
+        points, to_coefficients, matrix = chebyshev_matrices(order)
         self.breaks = breaks
         self.middle = 0.5 * (breaks[1:] + breaks[:-1])
         self.half = 0.5 * np.diff(breaks)
@@ -154,18 +154,6 @@ class ChebyshevCumulative:
         )
         return values.reshape(y.shape + (self.offsets.shape[-1],))
 
-    def interpolate(self, y) -> np.ndarray:
-        """The interpolant of g itself at ``y`` (clamped to the panels' range), shape y.shape + (F,).
-
-        Only without ``scale``. Costs one short Chebyshev series per query, so a function that is
-        expensive to evaluate can be sampled once on the panels and read back wherever needed.
-        """
-        if self.scale is not None:
-            raise ValueError("interpolate() reads an integral built without scale")
-        y = np.asarray(y, dtype=np.float64)
-        values = _read_interpolant(self.interpolant[0], self.breaks, np.ascontiguousarray(y.reshape(-1)))
-        return values.reshape(y.shape + (self.offsets.shape[-1],))
-
 
 @numba.njit(cache=True, nogil=True)
 def _read_chebyshev(coefficients, offsets, which, panel, t):
@@ -184,30 +172,6 @@ def _read_chebyshev(coefficients, offsets, which, panel, t):
             total = offsets[w, p, f] + coefficients[w, p, 0, f] + coefficients[w, p, 1, f] * x
             for i in range(2, terms):
                 total += coefficients[w, p, i, f] * chebyshev[i]
-            out[q, f] = total
-    return out
-
-
-@numba.njit(cache=True, nogil=True)
-def _read_interpolant(interpolant, breaks, y):
-    """sum_i interpolant[p, i] T_i(t) at each y (clamped to the breaks), p its panel and t its
-    position there in [-1, 1]; shape (y.size, F)."""
-    count, functions = y.size, interpolant.shape[-1]
-    terms, panels = interpolant.shape[1], breaks.size - 1
-    out = np.empty((count, functions))
-    chebyshev = np.empty(terms)
-    for q in range(count):
-        value = min(max(y[q], breaks[0]), breaks[-1])
-        p = min(max(np.searchsorted(breaks, value, side="right") - 1, 0), panels - 1)
-        x = (value - 0.5 * (breaks[p] + breaks[p + 1])) / (0.5 * (breaks[p + 1] - breaks[p]))
-        x = min(max(x, -1.0), 1.0)
-        chebyshev[0], chebyshev[1] = 1.0, x
-        for i in range(2, terms):
-            chebyshev[i] = 2.0 * x * chebyshev[i - 1] - chebyshev[i - 2]
-        for f in range(functions):
-            total = interpolant[p, 0, f] + interpolant[p, 1, f] * x
-            for i in range(2, terms):
-                total += interpolant[p, i, f] * chebyshev[i]
             out[q, f] = total
     return out
 

@@ -12,11 +12,11 @@ pi/2 - theta] (mod 2 pi) and cos(theta + x) = cos(theta) cos(x) - sin(theta) sin
     D = (cos(theta) Int_a^b K cos x dx - sin(theta) Int_a^b K sin x dx) / Int K dx.
 
 The three indefinite integrals depend on r only; they are sampled once per radius on panels graded
-towards x = 0 (Burley's line-integrated kernel has a log singularity there) and read back at every
-texel's interval ends (:class:`ChebyshevCumulative`): about 1e-12 from adaptive quadrature. K
-itself, often costly (Bessel functions, or a quadrature per chord), is evaluated only once per
-bake, on panels graded towards chord 0, and its Chebyshev interpolant is read at every radius's
-nodes.
+towards x = 0 (Burley's line-integrated kernel has a log singularity there), interpolated in
+Chebyshev points and read back at every texel's interval ends (:func:`_ring_moments`, the scheme
+of :class:`ChebyshevCumulative` in one pass): about 1e-12 from adaptive quadrature. K itself,
+often costly (Bessel functions, or a quadrature per chord), is evaluated only once per call, on
+panels graded towards chord 0, and its Chebyshev interpolant is read at every radius's nodes.
 
 Gaussian sums. One 1-D Gaussian of variance v seen round a ring of radius r is, in x,
 exp(k (cos x - 1)) with k = r^2 / v: a von Mises density with normaliser 2 pi e^{-k} I_0(k). Its
@@ -52,13 +52,20 @@ import numba
 import numpy as np
 from scipy.special import i0e, i1e
 
-from dermis.bake._quadrature import ChebyshevCumulative, graded_breaks
+from dermis.bake._quadrature import ChebyshevCumulative, chebyshev_matrices, graded_breaks
 from dermis.bake._quadrature_series import bessel_ratios, clamped_cosine_fourier
 
 
 #: Smallest panel of the kernel's interpolant in chord, as a fraction of the support: below
 #: 1e-15 mm for any support under a metre, where a log-singular kernel's share is negligible.
 _KERNEL_SMALLEST = 1e-18
+
+
+#: Chebyshev points per panel of the cumulative integrals in x.
+_ORDER = 16
+
+#: Panels in x of every radius, as fractions of its angular support.
+_PATTERN = graded_breaks(1.0)
 
 
 def _angular_support(support_mm: float, radius_mm: np.ndarray, limit: float) -> np.ndarray:
@@ -93,21 +100,9 @@ def ring_general(kernel, support_mm: float, radius_mm: np.ndarray, theta: np.nda
     """
     radius_mm = np.asarray(radius_mm, dtype=np.float64)
     x_max = _angular_support(support_mm, radius_mm, half_range)
-    chord_scale = 2.0 * radius_mm[:, None, None]
     # No chord exceeds the support; the kernel is sampled once on graded panels in chord and read
     # back at every radius's nodes, instead of being evaluated R times over.
     kernel_table = ChebyshevCumulative(kernel, graded_breaks(support_mm, smallest=_KERNEL_SMALLEST))
-
-    def moments(x):  # x (R, P, n)
-        out = np.empty(x.shape + (9,))
-        k = out[..., 6:9]
-        k[...] = kernel_table.interpolate(chord_scale * np.sin(0.5 * x))  # (R, P, n, 3)
-        np.multiply(k, np.cos(x)[..., None], out=out[..., 0:3])
-        np.multiply(k, np.sin(x)[..., None], out=out[..., 3:6])
-        return out
-
-    cumulative = ChebyshevCumulative(moments, graded_breaks(1.0), scale=x_max)
-    total = cumulative.total  # (R, 9)
 
     b = 0.5 * np.pi - theta
     a = -0.5 * np.pi - theta
@@ -116,13 +111,114 @@ def ring_general(kernel, support_mm: float, radius_mm: np.ndarray, theta: np.nda
         a = np.full_like(theta, -half_range)
     wraps = a < -np.pi
     ends = np.stack([b, np.where(wraps, a + 2.0 * np.pi, a)])  # (2, m)
-    moments_at = cumulative(np.broadcast_to(np.abs(ends), (radius_mm.size,) + ends.shape))  # (R, 2, m, 9)
+    # Visited in increasing |end|, the same order at every radius (ends scale by 1 / x_max).
+    flat_ends = np.abs(ends).reshape(-1)
+    order = np.argsort(flat_ends, kind="stable")
+    points, _, matrix = chebyshev_matrices(_ORDER)
+    sorted_at, total = _ring_moments(
+        kernel_table.interpolant[0], kernel_table.breaks, radius_mm, x_max, _PATTERN, points, matrix,
+        np.ascontiguousarray(flat_ends[order]),
+    )
+    moments_at = np.empty_like(sorted_at)
+    moments_at[:, order] = sorted_at
+    moments_at = moments_at.reshape((radius_mm.size,) + ends.shape + (9,))  # (R, 2, m, 9)
     cos_at = np.sign(ends)[..., None] * moments_at[..., 0:3]  # Int_0^y K cos is odd in y
     sin_at = moments_at[..., 3:6]  # Int_0^y K sin is even in y
     cos_part = cos_at[:, 0] - cos_at[:, 1] + wraps[:, None] * (2.0 * total[:, None, 0:3])
     sin_part = sin_at[:, 0] - sin_at[:, 1]
     lit = np.cos(theta)[:, None] * cos_part - np.sin(theta)[:, None] * sin_part
     return lit / (2.0 * total[:, None, 6:9]), total[:, 0:3] / total[:, 6:9]
+
+
+@numba.njit(cache=True, nogil=True)
+def _ring_moments(kernel_series, kernel_breaks, radius, x_max, pattern, points, matrix, ends):
+    """Int_0^y (K cos x, K sin x, K) dx at the sorted ends y (q,) for every radius, and the totals.
+
+    Row r's integrand is sampled at the Chebyshev points of the panels pattern * x_max[r], with
+    K(2 r sin(x/2)) read from the kernel's Chebyshev series (``kernel_series`` (P', n', 3) on
+    ``kernel_breaks``). The cumulative integral of the interpolant at t in a panel is
+    sum_j L_j(t) g_j times the half-width, with L = matrix^T T(t) (``matrix`` maps samples to the
+    antiderivative's Chebyshev coefficients, as in :class:`ChebyshevCumulative`), plus the earlier
+    panels' totals (L at t = 1: the column sums of ``matrix``). L depends on the end and x_max
+    only, so rows that share x_max share it.
+
+    Returns
+    -------
+    at : ndarray, shape (R, q, 9)
+        Cumulative integrals (K cos x, K sin x, K per channel) at each end (clamped to x_max).
+    total : ndarray, shape (R, 9)
+        The same over [0, x_max].
+    """
+    rows, count, panels, order = radius.size, ends.size, pattern.size - 1, points.size
+    kernel_panels, kernel_terms = kernel_breaks.size - 1, kernel_series.shape[1]
+    weights = np.zeros(order)
+    for i in range(order + 1):
+        for j in range(order):
+            weights[j] += matrix[i, j]
+    at = np.empty((rows, count, 9))
+    total = np.empty((rows, 9))
+    samples = np.empty((9, order))  # functions first: the dot products below run along j
+    lagrange = np.empty((count, order))
+    chebyshev = np.empty(max(order + 1, kernel_terms))
+    running = np.empty(9)
+    node_half_sine = np.empty((panels, order))
+    node_cos = np.empty((panels, order))
+    node_sin = np.empty((panels, order))
+    for r in range(rows):
+        scale = x_max[r]
+        fresh = r == 0 or scale != x_max[r - 1]
+        if fresh:
+            for p in range(panels):
+                for j in range(order):
+                    x = scale * (0.5 * (pattern[p] + pattern[p + 1]) + 0.5 * (pattern[p + 1] - pattern[p]) * points[j])
+                    node_half_sine[p, j], node_cos[p, j], node_sin[p, j] = math.sin(0.5 * x), math.cos(x), math.sin(x)
+        running[:] = 0.0
+        q = 0
+        for p in range(panels):
+            middle = 0.5 * (pattern[p] + pattern[p + 1])
+            half = 0.5 * (pattern[p + 1] - pattern[p])
+            for j in range(order):
+                chord = min(max(2.0 * radius[r] * node_half_sine[p, j], kernel_breaks[0]), kernel_breaks[-1])
+                k = min(max(np.searchsorted(kernel_breaks, chord, side="right") - 1, 0), kernel_panels - 1)
+                t = (chord - 0.5 * (kernel_breaks[k] + kernel_breaks[k + 1])) / (0.5 * (kernel_breaks[k + 1] - kernel_breaks[k]))
+                t = min(max(t, -1.0), 1.0)
+                chebyshev[0], chebyshev[1] = 1.0, t
+                for i in range(2, kernel_terms):
+                    chebyshev[i] = 2.0 * t * chebyshev[i - 1] - chebyshev[i - 2]
+                k0 = k1 = k2 = 0.0
+                for i in range(kernel_terms):
+                    k0 += kernel_series[k, i, 0] * chebyshev[i]
+                    k1 += kernel_series[k, i, 1] * chebyshev[i]
+                    k2 += kernel_series[k, i, 2] * chebyshev[i]
+                cos_x, sin_x = node_cos[p, j], node_sin[p, j]
+                samples[0, j], samples[1, j], samples[2, j] = k0 * cos_x, k1 * cos_x, k2 * cos_x
+                samples[3, j], samples[4, j], samples[5, j] = k0 * sin_x, k1 * sin_x, k2 * sin_x
+                samples[6, j], samples[7, j], samples[8, j] = k0, k1, k2
+            width = half * scale
+            while q < count and (ends[q] / scale < pattern[p + 1] or p == panels - 1):
+                if fresh:
+                    t = min(max((min(ends[q] / scale, 1.0) - middle) / half, -1.0), 1.0)
+                    chebyshev[0], chebyshev[1] = 1.0, t
+                    for i in range(2, order + 1):
+                        chebyshev[i] = 2.0 * t * chebyshev[i - 1] - chebyshev[i - 2]
+                    for j in range(order):
+                        value = 0.0
+                        for i in range(order + 1):
+                            value += matrix[i, j] * chebyshev[i]
+                        lagrange[q, j] = value
+                for f in range(9):
+                    value = 0.0
+                    for j in range(order):
+                        value += lagrange[q, j] * samples[f, j]
+                    at[r, q, f] = running[f] + width * value
+                q += 1
+            for f in range(9):
+                value = 0.0
+                for j in range(order):
+                    value += weights[j] * samples[f, j]
+                running[f] += width * value
+        total[r] = running
+    return at, total
 
 
 # ----------------------------------------------------------------------------- Gaussian sums

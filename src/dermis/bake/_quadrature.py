@@ -155,6 +155,23 @@ class ChebyshevCumulative:
         return values.reshape(y.shape + (self.offsets.shape[-1],))
 
 
+    def interpolate(self, y) -> np.ndarray:
+        """The interpolant of g itself at ``y`` (clamped to the panels' range), shape y.shape + (F,).
+
+        Only without ``scale``: a function that is costly to evaluate is sampled once on the
+        panels and read back wherever needed, one short Chebyshev series per query.
+        """
+        if self.scale is not None:
+            raise ValueError("interpolate() reads a table built without scale")
+        y = np.clip(np.asarray(y, dtype=np.float64), self.breaks[0], self.breaks[-1])
+        panel = np.clip(np.searchsorted(self.breaks, y, side="right") - 1, 0, self.half.size - 1)
+        t = np.clip((y - self.middle[panel]) / self.half[panel], -1.0, 1.0)
+        no_offsets = np.zeros_like(self.offsets)
+        which = np.zeros(y.size, dtype=np.int64)
+        values = _read_chebyshev(self.interpolant, no_offsets, which, panel.reshape(-1), t.reshape(-1))
+        return values.reshape(y.shape + (self.offsets.shape[-1],))
+
+
 @numba.njit(cache=True, nogil=True)
 def _read_chebyshev(coefficients, offsets, which, panel, t):
     """offsets[w, p] + sum_i coefficients[w, p, i] T_i(t) per query, by the three-term recurrence."""

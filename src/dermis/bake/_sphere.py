@@ -63,6 +63,10 @@ from dermis.bake._ring import FOURIER_ORDER, SERIES_LIMIT
 #: Nodes per panel of the polar rule.
 _ORDER = 12
 
+#: Smallest panel of the profile's interpolant in distance, as a fraction of the support: there
+#: a 1/r-singular profile times the area element sin(a) has a negligible share.
+_PROFILE_SMALLEST = 1e-15
+
 
 def azimuthal_mean(cos_a: np.ndarray, sin_a: np.ndarray, cos_theta: np.ndarray, sin_theta: np.ndarray):
     """(1 / 2 pi) Int_0^{2 pi} max(0, A + B cos b) db with A = cos(theta) cos(a), B = sin(theta) sin(a)."""
@@ -108,8 +112,12 @@ def sphere_general(reflectance, support_mm: float, radius_mm: np.ndarray, theta:
     a_max = np.where(half_chord >= 1.0, np.pi, 2.0 * np.arcsin(np.minimum(half_chord, 1.0)))  # (R,)
     pattern = graded_breaks(1.0, smallest=1e-6)  # the panels of row r are pattern * a_max[r]
 
+    # No distance exceeds the support: R is sampled once on panels graded towards 0 (it may be
+    # 1/r-singular there) and its interpolant read at every radius's nodes.
+    profile_table = ChebyshevCumulative(reflectance, graded_breaks(support_mm, smallest=_PROFILE_SMALLEST))
+
     def lit_moments(a):  # a (R, P, n)
-        w = reflectance(2.0 * radius_mm[:, None, None] * np.sin(0.5 * a)) * np.sin(a)[..., None]
+        w = profile_table.interpolate(2.0 * radius_mm[:, None, None] * np.sin(0.5 * a)) * np.sin(a)[..., None]
         return np.concatenate([w * np.cos(a)[..., None], w], axis=-1)
 
     cumulative = ChebyshevCumulative(lit_moments, pattern, scale=a_max)

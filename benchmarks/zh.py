@@ -30,7 +30,14 @@ from scipy import integrate
 
 import dermis
 from dermis.bake.preintegrated import evaluate_preintegrated
-from dermis.bake.zh import _project_zonal, _terminator_rule, bake_zh, lut_curvatures, zh_ring, zh_seed_mc
+from dermis.bake.zh import (
+    _project_zonal,
+    _terminator_rule,
+    bake_zh,
+    lut_curvatures,
+    zh_ring,
+    zh_seed_mc,
+)
 from dermis.sh import DATA_LAMBERT_ZH
 
 WIDTH = 256

@@ -52,9 +52,12 @@ import numba
 import numpy as np
 from scipy.special import i0e, i1e
 
-from dermis.bake._quadrature import ChebyshevCumulative, chebyshev_matrices, graded_breaks
+from dermis.bake._quadrature import (
+    ChebyshevCumulative,
+    chebyshev_matrices,
+    graded_breaks,
+)
 from dermis.bake._quadrature_series import bessel_ratios, clamped_cosine_fourier
-
 
 #: Smallest panel of the kernel's interpolant in chord, as a fraction of the support: below
 #: 1e-15 mm for any support under a metre, where a log-singular kernel's share is negligible.

@@ -39,7 +39,10 @@ before the float32 rounding (3e-8). Only the N.L >= 0 half is integrated; the ot
 from the exact identity D(-mu) = D(mu) - m mu (m the lobe-weighted first moment), because
 saturate(c) - saturate(-c) = c. The inner loops run in Numba (compiled on first use, then cached).
 Other profiles, and ``penner-book`` (whose kernel is cut at pi/2), are integrated by composite
-quadrature on graded panels, about 1e-10 from adaptive quadrature and much slower. Baked values
+quadrature on graded panels, about 1e-10 from adaptive quadrature and several times slower; the
+profile is evaluated only once per call (its Chebyshev interpolant serves every curvature).
+:func:`evaluate_preintegrated_grid` evaluates a curvature x N.L grid with the bakers' per-row
+machinery, much faster than the same points through :func:`evaluate_preintegrated`. Baked values
 are clamped to [0, 1] and made exactly non-decreasing along u, which removes rounding noise of
 order 1e-17 in deep shadow (the integrals themselves have both properties).
 

@@ -21,6 +21,7 @@ __version__ = "0.1.0"
 _LAZY_ATTRIBUTES = {
     "bake_preintegrated": "dermis.bake.preintegrated",
     "evaluate_preintegrated": "dermis.bake.preintegrated",
+    "evaluate_preintegrated_grid": "dermis.bake.preintegrated",
     "bake_penumbra": "dermis.bake.penumbra",
     "evaluate_penumbra": "dermis.bake.penumbra",
     "bake_transmittance": "dermis.bake.transmittance",

@@ -34,6 +34,7 @@ from dermis.io.ktx2 import PIXEL_TYPES as KTX2_PIXEL_TYPES
 from dermis.io.ktx2 import VK_FORMAT_NAMES, decode_ktx2, encode_ktx2
 from dermis.io.npy import decode_npy, encode_npy
 from dermis.io.pngfile import decode_png, encode_png, png_encoding_tag
+from dermis.io.reading import read_input_bytes
 from dermis.io.shader_constants import constant_name_for, texture_constants
 from dermis.io.sidecar import build_sidecar, read_sidecar, sidecar_path, sidecar_text
 
@@ -378,17 +379,6 @@ def write_output(
     return target
 
 
-def _read_bytes(path: Path) -> bytes:
-    try:
-        return path.read_bytes()
-    except FileNotFoundError:
-        raise DermisError(f"texture file not found: {path}") from None
-    except IsADirectoryError:
-        raise DermisError(f"{path} is a folder, not a texture file") from None
-    except OSError as error:
-        raise DermisError(f"cannot read {path}: {error.strerror}") from None
-
-
 def _png_encoding(data: bytes, sidecar: dict | None, path: Path) -> str:
     tag = png_encoding_tag(data)
     described = None if sidecar is None else sidecar.get("encoding")
@@ -435,7 +425,7 @@ def read_texture(path) -> np.ndarray:
     fmt = format_for_path(path)
     if fmt.kind == "shader":
         raise DermisError(f"{path}: read_texture reads textures and JSON tables, not shader source")
-    data = _read_bytes(path)
+    data = read_input_bytes(path, "texture file")
     if fmt.kind == "table":
         try:
             return decode_json_table(data.decode("utf-8"))[0]

@@ -13,6 +13,7 @@ import numpy as np
 
 from dermis.errors import DermisError
 from dermis.io.exr import decode_exr
+from dermis.io.reading import read_input_bytes
 from dermis.sh.rgbe import read_hdr
 
 #: File name suffixes :func:`read_environment` understands.
@@ -22,12 +23,7 @@ ENVIRONMENT_SUFFIXES = (".exr", ".hdr", ".pic", ".npy")
 def read_exr(path) -> np.ndarray:
     """Read the R, G, B (or Y) channels of an OpenEXR image as float32 (H, W, 3), row 0 at the top."""
     path = Path(path)
-    try:
-        data = path.read_bytes()
-    except FileNotFoundError:
-        raise DermisError(f"environment file not found: {path}") from None
-    except OSError as error:
-        raise DermisError(f"cannot read {path}: {error.strerror}") from None
+    data = read_input_bytes(path, "environment file")
     image, _ = decode_exr(data)
     return np.repeat(image, 3, axis=-1) if image.shape[-1] == 1 else image[..., :3]
 

@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from dermis.errors import DermisError
+from dermis.io.reading import read_input_bytes
 
 _MAGIC = (b"#?RADIANCE", b"#?RGBE")
 
@@ -127,12 +128,7 @@ def read_hdr(path) -> np.ndarray:
         If the file is missing, truncated, or uses a variant this reader does not support.
     """
     path = Path(path)
-    try:
-        data = path.read_bytes()
-    except FileNotFoundError:
-        raise DermisError(f"environment file not found: {path}") from None
-    except OSError as error:
-        raise DermisError(f"cannot read {path}: {error.strerror}") from None
+    data = read_input_bytes(path, "environment file")
     height, width, flip_rows, exposure, offset = _parse_header(data, path)
     rows = np.empty((height, width, 4), dtype=np.uint8)
     for row in range(height):

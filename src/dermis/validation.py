@@ -50,12 +50,23 @@ def texel_count(value, what: str, maximum: int = CONSTANT_MAXIMUM_TEXTURE_SIZE) 
     return int(value)
 
 
+def positive_number(value, what: str, unit: str) -> float:
+    """A finite number > 0; ``what`` and ``unit`` name it in messages.
+
+    Raises
+    ------
+    DermisError
+        For anything that is not a finite positive number.
+    """
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise DermisError(f"{what} must be a number ({unit}), got {value!r}") from None
+    if not np.isfinite(number) or number <= 0.0:
+        raise DermisError(f"{what} must be finite and > 0 ({unit}), got {value!r}")
+    return number
+
+
 def largest_curvature(kappa_max) -> float:
     """The curvature of a LUT's last row, kappa_max: a finite number > 0, in 1/mm."""
-    try:
-        value = float(kappa_max)
-    except (TypeError, ValueError):
-        raise DermisError(f"kappa_max must be a number in 1/mm, got {kappa_max!r}") from None
-    if not np.isfinite(value) or value <= 0.0:
-        raise DermisError(f"kappa_max must be a finite curvature > 0 (1/mm), got {kappa_max!r}")
-    return value
+    return positive_number(kappa_max, "kappa_max", "1/mm")

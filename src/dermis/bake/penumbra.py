@@ -46,7 +46,7 @@ import numpy as np
 from dermis.bake._quadrature import ChebyshevCumulative, graded_breaks
 from dermis.errors import DermisError
 from dermis.profiles import profile as _lookup_profile
-from dermis.validation import texel_count
+from dermis.validation import positive_number, texel_count
 
 #: FaceWorks' default penumbra sharpening (slope multiplier before the smoothstep).
 CONSTANT_FACEWORKS_SHARPENING = 10.0
@@ -66,16 +66,6 @@ _POINTS_PER_CHUNK = 1 << 16
 
 #: Kernel tail (fraction of the total) the integrator may ignore.
 _SUPPORT_TOLERANCE = 1e-13
-
-
-def _check_positive(value, what: str, unit: str) -> float:
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise DermisError(f"{what} must be a number ({unit}), got {value!r}") from None
-    if not np.isfinite(number) or number <= 0.0:
-        raise DermisError(f"{what} must be finite and > 0 ({unit}), got {value!r}")
-    return number
 
 
 def _check_sharpening(value) -> float:
@@ -201,7 +191,7 @@ def bake_penumbra(
     """
     width = texel_count(width, "width")
     height = texel_count(height, "height")
-    max_inverse_width = _check_positive(max_inverse_width, "max_inverse_width", "1/mm")
+    max_inverse_width = positive_number(max_inverse_width, "max_inverse_width", "1/mm")
     if max_inverse_width > MAXIMUM_INVERSE_WIDTH:
         raise DermisError(
             f"max_inverse_width must be <= {MAXIMUM_INVERSE_WIDTH:g} per mm (a penumbra at least 1 nm wide), "

@@ -24,3 +24,11 @@ def read_input_bytes(path, what: str) -> bytes:
         raise DermisError(f"{path} is a folder, not a {what}") from None
     except OSError as error:
         raise DermisError(f"cannot read {path}: {error.strerror}") from None
+
+
+def read_input_text(path, what: str) -> str:
+    """The UTF-8 text of ``path``, with the same errors as :func:`read_input_bytes`."""
+    try:
+        return read_input_bytes(path, what).decode("utf-8")
+    except UnicodeDecodeError:
+        raise DermisError(f"{path} is not a UTF-8 text {what}") from None

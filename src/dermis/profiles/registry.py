@@ -84,13 +84,12 @@ def from_dict(data: dict) -> Profile:
 
 def load_profile(path) -> Profile:
     """Read a profile JSON file written by :func:`save_profile` (or by hand)."""
+    from dermis.io.reading import read_input_text
+
     path = Path(path)
+    text = read_input_text(path, "profile file")
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise DermisError(f"profile file not found: {path}") from None
-    except (OSError, UnicodeDecodeError) as error:
-        raise DermisError(f"cannot read profile file {path}: {error}") from None
+        data = json.loads(text)
     except json.JSONDecodeError as error:
         raise DermisError(f"malformed profile file {path}: {error}") from None
     return from_dict(data)

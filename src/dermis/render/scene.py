@@ -405,12 +405,11 @@ def load_scene(scene) -> Scene:
         raise DermisError(
             f"unknown scene {key!r}: use one of {', '.join(BUILTIN_SCENES)}, a .toml scene file or a .gltf/.glb/.obj mesh"
         )
+    from dermis.io.reading import read_input_text
+
+    text = read_input_text(path, "scene file")
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise DermisError(f"scene file not found: {path}") from None
-    except (OSError, UnicodeDecodeError) as error:
-        raise DermisError(f"cannot read scene file {path}: {error}") from None
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise DermisError(f"malformed scene file {path}: {error}") from None
     return scene_from_dict(data, path.stem, path.parent)

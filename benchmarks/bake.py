@@ -23,10 +23,10 @@ import argparse
 import time
 
 import numpy as np
-from _timing import median_seconds
 from scipy.integrate import quad
 
 import dermis
+from _timing import median_seconds
 from dermis.bake.penumbra import sharpened_penumbra
 
 SAMPLES = 4096
@@ -132,7 +132,9 @@ def sphere_quad(profile, n_dot_l, curvature):
     kinks = sorted(v for v in (abs(np.pi / 2 - theta), np.pi / 2 + theta, 1.5 * np.pi - theta) if 0 < v < a_max)
     out = np.empty(3)
     for c in range(3):
-        numerator = quad(lambda a: float(azimuthal(a, theta)) * kernel(a)[c], 0.0, a_max, points=kinks or None, **OPTIONS)[0]
+        numerator = quad(
+            lambda a: float(azimuthal(a, theta)) * kernel(a)[c], 0.0, a_max, points=kinks or None, **OPTIONS
+        )[0]
         out[c] = numerator / quad(lambda a: kernel(a)[c], 0.0, a_max, **OPTIONS)[0]
     return out
 
@@ -140,7 +142,9 @@ def sphere_quad(profile, n_dot_l, curvature):
 def penumbra_quad(profile, position, inverse_width, sharpening=10.0):
     extent = float(np.max(profile.support_radius(1e-13)))
     start = (0.5 - 0.5 / sharpening - position) / inverse_width
-    edges = sorted({-extent, extent, *[x for x in (0.0, start, start + 1 / (sharpening * inverse_width)) if -extent < x < extent]})
+    edges = sorted(
+        {-extent, extent, *[x for x in (0.0, start, start + 1 / (sharpening * inverse_width)) if -extent < x < extent]}
+    )
     out = np.empty(3)
     for c in range(3):
         kernel = lambda a: profile.line_integrated(abs(a))[c]
@@ -166,7 +170,9 @@ def row(label, size, fast, base, errors, first):
     speed = f"{base / fast:8.1f}x" if base else "      n/a"
     base_text = f"{base * 1e3:10.2f}" if base else "       n/a"
     base_error = f"{errors[1]:10.1e}" if len(errors) > 1 else "       n/a"
-    print(f"| {label:<26} | {size:>9} | {fast * 1e3:9.2f} | {first * 1e3:9.1f} | {base_text} | {speed} | {errors[0]:9.1e} | {base_error} |")
+    print(
+        f"| {label:<26} | {size:>9} | {fast * 1e3:9.2f} | {first * 1e3:9.1f} | {base_text} | {speed} | {errors[0]:9.1e} | {base_error} |"
+    )
 
 
 def main():
@@ -177,10 +183,16 @@ def main():
     deon, burley, dipole = dermis.profile("dEon2007"), dermis.profile("burley-hdrp"), dermis.profile("jensen-skin1")
 
     print(f"Median of {repeats} runs after one warm-up call ('first' includes loading/compiling the Numba")
-    print(f"kernel on a cold cache); errors are max |LUT - quad| over {texels} random texels (fewer for Burley and the dipole).")
+    print(
+        f"kernel on a cold cache); errors are max |LUT - quad| over {texels} random texels (fewer for Burley and the dipole)."
+    )
     print()
-    print("| baker                      |      size | median ms |  first ms | base ms    |  speed-up | max error | base error |")
-    print("|----------------------------|-----------|-----------|-----------|------------|-----------|-----------|------------|")
+    print(
+        "| baker                      |      size | median ms |  first ms | base ms    |  speed-up | max error | base error |"
+    )
+    print(
+        "|----------------------------|-----------|-----------|-----------|------------|-----------|-----------|------------|"
+    )
 
     def lut_case(label, profile, geometry, size, baseline, reference, count, kappa_max=0.5):
         lut, first, fast = timed(lambda: dermis.bake_preintegrated(profile, size, size, geometry, kappa_max), repeats)
@@ -197,19 +209,42 @@ def main():
     book_ref = lambda m, k: ring_quad(deon, m, k, half_range=np.pi / 2, chord_scale=BOOK_SCALE)
     lut_case("penner-book dEon2007", deon, "penner-book", 256, book_base, book_ref, texels // 2)
     lut_case(
-        "ue4 dEon2007", deon, "ue4", 256, ue4_baseline,
-        lambda m, k: np.array([ring_quad(deon, m, k) @ LUMINANCE - max(m, 0.0)]), texels // 2,
+        "ue4 dEon2007",
+        deon,
+        "ue4",
+        256,
+        ue4_baseline,
+        lambda m, k: np.array([ring_quad(deon, m, k) @ LUMINANCE - max(m, 0.0)]),
+        texels // 2,
     )
     lut_case("ring burley-hdrp", burley, "ring", 256, ring_baseline, lambda m, k: ring_quad(burley, m, k), texels // 5)
-    lut_case("sphere burley-hdrp", burley, "sphere", 256, sphere_baseline, lambda m, k: sphere_quad(burley, m, k), texels // 5)
+    lut_case(
+        "sphere burley-hdrp",
+        burley,
+        "sphere",
+        256,
+        sphere_baseline,
+        lambda m, k: sphere_quad(burley, m, k),
+        texels // 5,
+    )
     lut_case("ring jensen-skin1", dipole, "ring", 256, ring_baseline, lambda m, k: ring_quad(dipole, m, k), texels // 5)
-    lut_case("sphere jensen-skin1", dipole, "sphere", 256, sphere_baseline, lambda m, k: sphere_quad(dipole, m, k), texels // 5)
+    lut_case(
+        "sphere jensen-skin1",
+        dipole,
+        "sphere",
+        256,
+        sphere_baseline,
+        lambda m, k: sphere_quad(dipole, m, k),
+        texels // 5,
+    )
 
     size = 256
     lut, first, fast = timed(lambda: dermis.bake_penumbra(deon, size, size), repeats)
     base_lut, _, base = timed(lambda: penumbra_baseline(deon, size, size), 1)
     p, q = (np.arange(size) + 0.5) / size, 2.0 * (np.arange(size) + 0.5) / size
-    errors = texel_errors([lut, base_lut], lambda a, b: penumbra_quad(deon, a, b), size, size, texels // 4, 5, lambda i, j: (p[i], q[j]))
+    errors = texel_errors(
+        [lut, base_lut], lambda a, b: penumbra_quad(deon, a, b), size, size, texels // 4, 5, lambda i, j: (p[i], q[j])
+    )
     row("penumbra dEon2007", f"{size}x{size}", fast, base, errors, first)
 
     lut, first, fast = timed(lambda: dermis.bake_transmittance(deon, size), repeats)

@@ -20,10 +20,10 @@ import math
 import tempfile
 
 import numpy as np
-from _timing import median_seconds
 from scipy import integrate, special
 
 import dermis
+from _timing import median_seconds
 from dermis.bake.kernel import (
     bake_kernel,
     burley_disk_samples,
@@ -35,7 +35,6 @@ from dermis.bake.kit import bake_kit
 # The recipe's constants, typed for the baseline (d'Eon red channel without its narrowest term).
 VARIANCES = (0.0484, 0.187, 0.567, 1.99, 7.41)
 WEIGHTS = (0.100, 0.118, 0.113, 0.358, 0.078)
-
 
 
 def scalar_kernel(samples, strength=(0.48, 0.41, 0.28), falloff=(1.0, 0.37, 0.3)):
@@ -58,7 +57,7 @@ def scalar_kernel(samples, strength=(0.48, 0.41, 0.28), falloff=(1.0, 0.37, 0.3)
             row.append(area * value)
         rows.append(row + [x])
     middle = samples // 2
-    rows = [rows[middle]] + rows[:middle] + rows[middle + 1:]
+    rows = [rows[middle]] + rows[:middle] + rows[middle + 1 :]
     for c in range(3):
         total = sum(row[c] for row in rows)
         for row in rows:
@@ -98,8 +97,9 @@ def burley_reference(profile, kernel):
         if h <= 0.0:
             return -strip(-h, d)
         inside = integrate.quad(density, 0, h, epsabs=1e-14, epsrel=1e-12)[0]
-        beyond = integrate.quad(lambda r: density(r) * 2 * np.arcsin(h / r) / np.pi, h, np.inf,
-                                limit=400, epsabs=1e-14, epsrel=1e-12)[0]
+        beyond = integrate.quad(
+            lambda r: density(r) * 2 * np.arcsin(h / r) / np.pi, h, np.inf, limit=400, epsabs=1e-14, epsrel=1e-12
+        )[0]
         return 0.5 * (inside + beyond)  # mass in 0 < x < h
 
     table = np.array([[strip(h, d) for d in profile.shape_distance] for h in edges])
@@ -118,13 +118,17 @@ def main() -> None:
     for samples in (11, 17, 25, 63):
         fast = median_seconds(lambda: bake_kernel(samples))
         slow = median_seconds(lambda: scalar_kernel(samples))
-        diff = np.max(np.abs(bake_kernel(samples) - scalar_kernel(samples)) / np.abs(scalar_kernel(samples)).clip(1e-30))
+        diff = np.max(
+            np.abs(bake_kernel(samples) - scalar_kernel(samples)) / np.abs(scalar_kernel(samples)).clip(1e-30)
+        )
         print(f"{samples:5d} {fast * 1e3:10.3f} {slow * 1e3:10.3f} {slow / fast:9.1f} {diff:13.2e}")
 
     print("\nkernel_from_profile against references")
     print(f"{'profile':>12} {'taps':>5} {'ms':>8} {'max rel error':>14}  reference")
-    for name, reference, label in (("dEon2007", gaussian_reference, "erf cell integrals"),
-                                   ("burley-hdrp", burley_reference, "scipy quad strips")):
+    for name, reference, label in (
+        ("dEon2007", gaussian_reference, "erf cell integrals"),
+        ("burley-hdrp", burley_reference, "scipy quad strips"),
+    ):
         profile = dermis.profile(name)
         for samples in (11, 17, 25):
             seconds = median_seconds(lambda: kernel_from_profile(profile, samples))

@@ -8,9 +8,9 @@ the baseline, with the ratio and the largest relative difference between the two
 from __future__ import annotations
 
 import numpy as np
-from _timing import median_seconds
 
 import dermis
+from _timing import median_seconds
 from dermis.profiles import Profile
 from dermis.profiles.fit import fit_gaussians
 
@@ -21,7 +21,9 @@ def compare(label: str, closed, generic) -> None:
     reference, value = closed(), generic()
     keep = np.abs(reference) > 1e-250
     error = float(np.max(np.abs(value[keep] / reference[keep] - 1.0)))
-    print(f"| {label:<44} | {baseline * 1e3:10.2f} | {numeric * 1e3:10.2f} | {numeric / baseline:7.1f} | {error:9.1e} |")
+    print(
+        f"| {label:<44} | {baseline * 1e3:10.2f} | {numeric * 1e3:10.2f} | {numeric / baseline:7.1f} | {error:9.1e} |"
+    )
 
 
 def main() -> None:

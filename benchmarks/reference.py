@@ -13,10 +13,10 @@ warm-up. Each fast path is timed next to its baseline in the same run:
 from __future__ import annotations
 
 import numpy as np
-from _timing import median_seconds
 from scipy import integrate
 
 import dermis
+from _timing import median_seconds
 from dermis.reference import (
     error_table,
     medium_from_profile,
@@ -34,10 +34,13 @@ def quad_sphere(profile, radius: float, theta: float) -> np.ndarray:
     kinks = sorted({abs(0.5 * np.pi - theta), np.pi - abs(0.5 * np.pi - theta)})
     out = np.empty(3)
     for channel in range(3):
+
         def mass(a, lit):
             chord = 2.0 * radius * np.sin(0.5 * a)
             weight = profile.radial_density(chord)[channel] * radius * np.cos(0.5 * a)
-            return weight * (azimuthal_lit_integral(np.cos(theta) * np.cos(a), np.sin(theta) * np.sin(a)) if lit else 2.0 * np.pi)
+            return weight * (
+                azimuthal_lit_integral(np.cos(theta) * np.cos(a), np.sin(theta) * np.sin(a)) if lit else 2.0 * np.pi
+            )
 
         top, _ = integrate.quad(mass, 0.0, np.pi, args=(True,), points=kinks, limit=400, epsabs=1e-13)
         bottom, _ = integrate.quad(mass, 0.0, np.pi, args=(False,), limit=400, epsabs=1e-13)
@@ -54,10 +57,16 @@ def main() -> None:
         baseline = median_seconds(lambda: [quad_sphere(profile, radius, t) for t in theta], 1) / theta.size
         table = sphere_table(profile, radius)
         ours = median_seconds(lambda: sphere_table(profile, radius)) / table.theta.size
-        diff = np.max(np.abs(np.array([quad_sphere(profile, radius, t) for t in theta])
-                             - scattered_irradiance_sphere(profile, radius, theta)))
-        print(f"| {name + f', r = {radius:g} mm':<34} | {baseline * 1e3:13.2f} | {ours * 1e3:13.4f} | "
-              f"{baseline / ours:8.0f} | {diff:8.1e} |")
+        diff = np.max(
+            np.abs(
+                np.array([quad_sphere(profile, radius, t) for t in theta])
+                - scattered_irradiance_sphere(profile, radius, theta)
+            )
+        )
+        print(
+            f"| {name + f', r = {radius:g} mm':<34} | {baseline * 1e3:13.2f} | {ours * 1e3:13.4f} | "
+            f"{baseline / ours:8.0f} | {diff:8.1e} |"
+        )
 
     print()
     print("| random walk, dEon2007 medium      | photons/ch | plain s | jumps s | speed-up | z rms |")
@@ -71,8 +80,10 @@ def main() -> None:
         fast = random_walk_sphere(medium, radius, photons, seed=2, bins=32)
         lit = plain.counts > 100
         z = (fast.exitance - plain.exitance)[lit] / np.hypot(fast.stderr, plain.stderr)[lit]
-        print(f"| {f'r = {radius:g} mm':<33} | {photons:10d} | {plain_time:7.2f} | {fast_time:7.2f} | "
-              f"{plain_time / fast_time:8.1f} | {np.sqrt(np.mean(z ** 2)):5.2f} |")
+        print(
+            f"| {f'r = {radius:g} mm':<33} | {photons:10d} | {plain_time:7.2f} | {fast_time:7.2f} | "
+            f"{plain_time / fast_time:8.1f} | {np.sqrt(np.mean(z**2)):5.2f} |"
+        )
 
     print()
     print("| error table (5 radii x 4 angles), dEon2007       | rows | median s |")
@@ -82,8 +93,9 @@ def main() -> None:
         seconds = median_seconds(lambda: error_table("dEon2007", size=size), 1)
         print(f"| default models, {size} px, diffusion only            | {len(rows):4d} | {seconds:8.2f} |")
     rows = error_table("dEon2007", size=64, references=("diffusion", "random_walk"), photons=100_000)
-    seconds = median_seconds(lambda: error_table("dEon2007", size=64, references=("diffusion", "random_walk"),
-                                                 photons=100_000), 1)
+    seconds = median_seconds(
+        lambda: error_table("dEon2007", size=64, references=("diffusion", "random_walk"), photons=100_000), 1
+    )
     print(f"| default models, 64 px, + random walk 1e5 photons | {len(rows):4d} | {seconds:8.2f} |")
 
 

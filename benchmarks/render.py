@@ -67,9 +67,13 @@ def main(argv=None) -> int:
     print(f"renderer: {renderer_name()}")
     if is_software_renderer():
         print("software rasteriser: these times are a RELATIVE profile only (which pass costs most), not GPU times")
-    print(f"{args.width}x{args.height}, median of {args.runs} runs after 1 warm-up, GPU ms per pass (GL_TIME_ELAPSED)\n")
+    print(
+        f"{args.width}x{args.height}, median of {args.runs} runs after 1 warm-up, GPU ms per pass (GL_TIME_ELAPSED)\n"
+    )
 
-    header = f"{'configuration':40s}" + "".join(f"{p:>10s}" for p in PASSES) + f"{'sum GPU':>10s}{'wall':>10s}{'x base':>8s}"
+    header = (
+        f"{'configuration':40s}" + "".join(f"{p:>10s}" for p in PASSES) + f"{'sum GPU':>10s}{'wall':>10s}{'x base':>8s}"
+    )
     print(header)
     print("-" * len(header))
     baseline = None

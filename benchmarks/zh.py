@@ -25,10 +25,10 @@ to the ring transfer restricted to the upper hemisphere).
 from __future__ import annotations
 
 import numpy as np
-from _timing import median_seconds
 from scipy import integrate
 
 import dermis
+from _timing import median_seconds
 from dermis.bake.preintegrated import evaluate_preintegrated
 from dermis.bake.zh import (
     _project_zonal,
@@ -49,7 +49,6 @@ LEGENDRE = (lambda m: 1.0, lambda m: m, lambda m: 0.5 * (3.0 * m * m - 1.0))
 ZH_NORM = np.sqrt((2.0 * np.arange(3) + 1.0) / (4.0 * np.pi))
 
 
-
 def sphere_reference(profile, curvature: np.ndarray) -> np.ndarray:
     """z_l on spheres by adaptive quadrature in chord length, shape (3, n, 3)."""
     out = np.empty((3, curvature.size, 3))
@@ -58,13 +57,21 @@ def sphere_reference(profile, curvature: np.ndarray) -> np.ndarray:
         edge = 2.0 * radius
         points = [p for p in (0.02, 0.08, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0) if p < edge]
         for c in range(3):
+
             def density(s):
                 return 2.0 * np.pi * s * profile.reflectance(s)[c]
 
             total = integrate.quad(density, 0.0, edge, points=points, limit=400, epsabs=1e-14, epsrel=1e-12)[0]
             for band in range(3):
-                moment = integrate.quad(lambda s: density(s) * LEGENDRE[band](1.0 - 0.5 * (s / radius) ** 2),
-                                        0.0, edge, points=points, limit=400, epsabs=1e-14, epsrel=1e-12)[0]
+                moment = integrate.quad(
+                    lambda s: density(s) * LEGENDRE[band](1.0 - 0.5 * (s / radius) ** 2),
+                    0.0,
+                    edge,
+                    points=points,
+                    limit=400,
+                    epsabs=1e-14,
+                    epsrel=1e-12,
+                )[0]
                 out[band, i, c] = moment / total * DATA_LAMBERT_ZH[band]
     return out
 
@@ -80,22 +87,31 @@ def ring_reference(profile, curvature: np.ndarray) -> np.ndarray:
 
         def g(x, band):
             total = 0.0
-            for lo, hi in ((-0.5 * np.pi - x, 0.5 * np.pi - x), (1.5 * np.pi - x, 2.5 * np.pi - x),
-                           (-2.5 * np.pi - x, -1.5 * np.pi - x)):
+            for lo, hi in (
+                (-0.5 * np.pi - x, 0.5 * np.pi - x),
+                (1.5 * np.pi - x, 2.5 * np.pi - x),
+                (-2.5 * np.pi - x, -1.5 * np.pi - x),
+            ):
                 a, b = max(lo, 0.0), min(hi, np.pi)
                 if b > a:
-                    total += integrate.quad(lambda t: np.cos(t + x) * LEGENDRE[band](np.cos(t)) * np.sin(t), a, b,
-                                            epsabs=1e-14)[0]
+                    total += integrate.quad(
+                        lambda t: np.cos(t + x) * LEGENDRE[band](np.cos(t)) * np.sin(t), a, b, epsabs=1e-14
+                    )[0]
             return 2.0 * np.pi * ZH_NORM[band] * total
 
         for c in range(3):
+
             def kernel(x):
                 return profile.line_integrated(2.0 * radius * abs(np.sin(0.5 * x)))[c]
 
             norm = integrate.quad(kernel, -np.pi, np.pi, points=points, limit=400, epsabs=1e-14)[0]
             for band in range(3):
-                out[band, i, c] = integrate.quad(lambda x: kernel(x) * g(x, band), -np.pi, np.pi, points=points,
-                                                 limit=400, epsabs=1e-13)[0] / norm
+                out[band, i, c] = (
+                    integrate.quad(
+                        lambda x: kernel(x) * g(x, band), -np.pi, np.pi, points=points, limit=400, epsabs=1e-13
+                    )[0]
+                    / norm
+                )
     return out
 
 
@@ -124,7 +140,9 @@ def main() -> None:
     curvature = lut_curvatures(WIDTH, KAPPA_MAX)
     subset = np.linspace(0, WIDTH - 1, 8).astype(int)
 
-    print(f"d'Eon 2007 profile, {WIDTH}-texel LUT, kappa_max = {KAPPA_MAX}/mm; median of {REPEATS} runs after a warm-up")
+    print(
+        f"d'Eon 2007 profile, {WIDTH}-texel LUT, kappa_max = {KAPPA_MAX}/mm; median of {REPEATS} runs after a warm-up"
+    )
     print("computing the quadrature references ...", flush=True)
     sphere_ref = sphere_reference(profile, curvature)
     ring_ref = ring_reference(profile, curvature[subset])
@@ -153,24 +171,40 @@ def main() -> None:
     mc_mean_offset = np.abs(seeds.mean(axis=0) - ring_upper).max()
 
     rows = [
-        ("sphere (exact band factors)", t_sphere, f"{sphere_error:.1e} as float32, {sphere_error_f64:.1e} in float64 (256 texels)"),
+        (
+            "sphere (exact band factors)",
+            t_sphere,
+            f"{sphere_error:.1e} as float32, {sphere_error_f64:.1e} in float64 (256 texels)",
+        ),
         ("ring (Gauss-Legendre in theta)", t_ring, f"{ring_error:.1e} (8 texels)"),
-        (f"seed-mc, {SAMPLES} samples (2017)", t_mc, f"{mc_vs_ring:.1e} vs ring, {mc_vs_sphere:.1e} vs sphere ({SEEDS} seeds)"),
+        (
+            f"seed-mc, {SAMPLES} samples (2017)",
+            t_mc,
+            f"{mc_vs_ring:.1e} vs ring, {mc_vs_sphere:.1e} vs sphere ({SEEDS} seeds)",
+        ),
         ("ring, point evaluation (before)", t_ring_points, f"differs from ring by {ring_change:.1e}"),
         ("seed-mc, row by row (before)", t_mc_rows, f"differs from seed-mc by {mc_change:.1e} (seed 0)"),
     ]
     print()
-    print(f"| {'method':<32} | {'time (ms)':>10} | {'seed-mc / this':>14} | {'max error vs quadrature reference':<52} |")
+    print(
+        f"| {'method':<32} | {'time (ms)':>10} | {'seed-mc / this':>14} | {'max error vs quadrature reference':<52} |"
+    )
     print(f"|{'-' * 34}|{'-' * 11}:|{'-' * 15}:|{'-' * 54}|")
     for label, seconds, error in rows:
         print(f"| {label:<32} | {seconds * 1e3:10.3f} | {t_mc / seconds:13.1f}x | {error:<52} |")
     print()
     print("seed-mc error budget (ZH units; Lambert z = 0.886, 1.023, 0.495):")
-    print(f"  bias, ring over theta < 90 deg minus ring over the sphere: band 0 max {np.abs(bias[0]).max():.4f}, "
-          f"band 1 max {np.abs(bias[1]).max():.4f}, band 2 max {np.abs(bias[2]).max():.4f} (at the highest curvature)")
-    print(f"  noise, RMS of seed-mc minus the upper-hemisphere ring over {SEEDS} seeds x {WIDTH} texels x 9: {noise:.2e}")
-    print(f"  mean of the {SEEDS} seeds minus the upper-hemisphere ring, max over {WIDTH * 9} entries: {mc_mean_offset:.1e} "
-          f"(pure noise gives about 3.5 x {noise:.1e} / sqrt({SEEDS}) = {3.5 * noise / np.sqrt(SEEDS):.1e})")
+    print(
+        f"  bias, ring over theta < 90 deg minus ring over the sphere: band 0 max {np.abs(bias[0]).max():.4f}, "
+        f"band 1 max {np.abs(bias[1]).max():.4f}, band 2 max {np.abs(bias[2]).max():.4f} (at the highest curvature)"
+    )
+    print(
+        f"  noise, RMS of seed-mc minus the upper-hemisphere ring over {SEEDS} seeds x {WIDTH} texels x 9: {noise:.2e}"
+    )
+    print(
+        f"  mean of the {SEEDS} seeds minus the upper-hemisphere ring, max over {WIDTH * 9} entries: {mc_mean_offset:.1e} "
+        f"(pure noise gives about 3.5 x {noise:.1e} / sqrt({SEEDS}) = {3.5 * noise / np.sqrt(SEEDS):.1e})"
+    )
     print(f"  sphere minus ring (geometry, not error): max {np.abs(sphere_ref - ring).max():.4f}")
 
 

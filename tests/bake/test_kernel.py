@@ -178,7 +178,9 @@ def test_kernel_from_a_gaussian_matches_erf_cell_integrals():
     radius = 3.0
     kernel = kernel_from_profile(single, 9, radius_mm=radius).astype(np.float64)
     offsets = np.sort(kernel[:, 3])
-    np.testing.assert_allclose(offsets, np.linspace(-2, 2, 9) ** 2 * np.sign(np.linspace(-2, 2, 9)) * radius / 4, atol=1e-6)
+    np.testing.assert_allclose(
+        offsets, np.linspace(-2, 2, 9) ** 2 * np.sign(np.linspace(-2, 2, 9)) * radius / 4, atol=1e-6
+    )
     edges = np.concatenate([[offsets[0]], 0.5 * (offsets[1:] + offsets[:-1]), [offsets[-1]]])
     # The 1-D marginal of a 2-D Gaussian of variance v is the 1-D Gaussian of variance v.
     cdf = 0.5 * (1.0 + special.erf(edges / np.sqrt(2.0 * variance)))
@@ -191,8 +193,16 @@ def test_kernel_from_a_gaussian_matches_erf_cell_integrals():
 def test_kernel_from_deon_keeps_the_tails_relative_accuracy():
     # d'Eon & Luebke's (2007) skin, GPU Gems 3 fig. 14-13, typed here: blue's outer taps weigh ~1e-13.
     variances = np.array([0.0064, 0.0484, 0.187, 0.567, 1.99, 7.41])
-    weights = np.array([[0.233, 0.455, 0.649], [0.100, 0.336, 0.344], [0.118, 0.198, 0.0],
-                        [0.113, 0.007, 0.007], [0.358, 0.004, 0.0], [0.078, 0.0, 0.0]])
+    weights = np.array(
+        [
+            [0.233, 0.455, 0.649],
+            [0.100, 0.336, 0.344],
+            [0.118, 0.198, 0.0],
+            [0.113, 0.007, 0.007],
+            [0.358, 0.004, 0.0],
+            [0.078, 0.0, 0.0],
+        ]
+    )
     kernel = kernel_from_profile(GaussianSum(variances, weights), 25).astype(np.float64)
     ascending = kernel[np.argsort(kernel[:, 3])]
     offsets = ascending[:, 3]
@@ -201,8 +211,10 @@ def test_kernel_from_deon_keeps_the_tails_relative_accuracy():
     lo, hi = np.abs(edges[:-1, None]) / scale, np.abs(edges[1:, None]) / scale
     straddle = ((edges[:-1] < 0) & (edges[1:] > 0))[:, None]
     # Exact cells of the 1-D marginal (sum of 1-D Gaussians), with erfc away from the centre.
-    cells = np.where(straddle, 0.5 * (special.erf(lo) + special.erf(hi)),
-                     0.5 * np.abs(special.erfc(lo) - special.erfc(hi))) @ weights
+    cells = (
+        np.where(straddle, 0.5 * (special.erf(lo) + special.erf(hi)), 0.5 * np.abs(special.erfc(lo) - special.erfc(hi)))
+        @ weights
+    )
     expected = cells / cells.sum(axis=0)
     assert expected[0, 2] < 1e-12  # the test reaches the far tail
     np.testing.assert_allclose(ascending[:, :3], expected, rtol=1e-5)

@@ -153,7 +153,9 @@ def test_kit_steps_are_extensible(tmp_path):
     np.testing.assert_array_equal(read_texture(tmp_path / "extra.json"), np.full((1, 2, 3), 0.25, np.float32))
 
 
-@pytest.mark.parametrize("size, kappa_max", [((0, 16), 0.5), ((16, 9000), 0.5), (("a", 4), 0.5), ((16, 16), 0.0), ((16, 16), -1.0)])
+@pytest.mark.parametrize(
+    "size, kappa_max", [((0, 16), 0.5), ((16, 9000), 0.5), (("a", 4), 0.5), ((16, 16), 0.0), ((16, 16), -1.0)]
+)
 def test_bad_settings_create_nothing(tmp_path, size, kappa_max):
     target = tmp_path / "kit"
     with pytest.raises(DermisError):
@@ -205,8 +207,21 @@ def test_kit_shader_snippets_compile_in_a_blur(kit, tmp_path, stem):
     )
     (tmp_path / "blur.hlsl").write_text(hlsl)
     done = subprocess.run(
-        [GLSLANG, "-D", "-V", "-e", "main", "-S", "frag", "-o", str(tmp_path / "blur.spv"), str(tmp_path / "blur.hlsl")],
-        capture_output=True, text=True, timeout=60,
+        [
+            GLSLANG,
+            "-D",
+            "-V",
+            "-e",
+            "main",
+            "-S",
+            "frag",
+            "-o",
+            str(tmp_path / "blur.spv"),
+            str(tmp_path / "blur.hlsl"),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=60,
     )
     assert done.returncode == 0, done.stdout + done.stderr
 
@@ -223,8 +238,21 @@ def test_kit_shader_functions_compile_as_pasted(kit, tmp_path, stem):
     hlsl = (folder / "shaders" / "hlsl" / f"{stem}.hlsl").read_text() + "\nfloat4 main() : SV_Target { return 0; }\n"
     (tmp_path / "library.hlsl").write_text(hlsl)
     done = subprocess.run(
-        [GLSLANG, "-D", "-V", "-e", "main", "-S", "frag", "-o", str(tmp_path / "library.spv"), str(tmp_path / "library.hlsl")],
-        capture_output=True, text=True, timeout=60,
+        [
+            GLSLANG,
+            "-D",
+            "-V",
+            "-e",
+            "main",
+            "-S",
+            "frag",
+            "-o",
+            str(tmp_path / "library.spv"),
+            str(tmp_path / "library.hlsl"),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=60,
     )
     assert done.returncode == 0, done.stdout + done.stderr
     assert (folder / "shaders" / "post_sss_separable.frag").read_text().startswith("#version 330 core")

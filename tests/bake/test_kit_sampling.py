@@ -32,7 +32,9 @@ def _steps(*names):
 @pytest.fixture(scope="module")
 def anchor_kit(tmp_path_factory):
     folder = tmp_path_factory.mktemp("anchor_kit")
-    steps = _steps("pre-integrated LUT, ring", "pre-integrated LUT, sphere", "UE4 grey LUT", "skin ZH transfer for SH probes")
+    steps = _steps(
+        "pre-integrated LUT, ring", "pre-integrated LUT, sphere", "UE4 grey LUT", "skin ZH transfer for SH probes"
+    )
     bake_kit("dEon2007", folder, size=(2, 4), kappa_max=ANCHOR_KAPPA_MAX, steps=steps)
     return folder
 

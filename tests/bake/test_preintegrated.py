@@ -309,7 +309,13 @@ def test_evaluate_accepts_any_shape():
 
 @pytest.mark.parametrize(
     "name, geometry",
-    [("dEon2007", "ring"), ("dEon2007", "sphere"), ("dEon2007", "penner-book"), ("dEon2007", "ue4"), ("burley-hdrp", "ring")],
+    [
+        ("dEon2007", "ring"),
+        ("dEon2007", "sphere"),
+        ("dEon2007", "penner-book"),
+        ("dEon2007", "ue4"),
+        ("burley-hdrp", "ring"),
+    ],
 )
 def test_grid_evaluation_equals_point_evaluation(name, geometry):
     rng = np.random.default_rng(11)

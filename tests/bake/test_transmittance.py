@@ -11,13 +11,19 @@ def test_gaussian_sum_follows_jimenez_2010():
     # Jimenez et al. 2010, eq. 4: T(d) = sum_i w_i exp(-d^2 / v_i) with the d'Eon variances/weights.
     variances = np.array([0.0064, 0.0484, 0.187, 0.567, 1.99, 7.41])
     weights = np.array(
-        [[0.233, 0.455, 0.649], [0.100, 0.336, 0.344], [0.118, 0.198, 0.0],
-         [0.113, 0.007, 0.007], [0.358, 0.004, 0.0], [0.078, 0.0, 0.0]]
+        [
+            [0.233, 0.455, 0.649],
+            [0.100, 0.336, 0.344],
+            [0.118, 0.198, 0.0],
+            [0.113, 0.007, 0.007],
+            [0.358, 0.004, 0.0],
+            [0.078, 0.0, 0.0],
+        ]
     )
     size, top = 64, 6.0
     lut = bake_transmittance("dEon2007", size, top)
     t = top * (np.arange(size) + 0.5) / size
-    expected = np.exp(-t[:, None] ** 2 / variances) @ weights
+    expected = np.exp(-(t[:, None] ** 2) / variances) @ weights
     np.testing.assert_allclose(lut, expected, rtol=1e-6, atol=1e-30)
 
 
@@ -44,7 +50,9 @@ def test_first_texel_is_at_half_a_texel():
     np.testing.assert_allclose(lut[0], dermis.profile("burley-hdrp").transmittance(1.0), rtol=1e-6)
 
 
-@pytest.mark.parametrize("size, top", [(0, 1.0), (8193, 1.0), (2.5, 1.0), (8, 0.0), (8, -2.0), (8, float("inf")), (8, "x")])
+@pytest.mark.parametrize(
+    "size, top", [(0, 1.0), (8193, 1.0), (2.5, 1.0), (8, 0.0), (8, -2.0), (8, float("inf")), (8, "x")]
+)
 def test_bad_input_raises_dermis_error(size, top):
     with pytest.raises(dermis.DermisError):
         bake_transmittance("dEon2007", size, top)

@@ -24,7 +24,9 @@ from dermis.bake.zh import (
 )
 
 # Lambert's ZH, from the closed forms pi Y00, 2 pi/3 Y1, pi/4 Y20' (Ramamoorthi & Hanrahan 2001).
-LAMBERT = np.array([np.pi * 0.5 / np.sqrt(np.pi), 2 * np.pi / 3 * np.sqrt(3 / (4 * np.pi)), np.pi / 4 * np.sqrt(5 / (4 * np.pi))])
+LAMBERT = np.array(
+    [np.pi * 0.5 / np.sqrt(np.pi), 2 * np.pi / 3 * np.sqrt(3 / (4 * np.pi)), np.pi / 4 * np.sqrt(5 / (4 * np.pi))]
+)
 LEGENDRE = (lambda m: 1.0, lambda m: m, lambda m: 0.5 * (3 * m * m - 1))
 ZH_NORM = np.sqrt((2 * np.arange(3) + 1) / (4 * np.pi))
 
@@ -44,6 +46,7 @@ def test_deon_band_factors_match_the_reference_values():
 
 def _band_factor_by_quad(profile, radius, band, channel):
     """s_l = Int R(chord) P_l(cos g) dw / Int R dw with scipy quad, in chord length s."""
+
     def density(s):
         return 2 * np.pi * s * profile.reflectance(s)[channel]
 
@@ -87,7 +90,9 @@ def test_generic_quadrature_path_matches_the_gaussian_closed_form():
 
     profile = dermis.profile("dEon2007")
     radius = 1 / np.array([0.002, 0.05, 0.5, 3.0])
-    np.testing.assert_allclose(_band_factors_quadrature(profile, radius), _band_factors_gaussians(*profile.gaussians, radius), atol=1e-10)
+    np.testing.assert_allclose(
+        _band_factors_quadrature(profile, radius), _band_factors_gaussians(*profile.gaussians, radius), atol=1e-10
+    )
 
 
 def test_vmf_ratios_closed_form_series_and_limits():
@@ -97,7 +102,12 @@ def test_vmf_ratios_closed_form_series_and_limits():
         if k < 5:
             z = _vmf_moments_exact(k)
         else:
-            z = [integrate.quad(lambda m: np.exp(k * (m - 1)) * LEGENDRE[l](m), -1, 1, points=[1 - 10 / k], epsabs=0, epsrel=1e-13)[0] for l in range(3)]
+            z = [
+                integrate.quad(
+                    lambda m: np.exp(k * (m - 1)) * LEGENDRE[l](m), -1, 1, points=[1 - 10 / k], epsabs=0, epsrel=1e-13
+                )[0]
+                for l in range(3)
+            ]
         assert k0 == 1.0
         assert k1 == pytest.approx(z[1] / z[0], rel=1e-12)
         assert k2 == pytest.approx(z[2] / z[0], rel=1e-11)
@@ -113,7 +123,9 @@ def _zh_by_theta_quadrature(transfer, order=160):
     weights = np.concatenate([w, w]) * 0.25 * np.pi
     f = transfer(np.cos(theta))  # (q, 3)
     mu = np.cos(theta)
-    return np.stack([2 * np.pi * ZH_NORM[l] * np.einsum("q,qc->c", weights * np.sin(theta) * LEGENDRE[l](mu), f) for l in range(3)])
+    return np.stack(
+        [2 * np.pi * ZH_NORM[l] * np.einsum("q,qc->c", weights * np.sin(theta) * LEGENDRE[l](mu), f) for l in range(3)]
+    )
 
 
 @pytest.mark.parametrize("curvature", [0.1, 0.5, 1.5])
@@ -137,19 +149,36 @@ def _ring_zh_by_swapped_integrals(profile, curvature, theta_max=np.pi):
     def g(x, band):
         # lit where -pi/2 < t + x < pi/2 (mod 2 pi), t in [0, theta_max]
         pieces = []
-        for lo, hi in ((-0.5 * np.pi - x, 0.5 * np.pi - x), (1.5 * np.pi - x, 2.5 * np.pi - x), (-2.5 * np.pi - x, -1.5 * np.pi - x)):
+        for lo, hi in (
+            (-0.5 * np.pi - x, 0.5 * np.pi - x),
+            (1.5 * np.pi - x, 2.5 * np.pi - x),
+            (-2.5 * np.pi - x, -1.5 * np.pi - x),
+        ):
             a, b = max(lo, 0.0), min(hi, theta_max)
             if b > a:
-                pieces.append(integrate.quad(lambda t: np.cos(t + x) * LEGENDRE[band](np.cos(t)) * np.sin(t), a, b, epsabs=1e-14)[0])
+                pieces.append(
+                    integrate.quad(lambda t: np.cos(t + x) * LEGENDRE[band](np.cos(t)) * np.sin(t), a, b, epsabs=1e-14)[
+                        0
+                    ]
+                )
         return 2 * np.pi * ZH_NORM[band] * sum(pieces)
 
     scale = np.sqrt(np.max(profile.gaussians[0])) / radius
-    points = sorted({p for p in (0.01 * scale, 0.1 * scale, scale, 0.5 * np.pi) if p < np.pi} | {-p for p in (0.01 * scale, 0.1 * scale, scale, 0.5 * np.pi) if p < np.pi} | {0.0})
+    points = sorted(
+        {p for p in (0.01 * scale, 0.1 * scale, scale, 0.5 * np.pi) if p < np.pi}
+        | {-p for p in (0.01 * scale, 0.1 * scale, scale, 0.5 * np.pi) if p < np.pi}
+        | {0.0}
+    )
     out = np.empty((3, 3))
     for channel in range(3):
         norm = integrate.quad(kernel, -np.pi, np.pi, args=(channel,), points=points, limit=400, epsabs=1e-13)[0]
         for band in range(3):
-            out[band, channel] = integrate.quad(lambda x: kernel(x, channel) * g(x, band), -np.pi, np.pi, points=points, limit=400, epsabs=1e-12)[0] / norm
+            out[band, channel] = (
+                integrate.quad(
+                    lambda x: kernel(x, channel) * g(x, band), -np.pi, np.pi, points=points, limit=400, epsabs=1e-12
+                )[0]
+                / norm
+            )
     return out
 
 
@@ -181,6 +210,7 @@ def test_seed_mc_reduces_to_lambert_plus_noise_for_flat_skin():
     z = zh_seed_mc("dEon2007", [1e-4] * 8, samples=samples, seed=3)
     # per-sample standard deviation of the estimator of z_l for f = cos on [0, pi/2] (by quadrature)
     for band in range(3):
+
         def g(t):
             return 2 * np.pi * ZH_NORM[band] * np.cos(t) * LEGENDRE[band](np.cos(t)) * np.sin(t) * 0.5 * np.pi
 
@@ -255,7 +285,9 @@ def test_sphere_transfer_conserves_energy_under_any_probe():
     z, w = np.polynomial.legendre.leggauss(16)
     phi = 2 * np.pi * np.arange(16) / 16
     r = np.sqrt(1 - z**2)
-    normals = np.stack([r[:, None] * np.cos(phi), r[:, None] * np.sin(phi), np.broadcast_to(z[:, None], (16, 16))], -1).reshape(-1, 3)
+    normals = np.stack(
+        [r[:, None] * np.cos(phi), r[:, None] * np.sin(phi), np.broadcast_to(z[:, None], (16, 16))], -1
+    ).reshape(-1, 3)
     weights = np.repeat(w, 16) * 2 * np.pi / 16
     skin = sh_irradiance_zonal(sh, normals, zh_sphere("dEon2007", [0.8])[:, 0])
     lambert = sh_irradiance(sh, normals)

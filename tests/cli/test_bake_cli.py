@@ -36,8 +36,20 @@ def test_preintegrated_writes_every_texture_format(tmp_path, capsys, name):
 
 def test_preintegrated_options_reach_the_baker(tmp_path, capsys):
     target = tmp_path / "ue4.exr"
-    code, _, err = run(capsys, "preintegrated", "--geometry", "ue4", "--size", "8x4", "--kappa-max", "0.25",
-                       "--profile", "burley-hdrp", "-o", target)
+    code, _, err = run(
+        capsys,
+        "preintegrated",
+        "--geometry",
+        "ue4",
+        "--size",
+        "8x4",
+        "--kappa-max",
+        "0.25",
+        "--profile",
+        "burley-hdrp",
+        "-o",
+        target,
+    )
     assert code == 0, err
     assert read_texture(target).shape == (4, 8, 1)
     sidecar = read_sidecar(target)
@@ -73,7 +85,9 @@ def test_format_adds_a_missing_suffix(tmp_path, capsys):
 @pytest.mark.parametrize("name", ["pen.exr", "pen.png", "pen.dds", "pen.json"])
 def test_penumbra_writes_a_lut(tmp_path, capsys, name):
     target = tmp_path / name
-    code, _, err = run(capsys, "penumbra", "--size", "16x8", "--sharpening", "4", "--max-inverse-width", "3", "-o", target)
+    code, _, err = run(
+        capsys, "penumbra", "--size", "16x8", "--sharpening", "4", "--max-inverse-width", "3", "-o", target
+    )
     assert code == 0, err
     lut = read_texture(target)
     assert lut.shape == (8, 16, 3)
@@ -88,8 +102,9 @@ def test_penumbra_writes_a_lut(tmp_path, capsys, name):
 @pytest.mark.parametrize("size", ["32", "32x1"])
 def test_transmittance_writes_a_1d_lut(tmp_path, capsys, size):
     target = tmp_path / "t.exr"
-    code, _, err = run(capsys, "transmittance", "--profile", "burley-hdrp", "--size", size,
-                       "--max-thickness-mm", "4", "-o", target)
+    code, _, err = run(
+        capsys, "transmittance", "--profile", "burley-hdrp", "--size", size, "--max-thickness-mm", "4", "-o", target
+    )
     assert code == 0, err
     lut = read_texture(target)
     assert lut.shape == (1, 32, 3)
@@ -109,8 +124,10 @@ def test_kernel_default_is_the_separable_sss_kernel(tmp_path, capsys, name):
     np.testing.assert_allclose(kernel[0, :2], PRESET_11_HEAD, rtol=1e-5)
 
 
-@pytest.mark.parametrize("language, declaration", [("glsl", "const vec4 SSS_KERNEL[17] = vec4[17]("),
-                                                   ("hlsl", "static const float4 SSS_KERNEL[17] = {")])
+@pytest.mark.parametrize(
+    "language, declaration",
+    [("glsl", "const vec4 SSS_KERNEL[17] = vec4[17]("), ("hlsl", "static const float4 SSS_KERNEL[17] = {")],
+)
 def test_kernel_shader_snippets(tmp_path, capsys, language, declaration):
     target = tmp_path / f"sss_kernel.{language}"
     code, _, err = run(capsys, "kernel", "--format", language, "-o", target)
@@ -145,8 +162,16 @@ def test_kit_writes_a_complete_folder(tmp_path, capsys):
     code, out, err = run(capsys, "kit", "--profile", "burley-hdrp", "--size", "8x8", "-o", target)
     assert code == 0, err
     names = {path.name for path in target.iterdir()}
-    assert {"README.txt", "profile.json", "preintegrated_ring.exr", "preintegrated_ring.ktx2",
-            "preintegrated_ring.dds", "preintegrated_ring.png", "kernel_jimenez2015_17.glsl", "shaders"} <= names
+    assert {
+        "README.txt",
+        "profile.json",
+        "preintegrated_ring.exr",
+        "preintegrated_ring.ktx2",
+        "preintegrated_ring.dds",
+        "preintegrated_ring.png",
+        "kernel_jimenez2015_17.glsl",
+        "shaders",
+    } <= names
     assert f"wrote {sum(1 for path in target.rglob('*') if path.is_file())} files" in out
     assert read_texture(target / "preintegrated_sphere.exr").shape == (8, 8, 3)
 

@@ -15,10 +15,23 @@ from dermis.io import write_texture
 
 # Byte offsets in the file (the 4-byte magic comes first, so DDS_HEADER starts at 4).
 OFFSET = {
-    "dwSize": 4, "dwFlags": 8, "dwHeight": 12, "dwWidth": 16, "dwPitchOrLinearSize": 20,
-    "dwDepth": 24, "dwMipMapCount": 28, "ddspf.dwSize": 76, "ddspf.dwFlags": 80,
-    "ddspf.dwFourCC": 84, "ddspf.dwRGBBitCount": 88, "dwCaps": 108, "dwCaps2": 112,
-    "dxgiFormat": 128, "resourceDimension": 132, "miscFlag": 136, "arraySize": 140,
+    "dwSize": 4,
+    "dwFlags": 8,
+    "dwHeight": 12,
+    "dwWidth": 16,
+    "dwPitchOrLinearSize": 20,
+    "dwDepth": 24,
+    "dwMipMapCount": 28,
+    "ddspf.dwSize": 76,
+    "ddspf.dwFlags": 80,
+    "ddspf.dwFourCC": 84,
+    "ddspf.dwRGBBitCount": 88,
+    "dwCaps": 108,
+    "dwCaps2": 112,
+    "dxgiFormat": 128,
+    "resourceDimension": 132,
+    "miscFlag": 136,
+    "arraySize": 140,
     "miscFlags2": 144,
 }
 DATA_OFFSET = 148

@@ -109,8 +109,6 @@ def test_imagemagick_sees_the_tags_and_the_srgb_samples(tmp_path):
     assert "Gamma: 1\n" in described and "Depth: 16-bit" in described
     described = subprocess.run([IDENTIFY, "-verbose", str(srgb)], capture_output=True, text=True).stdout
     assert "png:sRGB: intent=0" in described and "Gamma: 0.45455" in described
-    raw = subprocess.run(
-        [CONVERT, str(srgb), "-depth", "16", "-endian", "LSB", "rgb:-"], capture_output=True
-    ).stdout
+    raw = subprocess.run([CONVERT, str(srgb), "-depth", "16", "-endian", "LSB", "rgb:-"], capture_output=True).stdout
     samples = np.frombuffer(raw, dtype="<u2").reshape(3, 4, 3)
     np.testing.assert_array_equal(samples, np.round(iec_encode(data) * 65535))

@@ -11,8 +11,16 @@ from dermis.io.float_text import float32_json, float32_json_list, float32_text
 
 @pytest.mark.parametrize(
     "value, text",
-    [(0.0, "0.0"), (1.0, "1.0"), (0.1, "0.1"), (-2.5, "-2.5"), (1 / 3, "0.33333334"),
-     (65504.0, "65504.0"), (1e-5, "1.0e-05"), (3.0e38, "3.0e+38")],
+    [
+        (0.0, "0.0"),
+        (1.0, "1.0"),
+        (0.1, "0.1"),
+        (-2.5, "-2.5"),
+        (1 / 3, "0.33333334"),
+        (65504.0, "65504.0"),
+        (1e-5, "1.0e-05"),
+        (3.0e38, "3.0e+38"),
+    ],
 )
 def test_known_spellings(value, text):
     assert float32_text(value) == text

@@ -18,8 +18,20 @@ def test_registry_entries():
     formats = list_formats()
     names = [fmt.name for fmt in formats]
     assert len(names) == len(set(names))
-    assert {"exr-half", "exr-float", "png16", "png8", "ktx2-half", "ktx2-float", "dds-half",
-            "dds-float", "npy", "json", "glsl", "hlsl"} == set(names)
+    assert {
+        "exr-half",
+        "exr-float",
+        "png16",
+        "png8",
+        "ktx2-half",
+        "ktx2-float",
+        "dds-half",
+        "dds-float",
+        "npy",
+        "json",
+        "glsl",
+        "hlsl",
+    } == set(names)
     for fmt in formats:
         assert fmt.extension.startswith(".") and fmt.description
 

@@ -210,9 +210,7 @@ def test_gpu_reads_back_exactly_the_float32_values():
                 "}\n"
             ),
             fragment_shader=(
-                "#version 330 core\n"
-                + glsl_constant_array("VALUES", values, "vec4")
-                + "out vec4 colour;\n"
+                "#version 330 core\n" + glsl_constant_array("VALUES", values, "vec4") + "out vec4 colour;\n"
                 "void main() { colour = VALUES[int(gl_FragCoord.x)]; }\n"
             ),
         )

@@ -27,8 +27,13 @@ def test_nan_and_inf_are_rejected(tmp_path, bad, fmt):
 
 @pytest.mark.parametrize(
     "shape, message",
-    [((4, 4, 2), "1, 3 or 4 channels"), ((4, 5), r"1-D LUT of shape \(n, C\)"), ((2, 2, 2, 3), "shape"),
-     ((0, 4, 3), "empty"), ((0, 3), "empty")],
+    [
+        ((4, 4, 2), "1, 3 or 4 channels"),
+        ((4, 5), r"1-D LUT of shape \(n, C\)"),
+        ((2, 2, 2, 3), "shape"),
+        ((0, 4, 3), "empty"),
+        ((0, 3), "empty"),
+    ],
 )
 def test_wrong_shapes(tmp_path, shape, message):
     with pytest.raises(DermisError, match=message):

@@ -77,8 +77,9 @@ def test_srgb_png16_error_is_half_a_step_in_the_encoded_domain(tmp_path, channel
         assert np.max(np.abs(back[..., 3] - data[..., 3])) <= 0.5 / 65535 + 1e-7
 
 
-@pytest.mark.parametrize("fmt", ["exr-half", "exr-float", "png16", "png8", "ktx2-half", "ktx2-float",
-                                 "dds-half", "dds-float", "npy"])
+@pytest.mark.parametrize(
+    "fmt", ["exr-half", "exr-float", "png16", "png8", "ktx2-half", "ktx2-float", "dds-half", "dds-float", "npy"]
+)
 @pytest.mark.parametrize("shape", [(16, 3), (16, 4), (16, 1), (16,)])
 def test_one_dimensional_luts_become_height_one(tmp_path, fmt, shape):
     data = np.linspace(0.0, 1.0, int(np.prod(shape)), dtype=np.float32).reshape(shape)
@@ -133,8 +134,9 @@ def test_single_channel_is_replicated_to_grey_in_rgba_formats(tmp_path):
     np.testing.assert_array_equal(back[..., 3], 1.0)
 
 
-@pytest.mark.parametrize("fmt", ["exr-half", "exr-float", "png16", "png8", "ktx2-half", "ktx2-float",
-                                 "dds-half", "dds-float", "npy"])
+@pytest.mark.parametrize(
+    "fmt", ["exr-half", "exr-float", "png16", "png8", "ktx2-half", "ktx2-float", "dds-half", "dds-float", "npy"]
+)
 def test_identical_input_gives_identical_bytes(tmp_path, fmt):
     data = sample(3, low=0.0, high=1.0)
     (tmp_path / "a").mkdir()

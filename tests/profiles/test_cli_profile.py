@@ -84,7 +84,9 @@ def test_bad_input_gives_exit_2_and_one_line(capsys, tmp_path, monkeypatch, argv
 
 def test_malformed_json_gives_exit_2(capsys, tmp_path):
     bad = tmp_path / "bad.json"
-    bad.write_text('{"kind": "dipole", "sigma_a_per_mm": [0.1, 0.1, 0.1], "sigma_s_prime_per_mm": [1, 1, 1], "eta": -1}')
+    bad.write_text(
+        '{"kind": "dipole", "sigma_a_per_mm": [0.1, 0.1, 0.1], "sigma_s_prime_per_mm": [1, 1, 1], "eta": -1}'
+    )
     code, _, err = run(capsys, "profile", "show", str(bad))
     assert_one_line_error(code, err)
     assert "eta" in err

@@ -21,9 +21,13 @@ def paper_dipole(r, sigma_a, sigma_s_prime, eta):
     z_v = z_r * (1.0 + 4.0 / 3.0 * a)
     d_r = math.sqrt(r * r + z_r * z_r)
     d_v = math.sqrt(r * r + z_v * z_v)
-    return alpha / (4.0 * math.pi) * (
-        z_r * (sigma_tr * d_r + 1.0) * math.exp(-sigma_tr * d_r) / d_r**3
-        + z_v * (sigma_tr * d_v + 1.0) * math.exp(-sigma_tr * d_v) / d_v**3
+    return (
+        alpha
+        / (4.0 * math.pi)
+        * (
+            z_r * (sigma_tr * d_r + 1.0) * math.exp(-sigma_tr * d_r) / d_r**3
+            + z_v * (sigma_tr * d_v + 1.0) * math.exp(-sigma_tr * d_v) / d_v**3
+        )
     )
 
 
@@ -67,7 +71,11 @@ def test_total_reflectance_closed_form_and_numeric_integral(eta):
     for ch in range(3):
         numeric = quad(
             lambda r: 2 * math.pi * r * paper_dipole(r, item.sigma_a[ch], item.sigma_s_prime[ch], eta),
-            0.0, np.inf, epsabs=0.0, epsrel=1e-12, limit=400,
+            0.0,
+            np.inf,
+            epsabs=0.0,
+            epsrel=1e-12,
+            limit=400,
         )[0]
         assert numeric == pytest.approx(closed[ch], rel=1e-9)
 
@@ -87,8 +95,18 @@ def test_more_absorption_reflects_less_and_nearer():
 
 @pytest.mark.parametrize(
     "args",
-    [(0.0, 1.0, 1.3), (-0.1, 1.0, 1.3), (0.1, 0.0, 1.3), (0.1, 1.0, 0.0), (0.1, 1.0, -1.3),
-     (0.1, 1.0, 0.8), (0.1, 1.0, 5.0), (np.nan, 1.0, 1.3), ((0.1, 0.2), 1.0, 1.3), ("a", 1.0, 1.3)],
+    [
+        (0.0, 1.0, 1.3),
+        (-0.1, 1.0, 1.3),
+        (0.1, 0.0, 1.3),
+        (0.1, 1.0, 0.0),
+        (0.1, 1.0, -1.3),
+        (0.1, 1.0, 0.8),
+        (0.1, 1.0, 5.0),
+        (np.nan, 1.0, 1.3),
+        ((0.1, 0.2), 1.0, 1.3),
+        ("a", 1.0, 1.3),
+    ],
 )
 def test_invalid_parameters_raise(args):
     with pytest.raises(dermis.DermisError):

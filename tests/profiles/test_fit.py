@@ -77,9 +77,18 @@ def test_fit_error_of_a_profile_with_itself_is_zero():
         np.testing.assert_array_equal(value, 0.0)
 
 
-@pytest.mark.parametrize("kwargs", [{"n": 0}, {"n": 17}, {"n": 2.5}, {"n": 3, "r_max": -1.0},
-                                    {"n": 3, "r_max": np.nan}, {"n": 2, "initial_variances": [1.0]},
-                                    {"n": 2, "initial_variances": [1.0, -1.0]}])
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {"n": 0},
+        {"n": 17},
+        {"n": 2.5},
+        {"n": 3, "r_max": -1.0},
+        {"n": 3, "r_max": np.nan},
+        {"n": 2, "initial_variances": [1.0]},
+        {"n": 2, "initial_variances": [1.0, -1.0]},
+    ],
+)
 def test_bad_arguments_raise(kwargs):
     with pytest.raises(dermis.DermisError):
         fit_gaussians(dermis.profile("dEon2007"), **kwargs)

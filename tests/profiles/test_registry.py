@@ -21,7 +21,9 @@ EXAMPLES = [
     GaussianSum([0.01, 0.5], [[0.2, 0.3, 0.4], [0.6, 0.5, 0.1]], name="mine"),
     Burley([0.9, 0.5, 0.3], [1.0, 0.4, 0.25], name="b"),
     Dipole([0.02, 0.1, 0.3], [1.0, 1.2, 1.5], [1.3, 1.35, 1.4], name="d"),
-    Tabulated([0.0, 0.5, 1.0, 2.0, 4.0], np.outer(np.exp(-np.array([0.0, 0.5, 1.0, 2.0, 4.0])), [0.05, 0.04, 0.03]), name="t"),
+    Tabulated(
+        [0.0, 0.5, 1.0, 2.0, 4.0], np.outer(np.exp(-np.array([0.0, 0.5, 1.0, 2.0, 4.0])), [0.05, 0.04, 0.03]), name="t"
+    ),
 ]
 
 
@@ -50,7 +52,9 @@ def test_registry_names():
 
 
 def test_burley_from_mean_free_path_dict():
-    item = from_dict({"kind": "burley", "albedo_rgb": [0.8] * 3, "mean_free_path_mm": [2.1] * 3, "fit": "searchlight-diffuse-mfp"})
+    item = from_dict(
+        {"kind": "burley", "albedo_rgb": [0.8] * 3, "mean_free_path_mm": [2.1] * 3, "fit": "searchlight-diffuse-mfp"}
+    )
     np.testing.assert_allclose(item.shape_distance, 2.0)
 
 

@@ -45,11 +45,11 @@ def test_equivalent_burley_matches_mean_exit_distance():
 
 
 def _fresnel(cos_i, eta):
-    sin_t = np.sqrt(max(0.0, 1.0 - cos_i ** 2)) / eta
-    cos_t = np.sqrt(1.0 - sin_t ** 2)
+    sin_t = np.sqrt(max(0.0, 1.0 - cos_i**2)) / eta
+    cos_t = np.sqrt(1.0 - sin_t**2)
     r_s = (cos_i - eta * cos_t) / (cos_i + eta * cos_t)
     r_p = (eta * cos_i - cos_t) / (eta * cos_i + cos_t)
-    return 0.5 * (r_s ** 2 + r_p ** 2)
+    return 0.5 * (r_s**2 + r_p**2)
 
 
 def test_no_absorption_everything_that_enters_exits():
@@ -151,7 +151,7 @@ def test_ball_jumps_give_the_plain_walk_answer():
     fast = random_walk_sphere(medium, 12.0, photons=40_000, seed=2, bins=12, accelerate=True)
     lit = plain.counts > 50
     z = (fast.exitance - plain.exitance)[lit] / np.hypot(fast.stderr, plain.stderr)[lit]
-    assert np.sqrt(np.mean(z ** 2)) < 1.6 and np.abs(z).max() < 4.5
+    assert np.sqrt(np.mean(z**2)) < 1.6 and np.abs(z).max() < 4.5
     sigma = np.sqrt(plain.reflectance * (1.0 - plain.reflectance) / 40_000)
     assert np.all(np.abs(fast.reflectance - plain.reflectance) < 4.5 * np.sqrt(2.0) * sigma)
 
@@ -162,17 +162,22 @@ def test_purely_absorbing_index_matched_sphere_is_analytic():
     # exp(-2 sigma_a rho mu); light uniform on the disc has density 2 mu dmu.
     radius, photons, bins = 2.0, 60_000, 16
     sigma_a = np.array([0.1, 0.5, 1.0])
-    result = random_walk_sphere(Medium(sigma_s=0.0, sigma_a=sigma_a, eta=1.0), radius, photons=photons,
-                                seed=4, bins=bins)
+    result = random_walk_sphere(
+        Medium(sigma_s=0.0, sigma_a=sigma_a, eta=1.0), radius, photons=photons, seed=4, bins=bins
+    )
     assert np.all(result.stats["reflected"] == 0)
     edges = result.theta_edges
     for channel, absorption in enumerate(sigma_a):
         density = lambda mu: 2.0 * mu * np.exp(-2.0 * absorption * radius * mu)
-        expected = np.array([integrate.quad(density, max(0.0, -np.cos(lo)), max(0.0, -np.cos(hi)))[0]
-                             for lo, hi in zip(edges[:-1], edges[1:])])
+        expected = np.array(
+            [
+                integrate.quad(density, max(0.0, -np.cos(lo)), max(0.0, -np.cos(hi)))[0]
+                for lo, hi in zip(edges[:-1], edges[1:])
+            ]
+        )
         counts = result.counts[:, channel]
         assert np.all(counts[: bins // 2] == 0)  # nothing leaves on the lit side
-        z = (counts - photons * expected)[bins // 2:] / np.sqrt(photons * expected[bins // 2:])
+        z = (counts - photons * expected)[bins // 2 :] / np.sqrt(photons * expected[bins // 2 :])
         assert np.abs(z).max() < 4.5
         total = integrate.quad(density, 0.0, 1.0)[0]
         assert abs(result.reflectance[channel] - total) < 4.5 * np.sqrt(total * (1 - total) / photons)

@@ -59,7 +59,7 @@ def test_sphere_lut_model_matches_the_diffusion_answer():
         truth = diffusion_image("dEon2007", radius, light, 48)
         error = np.abs(models.image("preintegrated_sphere", radius, light, 48) - truth)
         assert error.max() < 5e-3
-        assert np.sqrt(np.mean(error ** 2)) < 5e-4
+        assert np.sqrt(np.mean(error**2)) < 5e-4
 
 
 def test_separable_blur_keeps_a_constant_image_and_an_identity_kernel():
@@ -117,10 +117,17 @@ def test_every_model_renders():
 
 def test_error_table_shape_keys_and_progress():
     calls = []
-    rows = error_table("dEon2007", radii=(3.0, 30.0), light_angles_deg=(0.0, 90.0), size=16,
-                       models=("lambert", "preintegrated_sphere", "sh_lambert"),
-                       references=("diffusion", "random_walk"), photons=2000, lut_size=128,
-                       progress=lambda step, total: calls.append((step, total)))
+    rows = error_table(
+        "dEon2007",
+        radii=(3.0, 30.0),
+        light_angles_deg=(0.0, 90.0),
+        size=16,
+        models=("lambert", "preintegrated_sphere", "sh_lambert"),
+        references=("diffusion", "random_walk"),
+        photons=2000,
+        lut_size=128,
+        progress=lambda step, total: calls.append((step, total)),
+    )
     # Directional models against both references, the SH model against diffusion only.
     assert len(rows) == 2 * 2 * (2 + 2 + 1)
     assert all(tuple(row) == ROW_KEYS for row in rows)
@@ -166,8 +173,10 @@ def test_ue4_model_adds_a_grey_wrap_times_subsurface_colour():
     light = light_direction(100.0)
     lambert = model_image("lambert", "dEon2007", 3.0, light, 32, lut_size=64)
     grey = model_image("ue4_preintegrated", "dEon2007", 3.0, light, 32, lut_size=64) - lambert
-    tinted = model_image("ue4_preintegrated", "dEon2007", 3.0, light, 32, lut_size=64,
-                         subsurface_color=(1.0, 0.5, 0.0)) - lambert
+    tinted = (
+        model_image("ue4_preintegrated", "dEon2007", 3.0, light, 32, lut_size=64, subsurface_color=(1.0, 0.5, 0.0))
+        - lambert
+    )
     assert grey.min() >= 0.0  # an unsigned texture only adds light
     assert np.allclose(grey[..., 0], grey[..., 1]) and np.allclose(grey[..., 0], grey[..., 2])
     shadow = (lambert[..., 0] == 0) & sphere_view(32)[1]

@@ -34,8 +34,14 @@ def _zero_crossing(a_coef, b_coef):
 
 def test_azimuthal_integral_matches_quad():
     for a_coef, b_coef in [(0.3, 0.5), (-0.2, 0.7), (0.6, 0.4), (-0.6, 0.4), (0.0, 1.0)]:
-        half, _ = integrate.quad(lambda b: max(0.0, a_coef + b_coef * np.cos(b)), 0.0, np.pi,
-                                 points=_zero_crossing(a_coef, b_coef), limit=200, epsabs=1e-14)
+        half, _ = integrate.quad(
+            lambda b: max(0.0, a_coef + b_coef * np.cos(b)),
+            0.0,
+            np.pi,
+            points=_zero_crossing(a_coef, b_coef),
+            limit=200,
+            epsabs=1e-14,
+        )
         expected = 2.0 * half
         assert azimuthal_lit_integral(a_coef, b_coef) == pytest.approx(expected, abs=1e-10)
 
@@ -45,20 +51,23 @@ def _double_quad_sphere(variance, radius, theta):
 
     def kernel(a):
         chord2 = (2.0 * radius * np.sin(0.5 * a)) ** 2
-        return np.exp(-chord2 / (2.0 * variance)) * radius ** 2 * np.sin(a)
+        return np.exp(-chord2 / (2.0 * variance)) * radius**2 * np.sin(a)
 
     def lit(a):
         a_coef, b_coef = np.cos(theta) * np.cos(a), np.sin(theta) * np.sin(a)
         inner = lambda b: max(0.0, a_coef + b_coef * np.cos(b))
-        value, _ = integrate.quad(inner, 0.0, np.pi, points=_zero_crossing(a_coef, b_coef), limit=100,
-                                  epsabs=1e-13, epsrel=1e-11)
+        value, _ = integrate.quad(
+            inner, 0.0, np.pi, points=_zero_crossing(a_coef, b_coef), limit=100, epsabs=1e-13, epsrel=1e-11
+        )
         return 2.0 * value
 
     kinks = sorted({abs(0.5 * np.pi - theta), np.pi - abs(0.5 * np.pi - theta)})
-    numerator, _ = integrate.quad(lambda a: kernel(a) * lit(a), 0.0, np.pi, points=kinks, limit=200,
-                                  epsabs=1e-12, epsrel=1e-10)
-    denominator, _ = integrate.quad(lambda a: 2.0 * np.pi * kernel(a), 0.0, np.pi, limit=400,
-                                    epsabs=1e-13, epsrel=1e-12)
+    numerator, _ = integrate.quad(
+        lambda a: kernel(a) * lit(a), 0.0, np.pi, points=kinks, limit=200, epsabs=1e-12, epsrel=1e-10
+    )
+    denominator, _ = integrate.quad(
+        lambda a: 2.0 * np.pi * kernel(a), 0.0, np.pi, limit=400, epsabs=1e-13, epsrel=1e-12
+    )
     return numerator / denominator
 
 
@@ -91,7 +100,7 @@ def test_published_band_factors():
 
 def test_band_factors_of_one_gaussian_match_von_mises_fisher():
     variance, radius = 0.567, 1.5
-    kappa = radius ** 2 / variance
+    kappa = radius**2 / variance
     k1 = 1.0 / np.tanh(kappa) - 1.0 / kappa
     k2 = 1.0 - 3.0 * k1 / kappa
     factors = sphere_band_factors(dermis.profiles.GaussianSum([variance], [1.0]), radius)

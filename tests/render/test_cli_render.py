@@ -36,7 +36,10 @@ def test_png_and_exr_outputs(renderer, tmp_path, capsys):
 def test_output_is_deterministic(renderer, tmp_path, capsys):
     first, second = tmp_path / "a.png", tmp_path / "b.png"
     for path in (first, second):
-        assert _run(capsys, "render", "ear", "--mode", "ssss", "--translucency", "on", "--size", "40", "-o", str(path))[0] == 0
+        assert (
+            _run(capsys, "render", "ear", "--mode", "ssss", "--translucency", "on", "--size", "40", "-o", str(path))[0]
+            == 0
+        )
     assert first.read_bytes() == second.read_bytes()
 
 
@@ -44,7 +47,9 @@ def test_compare_writes_a_labelled_sheet(renderer, tmp_path, capsys):
     from dermis.render.compare import CONSTANT_CAPTION_HEIGHT, CONSTANT_GAP
 
     path = tmp_path / "sheet.png"
-    code, out, _ = _run(capsys, "compare", "sphere", "--modes", "lambert,preintegrated", "--size", "40", "-o", str(path))
+    code, out, _ = _run(
+        capsys, "compare", "sphere", "--modes", "lambert,preintegrated", "--size", "40", "-o", str(path)
+    )
     assert code == 0 and "lambert, preintegrated" in out
     import png
 

@@ -70,7 +70,9 @@ def test_textured_glb_brings_its_albedo_map(tmp_path):
     source = trimesh.creation.box(extents=(0.02, 0.02, 0.02))
     uv = np.random.default_rng(0).random((len(source.vertices), 2))
     texture = Image.fromarray(np.full((4, 4, 3), 188, np.uint8))
-    source.visual = trimesh.visual.TextureVisuals(uv=uv, material=trimesh.visual.material.PBRMaterial(baseColorTexture=texture))
+    source.visual = trimesh.visual.TextureVisuals(
+        uv=uv, material=trimesh.visual.material.PBRMaterial(baseColorTexture=texture)
+    )
     path = tmp_path / "box.glb"
     source.export(path)
     mesh = load_mesh_file(path)[0]
@@ -118,7 +120,9 @@ def test_normal_map_tilts_the_detail_normal_only(renderer, tmp_path):
     faces = np.array([[0, 1, 2], [0, 2, 3]])
     uv = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
     material = trimesh.visual.material.PBRMaterial(normalTexture=texture)
-    quad = trimesh.Trimesh(vertices, faces, visual=trimesh.visual.TextureVisuals(uv=uv, material=material), process=False)
+    quad = trimesh.Trimesh(
+        vertices, faces, visual=trimesh.visual.TextureVisuals(uv=uv, material=material), process=False
+    )
     path = tmp_path / "quad.glb"
     quad.export(path)
     result = render_scene(path, mode="lambert", size=32, aovs=True)
@@ -126,8 +130,12 @@ def test_normal_map_tilts_the_detail_normal_only(renderer, tmp_path):
     assert skin.sum() > 100
     decoded = (encoded / 255.0) * 2.0 - 1.0
     expected = decoded / np.linalg.norm(decoded)
-    np.testing.assert_allclose(result.aovs["normal"][..., :3][skin], np.broadcast_to(expected, (skin.sum(), 3)), atol=2e-3)
-    np.testing.assert_allclose(result.aovs["blurred"][..., :3][skin], np.broadcast_to([0.0, 0.0, 1.0], (skin.sum(), 3)), atol=1e-5)
+    np.testing.assert_allclose(
+        result.aovs["normal"][..., :3][skin], np.broadcast_to(expected, (skin.sum(), 3)), atol=2e-3
+    )
+    np.testing.assert_allclose(
+        result.aovs["blurred"][..., :3][skin], np.broadcast_to([0.0, 0.0, 1.0], (skin.sum(), 3)), atol=1e-5
+    )
 
 
 def test_scene_file_places_a_mesh_relative_to_itself(renderer, tmp_path):

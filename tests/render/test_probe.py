@@ -81,7 +81,9 @@ def test_constant_environment_gives_albedo_times_radiance(renderer, tmp_path):
 
     radiance = np.array([0.5, 0.4, 0.3])
     np.save(tmp_path / "sky.npy", np.broadcast_to(radiance, (32, 64, 3)).astype(np.float32))
-    rows = "\n".join(f"  [{', '.join(str(2.0 * np.sqrt(np.pi) * v if i == 0 else 0.0) for v in radiance)}]," for i in range(9))
+    rows = "\n".join(
+        f"  [{', '.join(str(2.0 * np.sqrt(np.pi) * v if i == 0 else 0.0) for v in radiance)}]," for i in range(9)
+    )
     (tmp_path / "flat.toml").write_text(
         "[camera]\nposition = [0.0, 0.0, 60.0]\nfov_y = 20.0\n"
         "[[objects]]\nmesh = 'sphere'\nradius = 5.0\nalbedo = [0.8, 0.5, 0.4]\n"
@@ -90,8 +92,12 @@ def test_constant_environment_gives_albedo_times_radiance(renderer, tmp_path):
     scene = load_scene(tmp_path / "flat.toml")
     result = render(renderer, scene, "lambert", False, "lambert", 48, profile("dEon2007"), aovs=True)
     skin = np.abs(result.aovs["albedo"][..., 3] - 1.0) < 0.5
-    np.testing.assert_allclose(result.aovs["diffuse"][skin], np.broadcast_to(np.array([0.8, 0.5, 0.4]) * radiance, (skin.sum(), 3)), rtol=1e-5)
+    np.testing.assert_allclose(
+        result.aovs["diffuse"][skin], np.broadcast_to(np.array([0.8, 0.5, 0.4]) * radiance, (skin.sum(), 3)), rtol=1e-5
+    )
     (tmp_path / "flat.toml").write_text((tmp_path / "flat.toml").read_text() + "environment = 'sky.npy'\n")
-    doubled = render(renderer, load_scene(tmp_path / "flat.toml"), "lambert", False, "lambert", 48, profile("dEon2007"), aovs=True)
+    doubled = render(
+        renderer, load_scene(tmp_path / "flat.toml"), "lambert", False, "lambert", 48, profile("dEon2007"), aovs=True
+    )
     # 5e-4: the 32 x 64 equirect projection's own quadrature error (texel-centre solid angles).
     np.testing.assert_allclose(doubled.aovs["diffuse"][skin], 2.0 * result.aovs["diffuse"][skin], rtol=5e-4)

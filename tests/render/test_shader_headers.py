@@ -66,5 +66,13 @@ def test_headers_promise_functions_at_all():
         for name, folder in _FILES
         for _, function, _ in _SIGNATURE.findall(_provides_block(read_shader(name, folder)))
     }
-    assert {"preintegrated_lookup", "skin_transmittance", "skin_translucency", "shadow_visibility",
-            "sh_irradiance_skin_zh", "sh_skin_zh_fetch", "skin_specular", "skin_diffuse"} <= promised
+    assert {
+        "preintegrated_lookup",
+        "skin_transmittance",
+        "skin_translucency",
+        "shadow_visibility",
+        "sh_irradiance_skin_zh",
+        "sh_skin_zh_fetch",
+        "skin_specular",
+        "skin_diffuse",
+    } <= promised

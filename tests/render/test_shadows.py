@@ -18,7 +18,13 @@ SIZE = 96
 
 LIGHTS = {
     "directional": {"type": "directional", "direction": [0.0, 0.0, -1.0]},
-    "spot": {"type": "spot", "position": [0.0, 0.0, 60.0], "direction": [0.0, 0.0, -1.0], "intensity": 3600.0, "cone": [50.0, 60.0]},
+    "spot": {
+        "type": "spot",
+        "position": [0.0, 0.0, 60.0],
+        "direction": [0.0, 0.0, -1.0],
+        "intensity": 3600.0,
+        "cone": [50.0, 60.0],
+    },
     "point": {"type": "point", "position": [0.0, 0.0, 60.0], "intensity": 3600.0},
 }
 
@@ -26,11 +32,24 @@ LIGHTS = {
 def _scene(light_type, shadows):
     return scene_from_dict(
         {
-            "camera": {"position": [0.0, -120.0, 90.0], "target": [0.0, 0.0, 0.0], "up": [0.0, 0.0, 1.0], "fov_y": 30.0, "near": 10.0, "far": 400.0},
+            "camera": {
+                "position": [0.0, -120.0, 90.0],
+                "target": [0.0, 0.0, 0.0],
+                "up": [0.0, 0.0, 1.0],
+                "fov_y": 30.0,
+                "near": 10.0,
+                "far": 400.0,
+            },
             "lights": [{**LIGHTS[light_type], "shadows": shadows}],
             "objects": [
                 {"mesh": "plane", "width": 80.0, "height": 80.0, "kind": "opaque", "albedo": [0.5, 0.5, 0.5]},
-                {"mesh": "sphere", "radius": 6.0, "position": [0.0, 0.0, 15.0], "kind": "opaque", "albedo": [0.5, 0.5, 0.5]},
+                {
+                    "mesh": "sphere",
+                    "radius": 6.0,
+                    "position": [0.0, 0.0, 15.0],
+                    "kind": "opaque",
+                    "albedo": [0.5, 0.5, 0.5],
+                },
             ],
         },
         f"shadow-{light_type}",

@@ -87,7 +87,9 @@ def test_preintegrated_matches_the_lut_pixel_by_pixel(renderer, sphere, geometry
     albedo = result.aovs["albedo"][..., :3][skin]
     got = result.aovs["diffuse"][skin]
 
-    lut = bake_preintegrated(deon, CONSTANT_LUT_WIDTH, CONSTANT_LUT_HEIGHT, geometry=geometry, kappa_max=CONSTANT_CURVATURE_MAX)
+    lut = bake_preintegrated(
+        deon, CONSTANT_LUT_WIDTH, CONSTANT_LUT_HEIGHT, geometry=geometry, kappa_max=CONSTANT_CURVATURE_MAX
+    )
     np.testing.assert_allclose(got, albedo * radiance * _bilinear(lut, n_dot_l, curvature), atol=1e-5)
 
     exact = evaluate_preintegrated(deon, n_dot_l, curvature, geometry)
@@ -125,7 +127,9 @@ def test_ue4_model_adds_unshadowed_grey_transmission(renderer, sphere):
     to_light, radiance = _light(sphere)
     n_dot_l = result.aovs["normal"][..., :3][skin] @ to_light
     curvature = result.aovs["normal"][..., 3][skin]
-    lut = bake_preintegrated(deon, CONSTANT_LUT_WIDTH, CONSTANT_LUT_HEIGHT, geometry="ue4", kappa_max=CONSTANT_CURVATURE_MAX)
+    lut = bake_preintegrated(
+        deon, CONSTANT_LUT_WIDTH, CONSTANT_LUT_HEIGHT, geometry="ue4", kappa_max=CONSTANT_CURVATURE_MAX
+    )
     assert lut.min() < 0.0, "the baked UE4 LUT has a negative part, which the renderer clamps"
     grey = _bilinear(np.repeat(np.maximum(lut, 0.0), 3, axis=2), n_dot_l, curvature)[:, 0]
     subsurface = np.asarray(sphere.material["subsurface_color"])
@@ -135,7 +139,16 @@ def test_ue4_model_adds_unshadowed_grey_transmission(renderer, sphere):
 
 
 def test_screen_space_curvature_estimates_one_over_radius(renderer, sphere):
-    result = render(renderer, sphere.with_settings(curvature="derivatives"), "lambert", False, "none", SIZE, profile("dEon2007"), aovs=True)
+    result = render(
+        renderer,
+        sphere.with_settings(curvature="derivatives"),
+        "lambert",
+        False,
+        "none",
+        SIZE,
+        profile("dEon2007"),
+        aovs=True,
+    )
     skin = _skin(result)
     # Away from the silhouette (where derivatives straddle the background) the estimate is 1/r.
     normal_z = result.aovs["blurred"][..., 2]

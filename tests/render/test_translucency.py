@@ -36,7 +36,16 @@ def _slab_scene(thickness, light_type):
         {
             "camera": {"position": [0.0, 0.0, 100.0], "fov_y": 8.0, "near": 10.0, "far": 300.0},
             "lights": [light],
-            "objects": [{"mesh": "slab", "width": 40.0, "height": 40.0, "thickness": thickness, "divisions": 8, "albedo": [0.9, 0.6, 0.5]}],
+            "objects": [
+                {
+                    "mesh": "slab",
+                    "width": 40.0,
+                    "height": 40.0,
+                    "thickness": thickness,
+                    "divisions": 8,
+                    "albedo": [0.9, 0.6, 0.5],
+                }
+            ],
             "render": {"shadow_map_size": 1024},
         },
         "slab",

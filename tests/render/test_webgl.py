@@ -19,7 +19,11 @@ from dermis.render.shader_source import assemble, shader_names
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 
 _PROGRAMS = (
-    [("fullscreen.vert", "lighting.frag", {"TRANSLUCENCY": t}, {"SKIN_SURFACE": s}) for s in sorted(set(MODE_SURFACES.values())) for t in (0, 1)]
+    [
+        ("fullscreen.vert", "lighting.frag", {"TRANSLUCENCY": t}, {"SKIN_SURFACE": s})
+        for s in sorted(set(MODE_SURFACES.values()))
+        for t in (0, 1)
+    ]
     + [
         ("fullscreen.vert", "lighting_indirect.frag", {"PROBE_MODE": m}, {"PROBE_SH": "common_sh.glsl" if m else ""})
         for m in (0, 1, 2)
@@ -58,11 +62,13 @@ _SCRIPT = """(items) => {
 def _items():
     items = []
     for vertex, fragment, defines, slots in _PROGRAMS:
-        items.append({
-            "name": f"{vertex} + {fragment} {json.dumps(defines)}",
-            "vertex": assemble(vertex, "es300", defines, slots),
-            "fragment": assemble(fragment, "es300", defines, slots),
-        })
+        items.append(
+            {
+                "name": f"{vertex} + {fragment} {json.dumps(defines)}",
+                "vertex": assemble(vertex, "es300", defines, slots),
+                "fragment": assemble(fragment, "es300", defines, slots),
+            }
+        )
     for name in shader_names():
         if name.endswith(".glsl"):
             items.append({"name": name, "vertex": None, "fragment": assemble(name, "es300", stub_main=True)})
@@ -94,6 +100,12 @@ def test_every_program_links_in_webgl2(compile_in_webgl2):
 
 def test_webgl_check_can_fail(compile_in_webgl2):
     """A shader that is valid desktop GLSL but not ES ('texture2D', undeclared sampler) is reported."""
-    broken = [{"name": "broken", "vertex": None, "fragment": "#version 300 es\nout vec4 c;\nvoid main() { c = texture2D(s, vec2(0.0)); }\n"}]
+    broken = [
+        {
+            "name": "broken",
+            "vertex": None,
+            "fragment": "#version 300 es\nout vec4 c;\nvoid main() { c = texture2D(s, vec2(0.0)); }\n",
+        }
+    ]
     failures = compile_in_webgl2(broken)
     assert failures and failures[0]["name"] == "broken"

@@ -13,8 +13,14 @@ from dermis.report import DemoSettings, run_demo
 
 CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_FLAGS = [
-    "--headless", "--no-sandbox", "--disable-background-networking", "--disable-component-update",
-    "--disable-sync", "--no-first-run", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+    "--headless",
+    "--no-sandbox",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
 ]
 
 
@@ -39,11 +45,28 @@ def test_report_names_only_files_that_exist(quick_report):
 def test_report_covers_every_model_and_step(quick_report):
     out, run, steps = quick_report
     page = (out / "report.html").read_text(encoding="utf-8")
-    for model in ("lambert", "ue4_preintegrated", "preintegrated_ring", "preintegrated_sphere",
-                  "ssss_11", "ssss_17", "ssss_25", "ssss_profile_17", "sh_lambert", "sh_skin_zh"):
+    for model in (
+        "lambert",
+        "ue4_preintegrated",
+        "preintegrated_ring",
+        "preintegrated_sphere",
+        "ssss_11",
+        "ssss_17",
+        "ssss_25",
+        "ssss_profile_17",
+        "sh_lambert",
+        "sh_skin_zh",
+    ):
         assert f">{model}<" in page, model
-    for title in ("Skin kit", "Diffusion profiles", "Pre-integrated skin", "Skin under light probes", "Renders",
-                  "Accuracy against ground truth", "Settings"):
+    for title in (
+        "Skin kit",
+        "Diffusion profiles",
+        "Pre-integrated skin",
+        "Skin under light probes",
+        "Renders",
+        "Accuracy against ground truth",
+        "Settings",
+    ):
         assert f">{title}</h2>" in page
     assert {"kit", "profiles", "renders", "accuracy against ground truth"} <= set(steps)
     assert (out / "kit" / "README.txt").is_file()
@@ -70,7 +93,9 @@ def test_report_opens_in_chromium_without_errors_or_broken_images(quick_report):
             page.on("pageerror", lambda error: messages.append(("pageerror", str(error))))
             page.on("requestfailed", lambda request: failures.append(request.url))
             page.goto((out / "report.html").resolve().as_uri(), wait_until="load")
-            images = page.evaluate("Array.from(document.images).map(i => [i.getAttribute('src'), i.complete, i.naturalWidth])")
+            images = page.evaluate(
+                "Array.from(document.images).map(i => [i.getAttribute('src'), i.complete, i.naturalWidth])"
+            )
         finally:
             browser.close()
     assert [m for m in messages if m[0] in ("error", "pageerror", "warning")] == []

@@ -14,7 +14,7 @@ def test_text_is_escaped_and_sections_are_linked():
     assert "1 &lt; 2" in page
     assert "&lt;lambert&gt;" in page
     assert 'href="#errors---timings"' in page and 'id="errors---timings"' in page
-    assert "<td class=\"\">0.25</td>" in page
+    assert '<td class="">0.25</td>' in page
 
 
 def test_figures_must_be_relative_paths_inside_the_report():

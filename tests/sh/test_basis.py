@@ -12,7 +12,9 @@ def _sphere_rule(n_theta=24, n_phi=24):
     z, wz = np.polynomial.legendre.leggauss(n_theta)
     phi = 2 * np.pi * np.arange(n_phi) / n_phi
     r = np.sqrt(1 - z**2)
-    d = np.stack([r[:, None] * np.cos(phi), r[:, None] * np.sin(phi), np.broadcast_to(z[:, None], (n_theta, n_phi))], -1)
+    d = np.stack(
+        [r[:, None] * np.cos(phi), r[:, None] * np.sin(phi), np.broadcast_to(z[:, None], (n_theta, n_phi))], -1
+    )
     w = wz[:, None] * np.full(n_phi, 2 * np.pi / n_phi)
     return d.reshape(-1, 3), w.reshape(-1)
 
@@ -21,8 +23,17 @@ def test_constants_are_the_published_values():
     # Ramamoorthi & Hanrahan 2001, eq. 3, to the 6 digits printed there
     x, y, z = 0.48, -0.6, 0.64
     y_ = sh_basis([x, y, z])
-    expected = [0.282095, 0.488603 * y, 0.488603 * z, 0.488603 * x, 1.092548 * x * y, 1.092548 * y * z,
-                0.315392 * (3 * z * z - 1), 1.092548 * x * z, 0.546274 * (x * x - y * y)]
+    expected = [
+        0.282095,
+        0.488603 * y,
+        0.488603 * z,
+        0.488603 * x,
+        1.092548 * x * y,
+        1.092548 * y * z,
+        0.315392 * (3 * z * z - 1),
+        1.092548 * x * z,
+        0.546274 * (x * x - y * y),
+    ]
     np.testing.assert_allclose(y_, expected, atol=2e-6)
 
 

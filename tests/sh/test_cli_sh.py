@@ -42,7 +42,12 @@ def test_probe_file_round_trip_and_errors(tmp_path):
 
 def test_project_band_limited_quadrature(tmp_path):
     np.save(tmp_path / "env.npy", sh_render_equirect(COEFFICIENTS, 32, 64))
-    assert main(["sh", "project", str(tmp_path / "env.npy"), "--quadrature", "band-limited", "-o", str(tmp_path / "p.json")]) == 0
+    assert (
+        main(
+            ["sh", "project", str(tmp_path / "env.npy"), "--quadrature", "band-limited", "-o", str(tmp_path / "p.json")]
+        )
+        == 0
+    )
     document = json.loads((tmp_path / "p.json").read_text())
     np.testing.assert_allclose(document["coefficients"], COEFFICIENTS, atol=1e-12)
     assert document["quadrature"].startswith("band-limited")
@@ -87,7 +92,25 @@ def test_bake_zh_writes_the_band_factor_texture(tmp_path):
     np.testing.assert_allclose(image * DATA_LAMBERT_ZH[:, None, None], bake_zh("dEon2007", 64), rtol=1e-6)
     sidecar = json.loads((tmp_path / "zh.exr.json").read_text())
     assert sidecar["zh_method"] == "sphere"
-    assert main(["bake", "zh", "--size", "8", "--method", "seed-mc", "--samples", "500", "--format", "json", "-o", str(tmp_path / "mc")]) == 0
+    assert (
+        main(
+            [
+                "bake",
+                "zh",
+                "--size",
+                "8",
+                "--method",
+                "seed-mc",
+                "--samples",
+                "500",
+                "--format",
+                "json",
+                "-o",
+                str(tmp_path / "mc"),
+            ]
+        )
+        == 0
+    )
     assert json.loads((tmp_path / "mc.json").read_text())["seed_mc_samples"] == 500
 
 

@@ -20,7 +20,9 @@ def _sphere_rule(n_theta=64, n_phi=128):
     z, wz = np.polynomial.legendre.leggauss(n_theta)
     phi = 2 * np.pi * (np.arange(n_phi) + 0.5) / n_phi
     r = np.sqrt(1 - z**2)
-    d = np.stack([r[:, None] * np.cos(phi), r[:, None] * np.sin(phi), np.broadcast_to(z[:, None], (n_theta, n_phi))], -1)
+    d = np.stack(
+        [r[:, None] * np.cos(phi), r[:, None] * np.sin(phi), np.broadcast_to(z[:, None], (n_theta, n_phi))], -1
+    )
     return d.reshape(-1, 3), (wz[:, None] * np.full(n_phi, 2 * np.pi / n_phi)).reshape(-1)
 
 
@@ -79,7 +81,9 @@ def test_windows_remove_the_ripple(window, factors, peak, terminator, lowest):
 def test_zonal_irradiance_with_lambert_zh_is_lambert():
     sh = np.random.default_rng(2).normal(size=(9, 3))
     n = np.random.default_rng(3).normal(size=(7, 3))
-    np.testing.assert_allclose(sh_irradiance_zonal(sh, n, np.repeat(DATA_LAMBERT_ZH[:, None], 3, 1)), sh_irradiance(sh, n), rtol=1e-13)
+    np.testing.assert_allclose(
+        sh_irradiance_zonal(sh, n, np.repeat(DATA_LAMBERT_ZH[:, None], 3, 1)), sh_irradiance(sh, n), rtol=1e-13
+    )
 
 
 def test_zonal_irradiance_per_normal_broadcasts():

@@ -43,7 +43,9 @@ def test_cone_light_matches_a_rendered_equirect():
     projected = sh_project(env)
     analytic = sh_cone_light(direction, [1.0, 2.0, 3.0], half_angle=alpha)
     np.testing.assert_allclose(projected, analytic, atol=3e-3)  # texel staircase at the cone's edge
-    assert (env[..., 0] * equirect_solid_angles(h, 2 * h)).sum() == pytest.approx(2 * np.pi * (1 - np.cos(alpha)), rel=5e-3)
+    assert (env[..., 0] * equirect_solid_angles(h, 2 * h)).sum() == pytest.approx(
+        2 * np.pi * (1 - np.cos(alpha)), rel=5e-3
+    )
 
 
 def test_sphere_light_geometry():

@@ -50,7 +50,9 @@ def test_cubemap_faces_follow_opengl_table():
     # face centres, OpenGL order +X, -X, +Y, -Y, +Z, -Z
     centres = d.mean(axis=(1, 2))
     centres /= np.linalg.norm(centres, axis=-1, keepdims=True)
-    np.testing.assert_allclose(centres, [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], atol=1e-12)
+    np.testing.assert_allclose(
+        centres, [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], atol=1e-12
+    )
     # +X face: s grows towards -Z, t grows towards -Y (OpenGL 4.6 table 8.19)
     assert d[0, 0, 1, 2] < d[0, 0, 0, 2] and d[0, 1, 0, 1] < d[0, 0, 0, 1]
     # +Y face: s grows towards +X, t towards +Z
@@ -127,11 +129,11 @@ def test_bright_regions_land_on_the_documented_axes():
     top[:4] = 1.0  # rows at the top: +Y
     assert sh_project(top)[1, 0] > 0.1 and abs(sh_project(top)[2, 0]) < 1e-12
     centre = np.zeros((h, 2 * h, 3))
-    centre[h // 2 - 2:h // 2 + 2, h - 2:h + 2] = 1.0  # image centre: -Z
+    centre[h // 2 - 2 : h // 2 + 2, h - 2 : h + 2] = 1.0  # image centre: -Z
     sh = sh_project(centre)
     assert sh[2, 0] < 0 and abs(sh[3, 0]) < 1e-12 and abs(sh[1, 0]) < 1e-12
     right = np.zeros((h, 2 * h, 3))
-    right[h // 2 - 2:h // 2 + 2, 3 * h // 2 - 2:3 * h // 2 + 2] = 1.0  # u = 0.75: +X
+    right[h // 2 - 2 : h // 2 + 2, 3 * h // 2 - 2 : 3 * h // 2 + 2] = 1.0  # u = 0.75: +X
     assert sh_project(right)[3, 0] > 0
     cube = np.zeros((6, 8, 8, 3))
     cube[0] = 1.0  # +X face

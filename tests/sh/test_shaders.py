@@ -84,7 +84,18 @@ float4 main(float3 n : NORMAL) : SV_Target {
 """
     (tmp_path / "probe.hlsl").write_text(HLSL + main)
     result = subprocess.run(
-        [_validator(), "-D", "-V", "-e", "main", "-S", "frag", str(tmp_path / "probe.hlsl"), "-o", str(tmp_path / "probe.spv")],
+        [
+            _validator(),
+            "-D",
+            "-V",
+            "-e",
+            "main",
+            "-S",
+            "frag",
+            str(tmp_path / "probe.hlsl"),
+            "-o",
+            str(tmp_path / "probe.spv"),
+        ],
         capture_output=True,
         text=True,
     )

@@ -24,13 +24,13 @@ References
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 import numba
 import numpy as np
 
 
-@lru_cache(maxsize=None)
+@cache
 def gauss_legendre_unit(order: int, cosine_substitution: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """Gauss-Legendre nodes and weights on [0, 1], shape (order,) each.
 
@@ -48,7 +48,7 @@ def gauss_legendre_unit(order: int, cosine_substitution: bool = False) -> tuple[
     return s, w
 
 
-@lru_cache(maxsize=None)
+@cache
 def chebyshev_matrices(order: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Chebyshev points of the first kind (n,), and the matrices mapping samples there to the
     Chebyshev coefficients of the interpolant (n, n) and of its antiderivative that vanishes at
@@ -149,11 +149,8 @@ class ChebyshevCumulative:
             which = np.zeros(y.shape, dtype=np.int64)
         else:
             which = np.broadcast_to(np.arange(self.scale.size).reshape((-1,) + (1,) * (y.ndim - 1)), y.shape)
-        values = _read_chebyshev(
-            self.coefficients, self.offsets, which.reshape(-1), panel.reshape(-1), t.reshape(-1)
-        )
+        values = _read_chebyshev(self.coefficients, self.offsets, which.reshape(-1), panel.reshape(-1), t.reshape(-1))
         return values.reshape(y.shape + (self.offsets.shape[-1],))
-
 
     def interpolate(self, y) -> np.ndarray:
         """The interpolant of g itself at ``y`` (clamped to the panels' range), shape y.shape + (F,).

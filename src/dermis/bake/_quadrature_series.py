@@ -60,7 +60,7 @@ def _bessel_ratio_table(k, count, order_offset, headroom):
     ratio = np.zeros(size)
     table = np.empty((count + 1, size))
     for n in range(count + headroom, 0, -1):
-        scale = (n + order_offset)
+        scale = n + order_offset
         for p in range(size):
             ratio[p] = 1.0 / (scale * inverse[p] + ratio[p])
         if n <= count:

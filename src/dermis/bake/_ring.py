@@ -119,7 +119,13 @@ def ring_general(kernel, support_mm: float, radius_mm: np.ndarray, theta: np.nda
     order = np.argsort(flat_ends, kind="stable")
     points, _, matrix = chebyshev_matrices(_ORDER)
     sorted_at, total = _ring_moments(
-        kernel_table.interpolant[0], kernel_table.breaks, radius_mm, x_max, _PATTERN, points, matrix,
+        kernel_table.interpolant[0],
+        kernel_table.breaks,
+        radius_mm,
+        x_max,
+        _PATTERN,
+        points,
+        matrix,
         np.ascontiguousarray(flat_ends[order]),
     )
     moments_at = np.empty_like(sorted_at)
@@ -183,7 +189,9 @@ def _ring_moments(kernel_series, kernel_breaks, radius, x_max, pattern, points, 
             for j in range(order):
                 chord = min(max(2.0 * radius[r] * node_half_sine[p, j], kernel_breaks[0]), kernel_breaks[-1])
                 k = min(max(np.searchsorted(kernel_breaks, chord, side="right") - 1, 0), kernel_panels - 1)
-                t = (chord - 0.5 * (kernel_breaks[k] + kernel_breaks[k + 1])) / (0.5 * (kernel_breaks[k + 1] - kernel_breaks[k]))
+                t = (chord - 0.5 * (kernel_breaks[k] + kernel_breaks[k + 1])) / (
+                    0.5 * (kernel_breaks[k + 1] - kernel_breaks[k])
+                )
                 t = min(max(t, -1.0), 1.0)
                 chebyshev[0], chebyshev[1] = 1.0, t
                 for i in range(2, kernel_terms):

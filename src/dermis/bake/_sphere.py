@@ -270,5 +270,3 @@ def sphere_window_lobes(k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     jacobian = np.sqrt(2.0 / k) / np.sqrt(1.0 - nodes * nodes / (2.0 * k))
     ring_weight = (k / sphere_lobe_mass(k)) * jacobian * weights * np.cos(psi) ** 2 * i0e(ring_k)
     return ring_k, ring_weight
-
-

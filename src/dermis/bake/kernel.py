@@ -99,16 +99,13 @@ def _sample_count(samples, low: int, high: int, what: str) -> int:
 
 
 def _kernel_samples(samples) -> int:
-    samples = _sample_count(
-        samples, CONSTANT_KERNEL_MIN_SAMPLES, CONSTANT_KERNEL_MAX_SAMPLES, "kernel sample count"
-    )
+    samples = _sample_count(samples, CONSTANT_KERNEL_MIN_SAMPLES, CONSTANT_KERNEL_MAX_SAMPLES, "kernel sample count")
     if samples % 2 == 0:
         raise DermisError(
             f"kernel sample count must be odd so that one tap sits at offset 0, got {samples}; "
             f"use {samples - 1} or {samples + 1}"
         )
     return samples
-
 
 
 def _strength(strength) -> np.ndarray:
@@ -193,7 +190,7 @@ def separable_profile_Jimenez2015(x, falloff=CONSTANT_SEPARABLE_SSS_FALLOFF) -> 
     falloff = _falloff(falloff)
     scaled = np.asarray(x, dtype=np.float64)[..., None] / (CONSTANT_FALLOFF_EPSILON + falloff)  # (..., 3)
     variances = DATA_JIMENEZ2015_VARIANCES
-    lobes = np.exp(-scaled[..., None] ** 2 / (2.0 * variances)) / (2.0 * np.pi * variances)  # (..., 3, k)
+    lobes = np.exp(-(scaled[..., None] ** 2) / (2.0 * variances)) / (2.0 * np.pi * variances)  # (..., 3, k)
     return lobes @ DATA_JIMENEZ2015_WEIGHTS
 
 
@@ -300,9 +297,7 @@ def _cell_integrals(profile_: Profile, edges: np.ndarray) -> np.ndarray:
     return np.concatenate([first_mass[None, :], panel], axis=0)
 
 
-def kernel_from_profile(
-    profile_, samples: int, radius_mm: float | None = None, strength=(1.0, 1.0, 1.0)
-) -> np.ndarray:
+def kernel_from_profile(profile_, samples: int, radius_mm: float | None = None, strength=(1.0, 1.0, 1.0)) -> np.ndarray:
     """A separable kernel for any diffusion profile: the reference's tap layout, offsets in mm.
 
     Parameters

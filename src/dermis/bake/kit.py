@@ -16,9 +16,9 @@ the same description.
 from __future__ import annotations
 
 import textwrap
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 
@@ -104,7 +104,11 @@ def preintegrated_metadata(profile_, width: int, height: int, geometry: str, kap
         "axes": [
             texture_axis("n_dot_l", "1", 1.0 / width - 1.0, 1.0 - 1.0 / width, width, along="u"),
             texture_axis(
-                "curvature", "1/mm", 0.5 * kappa_max / height, kappa_max * (1.0 - 0.5 / height), height,
+                "curvature",
+                "1/mm",
+                0.5 * kappa_max / height,
+                kappa_max * (1.0 - 0.5 / height),
+                height,
                 along="v",
             ),
         ],
@@ -135,15 +139,18 @@ def penumbra_metadata(profile_, width: int, height: int, max_inverse_width: floa
         FaceWorks' slope multiplier of the sharpened penumbra.
     """
     return {
-        "texture": "pre-integrated penumbra S(p, 1/w): the scattered shadow edge "
-        "(Penner 2011, FaceWorks sharpening)",
+        "texture": "pre-integrated penumbra S(p, 1/w): the scattered shadow edge (Penner 2011, FaceWorks sharpening)",
         "max_inverse_width_per_mm": float(max_inverse_width),
         "sharpening": float(sharpening),
         "axes": [
             texture_axis("penumbra_position", "1", 0.5 / width, 1.0 - 0.5 / width, width, along="u"),
             texture_axis(
-                "inverse_penumbra_width", "1/mm", 0.5 * max_inverse_width / height,
-                max_inverse_width * (1.0 - 0.5 / height), height, along="v",
+                "inverse_penumbra_width",
+                "1/mm",
+                0.5 * max_inverse_width / height,
+                max_inverse_width * (1.0 - 0.5 / height),
+                height,
+                along="v",
             ),
         ],
         "lookup": (
@@ -157,12 +164,12 @@ def penumbra_metadata(profile_, width: int, height: int, max_inverse_width: floa
 def transmittance_metadata(profile_, size: int, max_thickness_mm: float) -> dict:
     """Sidecar entries of a 1-D transmittance LUT (:func:`dermis.bake.transmittance.bake_transmittance`)."""
     return {
-        "texture": "transmittance T(thickness) through a slab of skin "
-        "(Jimenez 2010 / Christensen & Burley 2015)",
+        "texture": "transmittance T(thickness) through a slab of skin (Jimenez 2010 / Christensen & Burley 2015)",
         "max_thickness_mm": float(max_thickness_mm),
         "axes": [
-            texture_axis("thickness", "mm", 0.5 * max_thickness_mm / size,
-                         max_thickness_mm * (1.0 - 0.5 / size), size, along="u"),
+            texture_axis(
+                "thickness", "mm", 0.5 * max_thickness_mm / size, max_thickness_mm * (1.0 - 0.5 / size), size, along="u"
+            ),
         ],
         "lookup": "u = thickness_mm / max_thickness_mm (clamped), v = 0.5; RGB = T, linear",
         "profile": profile_,
@@ -330,8 +337,12 @@ def _bake_jimenez_kernels(kit: Kit):
             "strength": list(CONSTANT_SEPARABLE_SSS_STRENGTH),
             "falloff": list(CONSTANT_SEPARABLE_SSS_FALLOFF),
         }
-        kit.write(f"kernel_jimenez2015_{samples}", kernel, ["json", "glsl", "hlsl"],
-                  kernel_metadata(kernel, "Jimenez2015", parameters))
+        kit.write(
+            f"kernel_jimenez2015_{samples}",
+            kernel,
+            ["json", "glsl", "hlsl"],
+            kernel_metadata(kernel, "Jimenez2015", parameters),
+        )
 
 
 def _bake_profile_kernels(kit: Kit):
@@ -339,24 +350,37 @@ def _bake_profile_kernels(kit: Kit):
         kernel = kernel_from_profile(kit.profile, samples)
         radius = float(np.max(np.abs(kernel[:, 3])))
         parameters = {"profile": kit.profile, "radius_mm": radius, "strength": [1.0, 1.0, 1.0]}
-        kit.write(f"kernel_profile_{samples}", kernel, ["json", "glsl", "hlsl"],
-                  kernel_metadata(kernel, "profile 1-D marginal", parameters))
+        kit.write(
+            f"kernel_profile_{samples}",
+            kernel,
+            ["json", "glsl", "hlsl"],
+            kernel_metadata(kernel, "profile 1-D marginal", parameters),
+        )
 
 
 def _bake_disks(kit: Kit):
     for count in KIT_DISK_SAMPLES:
         samples = burley_disk_samples(kit.profile, count)
-        kit.write(f"burley_disk_{count}", samples, ["json", "glsl", "hlsl"],
-                  disk_metadata(kit.profile, count, "samples"))
+        kit.write(
+            f"burley_disk_{count}", samples, ["json", "glsl", "hlsl"], disk_metadata(kit.profile, count, "samples")
+        )
         weights = burley_disk_weights(kit.profile, samples)
-        kit.write(f"burley_disk_{count}_weights", weights, ["json", "glsl", "hlsl"],
-                  disk_metadata(kit.profile, count, "weights"))
+        kit.write(
+            f"burley_disk_{count}_weights",
+            weights,
+            ["json", "glsl", "hlsl"],
+            disk_metadata(kit.profile, count, "weights"),
+        )
 
 
 def _bake_zh(kit: Kit):
     lut = bake_zh(kit.profile, kit.height, kappa_max=kit.kappa_max)
-    kit.write("skin_zh", zh_texture_image(lut), ["exr-half", "png16", "ktx2-half", "dds-half"],
-              zh_lut_metadata(kit.profile, kit.height, kit.kappa_max))
+    kit.write(
+        "skin_zh",
+        zh_texture_image(lut),
+        ["exr-half", "png16", "ktx2-half", "dds-half"],
+        zh_lut_metadata(kit.profile, kit.height, kit.kappa_max),
+    )
 
 
 def _bake_profile_file(kit: Kit):
@@ -500,7 +524,9 @@ def _bake_shaders(kit: Kit):
         kit.written.append(atomic_write_text(folder / f"{stem}.glsl", glsl))
         hlsl = assemble_hlsl(f"{stem}.hlsl", defines=defines)
         kit.written.append(atomic_write_text(folder / "hlsl" / f"{stem}.hlsl", hlsl))
-    kit.written.append(atomic_write_text(folder / "post_sss_separable.frag", assemble("post_sss_separable.frag", target="330")))
+    kit.written.append(
+        atomic_write_text(folder / "post_sss_separable.frag", assemble("post_sss_separable.frag", target="330"))
+    )
 
 
 def _readme_shaders(kit: Kit) -> str:

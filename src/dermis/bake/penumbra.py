@@ -86,7 +86,9 @@ def sharpened_penumbra(t, sharpening: float = CONSTANT_FACEWORKS_SHARPENING) -> 
     return x * x * (3.0 - 2.0 * x)
 
 
-def evaluate_penumbra(profile, position, inverse_width, sharpening: float = CONSTANT_FACEWORKS_SHARPENING) -> np.ndarray:
+def evaluate_penumbra(
+    profile, position, inverse_width, sharpening: float = CONSTANT_FACEWORKS_SHARPENING
+) -> np.ndarray:
     """S(p, 1/w) at arbitrary points.
 
     Parameters
@@ -204,4 +206,3 @@ def bake_penumbra(
     # S is non-decreasing in p; make the texture exactly so against the ~1e-14 rounding of the tails.
     np.maximum.accumulate(table, axis=1, out=table)
     return np.ascontiguousarray(table, dtype=np.float32)
-

@@ -112,8 +112,6 @@ def _check_geometry(geometry) -> str:
     return geometry
 
 
-
-
 def _ring_kernel(profile_: Profile, scale: float = 1.0):
     if scale == 1.0:
         return profile_.line_integrated
@@ -188,8 +186,14 @@ def _gaussian_grid(geometry: str, variances, weights, width: int, radius: np.nda
         table = (mixed[start:stop].reshape(count * 3, -1) @ basis_t).reshape(count, 3, mu.size)
         members = slice(*np.searchsorted(row, [start, stop]))
         accumulate_windows(
-            table, mu, b_half_sine, row[members] - start, np.zeros_like(row[members]), lobe_hi[members],
-            lobe_constants_[members], lobe_weight_[members],
+            table,
+            mu,
+            b_half_sine,
+            row[members] - start,
+            np.zeros_like(row[members]),
+            lobe_hi[members],
+            lobe_constants_[members],
+            lobe_weight_[members],
         )
         _finish_rows(table, odd_slope[start:stop], mu, out[start:stop])
 
@@ -229,8 +233,14 @@ def _gaussian_points(geometry: str, variances, weights, mu: np.ndarray, radius: 
     inside = np.any(window_weight > 0.0, axis=-1) & (np.abs(b_half_sine)[:, None] < window_half_sine(window_k))
     point, lobe = np.nonzero(inside)
     accumulate_windows(
-        result, mu, b_half_sine, np.zeros_like(point), point, point + 1,
-        lobe_constants(window_k[point, lobe]), window_weight[point, lobe],
+        result,
+        mu,
+        b_half_sine,
+        np.zeros_like(point),
+        point,
+        point + 1,
+        lobe_constants(window_k[point, lobe]),
+        window_weight[point, lobe],
     )
     return result[0].T
 
@@ -249,17 +259,23 @@ def _gaussian_rows(geometry: str, variances, weights, mu: np.ndarray, radius: np
     out = np.empty((radius.size, mu.size, 3))
     rows_per_chunk = max(1, _TEXELS_PER_CHUNK // max(mu.size, 1))
     for start in range(0, radius.size, rows_per_chunk):
-        radii = radius[start:start + rows_per_chunk]
+        radii = radius[start : start + rows_per_chunk]
         mixed, window_k, window_weight = _gaussian_lobes(geometry, variances, weights, radii)
         table = (mixed.reshape(radii.size * 3, -1) @ basis_t).reshape(radii.size, 3, mu.size)
         row, lobe = np.nonzero(np.any(window_weight > 0.0, axis=-1))
         lobe_k = window_k[row, lobe]
         lobe_hi = np.searchsorted(np.abs(sine_sorted), window_half_sine(lobe_k), side="left")
         accumulate_windows(
-            table, mu_sorted, sine_sorted, row, np.zeros_like(row), lobe_hi,
-            lobe_constants(lobe_k), window_weight[row, lobe],
+            table,
+            mu_sorted,
+            sine_sorted,
+            row,
+            np.zeros_like(row),
+            lobe_hi,
+            lobe_constants(lobe_k),
+            window_weight[row, lobe],
         )
-        out[start:start + radii.size, order] = table.transpose(0, 2, 1)
+        out[start : start + radii.size, order] = table.transpose(0, 2, 1)
     return out
 
 
@@ -288,7 +304,7 @@ def _general_rows(profile_: Profile, geometry: str, mu: np.ndarray, curvature: n
     radius = np.minimum(1.0 / curvature[curved], _RADIUS_CAP_MM)
     rows_per_chunk = max(1, _QUERIES_PER_CHUNK // max(mu.size, 1))
     for start in range(0, curved.size, rows_per_chunk):
-        rows, radii = curved[start:start + rows_per_chunk], radius[start:start + rows_per_chunk]
+        rows, radii = curved[start : start + rows_per_chunk], radius[start : start + rows_per_chunk]
         if geometry == "sphere":
             values[rows], first_moment[rows] = sphere_general(profile_.reflectance, support, radii, theta)
         else:
@@ -405,7 +421,7 @@ def evaluate_preintegrated(profile, n_dot_l, curvature, geometry: str = "ring") 
         variances, weights = profile_.gaussians
         curved = np.flatnonzero(flat_kappa > 0.0)
         for start in range(0, curved.size, _QUERIES_PER_CHUNK):
-            members = curved[start:start + _QUERIES_PER_CHUNK]
+            members = curved[start : start + _QUERIES_PER_CHUNK]
             result[members] = _gaussian_points(base, variances, weights, flat_mu[members], 1.0 / flat_kappa[members])
         flat = flat_kappa == 0.0
         result[flat] = np.maximum(flat_mu[flat], 0.0)[:, None]

@@ -383,7 +383,9 @@ def _sample_moments(table, theta, step):
 
 
 # ----------------------------------------------------------------------------------- public
-def zh_transfer(profile, curvature, method: str = "sphere", samples: int = CONSTANT_SEED_MC_SAMPLES, seed: int = 0) -> np.ndarray:
+def zh_transfer(
+    profile, curvature, method: str = "sphere", samples: int = CONSTANT_SEED_MC_SAMPLES, seed: int = 0
+) -> np.ndarray:
     """ZH coefficients of the skin's diffuse transfer at given curvatures.
 
     Parameters
@@ -408,8 +410,6 @@ def zh_transfer(profile, curvature, method: str = "sphere", samples: int = CONST
     if method == "ring":
         return zh_ring(profile, curvature)
     return zh_seed_mc(profile, curvature, samples, seed)
-
-
 
 
 def lut_curvatures(width: int, kappa_max: float = 0.5) -> np.ndarray:
@@ -499,7 +499,14 @@ def zh_texture_image(lut) -> np.ndarray:
     return (lut / DATA_LAMBERT_ZH[:, None, None]).astype(np.float32)
 
 
-def zh_lut_metadata(profile, width: int, kappa_max: float, method: str = "sphere", samples: int = CONSTANT_SEED_MC_SAMPLES, seed: int = 0) -> dict:
+def zh_lut_metadata(
+    profile,
+    width: int,
+    kappa_max: float,
+    method: str = "sphere",
+    samples: int = CONSTANT_SEED_MC_SAMPLES,
+    seed: int = 0,
+) -> dict:
     """Sidecar entries describing a ZH LUT texture (:func:`zh_texture_image`), for ``dermis.io``."""
     from dermis.io import texture_axis
 
@@ -520,7 +527,9 @@ def zh_lut_metadata(profile, width: int, kappa_max: float, method: str = "sphere
             "(2,1)=xz, (2,2)=x^2-y^2, no Condon-Shortley phase"
         ),
         "axes": [
-            texture_axis("curvature", "1/mm", kappa_max * 0.5 / width, kappa_max * (width - 0.5) / width, width, along="u"),
+            texture_axis(
+                "curvature", "1/mm", kappa_max * 0.5 / width, kappa_max * (width - 0.5) / width, width, along="u"
+            ),
             texture_axis("band", "1", 0.0, 2.0, 3, along="v"),
         ],
         "profile": _as_profile(profile),
@@ -530,7 +539,17 @@ def zh_lut_metadata(profile, width: int, kappa_max: float, method: str = "sphere
     return meta
 
 
-def write_zh_lut(path, lut, profile, kappa_max: float = 0.5, method: str = "sphere", *, format=None, samples: int = CONSTANT_SEED_MC_SAMPLES, seed: int = 0):
+def write_zh_lut(
+    path,
+    lut,
+    profile,
+    kappa_max: float = 0.5,
+    method: str = "sphere",
+    *,
+    format=None,
+    samples: int = CONSTANT_SEED_MC_SAMPLES,
+    seed: int = 0,
+):
     """Write a ZH LUT from :func:`bake_zh` in any ``dermis.io`` output format, with its sidecar.
 
     The texels hold z_l / z_l(Lambert), row l = band l (see the module notes): a width x 3 RGB

@@ -152,35 +152,57 @@ def report(path: Path) -> None:
 def profile_option(default: str | None = "dEon2007"):
     """``--profile NAME|FILE``: a registered profile or a profile JSON file."""
     return click.option(
-        "--profile", "profile_name", default=default, show_default=default is not None, metavar="NAME|FILE",
+        "--profile",
+        "profile_name",
+        default=default,
+        show_default=default is not None,
+        metavar="NAME|FILE",
         help="Diffusion profile: a registered name (dermis profile list) or a profile .json file.",
     )
 
 
 def size_option(default: str = "256x256"):
     """``--size WxH`` in texels."""
-    return click.option("--size", default=default, show_default=True, metavar="WxH",
-                        help=f"Texture size in texels, each side 1..{MAXIMUM_SIZE}.")
+    return click.option(
+        "--size",
+        default=default,
+        show_default=True,
+        metavar="WxH",
+        help=f"Texture size in texels, each side 1..{MAXIMUM_SIZE}.",
+    )
 
 
 def format_option(func):
     """``--format``: one of :data:`dermis.io.CLI_FORMATS`; by default from the suffix of ``-o``."""
     return click.option(
-        "--format", "format_name", type=click.Choice(CLI_FORMATS, case_sensitive=False), default=None,
+        "--format",
+        "format_name",
+        type=click.Choice(CLI_FORMATS, case_sensitive=False),
+        default=None,
         help="Output format; by default from the suffix of -o (exr = float, ktx2/dds = half).",
     )(func)
 
 
 def output_option(func):
     """``-o/--output PATH`` (required)."""
-    return click.option("-o", "--output", required=True, type=click.Path(dir_okay=False, path_type=Path),
-                        help="File to write; a sidecar <file>.json is written next to textures.")(func)
+    return click.option(
+        "-o",
+        "--output",
+        required=True,
+        type=click.Path(dir_okay=False, path_type=Path),
+        help="File to write; a sidecar <file>.json is written next to textures.",
+    )(func)
 
 
 def kappa_max_option(func):
     """``--kappa-max K`` in 1/mm."""
-    return click.option("--kappa-max", type=float, default=0.5, show_default=True,
-                        help="Curvature (1/mm) at the far edge of the last row; 0.5 means r >= 2 mm.")(func)
+    return click.option(
+        "--kappa-max",
+        type=float,
+        default=0.5,
+        show_default=True,
+        help="Curvature (1/mm) at the far edge of the last row; 0.5 means r >= 2 mm.",
+    )(func)
 
 
 # --------------------------------------------------------------------------------------- commands
@@ -196,9 +218,14 @@ def command() -> None:
 @command.command("preintegrated")
 @profile_option()
 @size_option()
-@click.option("--geometry", type=click.Choice(GEOMETRIES), default="ring", show_default=True,
-              help="ring (Penner, exact for a cylinder), sphere, penner-book (the printed variant), "
-                   "ue4 (one grey channel for UE4's Preintegrated Skin).")
+@click.option(
+    "--geometry",
+    type=click.Choice(GEOMETRIES),
+    default="ring",
+    show_default=True,
+    help="ring (Penner, exact for a cylinder), sphere, penner-book (the printed variant), "
+    "ue4 (one grey channel for UE4's Preintegrated Skin).",
+)
 @kappa_max_option
 @format_option
 @output_option
@@ -221,10 +248,20 @@ def preintegrated(profile_name, size, geometry, kappa_max, format_name, output) 
 @command.command("penumbra")
 @profile_option()
 @size_option()
-@click.option("--max-inverse-width", type=float, default=2.0, show_default=True,
-              help="1/w (1/mm) at the far edge of the last row; 2 means penumbras down to 0.5 mm.")
-@click.option("--sharpening", type=float, default=10.0, show_default=True,
-              help="Slope multiplier of FaceWorks' sharpened penumbra, 1..1000 (1 keeps the filter's ramp).")
+@click.option(
+    "--max-inverse-width",
+    type=float,
+    default=2.0,
+    show_default=True,
+    help="1/w (1/mm) at the far edge of the last row; 2 means penumbras down to 0.5 mm.",
+)
+@click.option(
+    "--sharpening",
+    type=float,
+    default=10.0,
+    show_default=True,
+    help="Slope multiplier of FaceWorks' sharpened penumbra, 1..1000 (1 keeps the filter's ramp).",
+)
 @format_option
 @output_option
 def penumbra(profile_name, size, max_inverse_width, sharpening, format_name, output) -> None:
@@ -244,8 +281,13 @@ def penumbra(profile_name, size, max_inverse_width, sharpening, format_name, out
 @command.command("transmittance")
 @profile_option()
 @size_option(default="256x1")
-@click.option("--max-thickness-mm", type=float, default=8.15, show_default=True,
-              help="Thickness (mm) at the far edge of the last texel.")
+@click.option(
+    "--max-thickness-mm",
+    type=float,
+    default=8.15,
+    show_default=True,
+    help="Thickness (mm) at the far edge of the last texel.",
+)
 @format_option
 @output_option
 def transmittance(profile_name, size, max_thickness_mm, format_name, output) -> None:
@@ -264,15 +306,32 @@ def transmittance(profile_name, size, max_thickness_mm, format_name, output) -> 
 
 @command.command("kernel")
 @profile_option(default=None)
-@click.option("--samples", type=int, default=17, show_default=True,
-              help="Number of taps: odd, 3..255 (SeparableSSS.h ships 11, 17, 25).")
-@click.option("--strength", default=None, metavar="R,G,B",
-              help="Share of each channel that is blurred, 0..1 [default: 0.48,0.41,0.28 for the "
-                   "Jimenez kernel, 1 for a profile's kernel].")
-@click.option("--falloff", default=None, metavar="R,G,B",
-              help="Per-channel width of the Jimenez kernel, > 0 [default: 1,0.37,0.3]; not with --profile.")
-@click.option("--radius-mm", type=float, default=None,
-              help="Offset of the outermost taps of a profile's kernel, mm [default: 99% of its energy].")
+@click.option(
+    "--samples",
+    type=int,
+    default=17,
+    show_default=True,
+    help="Number of taps: odd, 3..255 (SeparableSSS.h ships 11, 17, 25).",
+)
+@click.option(
+    "--strength",
+    default=None,
+    metavar="R,G,B",
+    help="Share of each channel that is blurred, 0..1 [default: 0.48,0.41,0.28 for the "
+    "Jimenez kernel, 1 for a profile's kernel].",
+)
+@click.option(
+    "--falloff",
+    default=None,
+    metavar="R,G,B",
+    help="Per-channel width of the Jimenez kernel, > 0 [default: 1,0.37,0.3]; not with --profile.",
+)
+@click.option(
+    "--radius-mm",
+    type=float,
+    default=None,
+    help="Offset of the outermost taps of a profile's kernel, mm [default: 99% of its energy].",
+)
 @format_option
 @output_option
 def kernel(profile_name, samples, strength, falloff, radius_mm, format_name, output) -> None:
@@ -293,7 +352,9 @@ def kernel(profile_name, samples, strength, falloff, radius_mm, format_name, out
     if profile_name is None:
         if radius_mm is not None:
             raise DermisError("--radius-mm applies to a profile's kernel; add --profile or drop it")
-        strength_rgb = parse_triple(strength, "--strength", broadcast=True) if strength else CONSTANT_SEPARABLE_SSS_STRENGTH
+        strength_rgb = (
+            parse_triple(strength, "--strength", broadcast=True) if strength else CONSTANT_SEPARABLE_SSS_STRENGTH
+        )
         falloff_rgb = parse_triple(falloff, "--falloff", broadcast=True) if falloff else CONSTANT_SEPARABLE_SSS_FALLOFF
         result = bake_kernel(samples, strength=strength_rgb, falloff=falloff_rgb)
         parameters = {"strength": list(strength_rgb), "falloff": list(falloff_rgb)}
@@ -307,8 +368,9 @@ def kernel(profile_name, samples, strength, falloff, radius_mm, format_name, out
         strength_rgb = parse_triple(strength, "--strength", broadcast=True) if strength else (1.0, 1.0, 1.0)
         result = kernel_from_profile(profile_, samples, radius_mm=radius_mm, strength=strength_rgb)
         radius = float(abs(result[:, 3]).max())
-        meta = kernel_metadata(result, "profile 1-D marginal",
-                               {"profile": profile_, "radius_mm": radius, "strength": list(strength_rgb)})
+        meta = kernel_metadata(
+            result, "profile 1-D marginal", {"profile": profile_, "radius_mm": radius, "strength": list(strength_rgb)}
+        )
     report(write_baked(path, fmt, result, meta))
 
 
@@ -316,8 +378,13 @@ def kernel(profile_name, samples, strength, falloff, radius_mm, format_name, out
 @profile_option()
 @size_option()
 @kappa_max_option
-@click.option("-o", "--output", required=True, type=click.Path(file_okay=False, path_type=Path),
-              help="Folder to write the kit into (created if missing).")
+@click.option(
+    "-o",
+    "--output",
+    required=True,
+    type=click.Path(file_okay=False, path_type=Path),
+    help="Folder to write the kit into (created if missing).",
+)
 def kit(profile_name, size, kappa_max, output) -> None:
     """Everything for one profile in one folder: LUTs, kernels, disk samples, README.txt."""
     from dermis.bake.kit import bake_kit
@@ -333,13 +400,26 @@ def kit(profile_name, size, kappa_max, output) -> None:
 
 @command.command("zh")
 @profile_option()
-@click.option("--method", type=click.Choice(("sphere", "ring", "seed-mc")), default="sphere", show_default=True,
-              help="sphere (exact band factors, instant), ring (Penner's ring over the whole sphere), "
-                   "seed-mc (the 2017 blog's Monte Carlo over the upper hemisphere, a baseline).")
-@click.option("--size", "width", type=int, default=256, show_default=True,
-              help=f"Curvature texels of the width x 3 LUT, 1..{MAXIMUM_SIZE}.")
+@click.option(
+    "--method",
+    type=click.Choice(("sphere", "ring", "seed-mc")),
+    default="sphere",
+    show_default=True,
+    help="sphere (exact band factors, instant), ring (Penner's ring over the whole sphere), "
+    "seed-mc (the 2017 blog's Monte Carlo over the upper hemisphere, a baseline).",
+)
+@click.option(
+    "--size",
+    "width",
+    type=int,
+    default=256,
+    show_default=True,
+    help=f"Curvature texels of the width x 3 LUT, 1..{MAXIMUM_SIZE}.",
+)
 @kappa_max_option
-@click.option("--samples", type=int, default=30000, show_default=True, help="Monte Carlo samples per texel (seed-mc only).")
+@click.option(
+    "--samples", type=int, default=30000, show_default=True, help="Monte Carlo samples per texel (seed-mc only)."
+)
 @click.option("--seed", type=int, default=0, show_default=True, help="Random seed (seed-mc only).")
 @format_option
 @output_option

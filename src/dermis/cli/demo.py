@@ -10,8 +10,15 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 
 @click.command("demo")
-@click.option("-o", "--out", "out_dir", default="out", show_default=True, type=click.Path(file_okay=False),
-              help="Output folder: report.html, images/ and kit/.")
+@click.option(
+    "-o",
+    "--out",
+    "out_dir",
+    default="out",
+    show_default=True,
+    type=click.Path(file_okay=False),
+    help="Output folder: report.html, images/ and kit/.",
+)
 @click.option("--profile", default="dEon2007", show_default=True, help="Registered profile name or profile file.")
 @click.option("--quick", is_flag=True, help="Small sizes (seconds instead of minutes): the same report, coarser.")
 def command(out_dir: str, profile: str, quick: bool) -> None:
@@ -23,8 +30,14 @@ def command(out_dir: str, profile: str, quick: bool) -> None:
     prepare_output(out_dir, settings)  # bad input fails here, before any progress bar is drawn
     console = Console(stderr=True)
     start = time.perf_counter()
-    with Progress(TextColumn("{task.description:<40}"), BarColumn(), TextColumn("{task.percentage:>5.0f}%"),
-                  TimeElapsedColumn(), console=console, transient=False) as bars:
+    with Progress(
+        TextColumn("{task.description:<40}"),
+        BarColumn(),
+        TextColumn("{task.percentage:>5.0f}%"),
+        TimeElapsedColumn(),
+        console=console,
+        transient=False,
+    ) as bars:
         tasks: dict[str, int] = {}
 
         def progress(step: str, done: float, total: float) -> None:

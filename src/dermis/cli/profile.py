@@ -88,12 +88,28 @@ def show(source: str) -> None:
 
 @command.command(name="fit")
 @click.argument("source")
-@click.option("--gaussians", "-n", "count", type=click.IntRange(1, MAX_GAUSSIANS), default=6,
-              show_default=True, help="Number of Gaussians (shared variances across channels).")
-@click.option("--r-max", type=click.FloatRange(min=0.0, min_open=True), default=None,
-              help="Fit range [0, R_MAX] in mm; default: where all but 1e-3 of the light is inside.")
-@click.option("--output", "-o", type=click.Path(dir_okay=False), required=True,
-              help="Profile JSON file to write (load it back by its path).")
+@click.option(
+    "--gaussians",
+    "-n",
+    "count",
+    type=click.IntRange(1, MAX_GAUSSIANS),
+    default=6,
+    show_default=True,
+    help="Number of Gaussians (shared variances across channels).",
+)
+@click.option(
+    "--r-max",
+    type=click.FloatRange(min=0.0, min_open=True),
+    default=None,
+    help="Fit range [0, R_MAX] in mm; default: where all but 1e-3 of the light is inside.",
+)
+@click.option(
+    "--output",
+    "-o",
+    type=click.Path(dir_okay=False),
+    required=True,
+    help="Profile JSON file to write (load it back by its path).",
+)
 def fit(source: str, count: int, r_max: float | None, output: str) -> None:
     """Fit a non-negative sum of Gaussians to SOURCE and write it as a profile JSON."""
     item = load(source)
@@ -120,10 +136,19 @@ def fit(source: str, count: int, r_max: float | None, output: str) -> None:
 @command.command(name="plot")
 @click.argument("source")
 @click.option("--output", "-o", type=click.Path(dir_okay=False), required=True, help="PNG file to write.")
-@click.option("--fit", "fit_count", type=click.IntRange(1, MAX_GAUSSIANS), default=None,
-              help="Also fit this many Gaussians and draw them dashed.")
-@click.option("--r-max", type=click.FloatRange(min=0.0, min_open=True), default=None,
-              help="Right end of the distance axis, mm; default: 99% of the light inside.")
+@click.option(
+    "--fit",
+    "fit_count",
+    type=click.IntRange(1, MAX_GAUSSIANS),
+    default=None,
+    help="Also fit this many Gaussians and draw them dashed.",
+)
+@click.option(
+    "--r-max",
+    type=click.FloatRange(min=0.0, min_open=True),
+    default=None,
+    help="Right end of the distance axis, mm; default: 99% of the light inside.",
+)
 def plot(source: str, output: str, fit_count: int | None, r_max: float | None) -> None:
     """Plot r R(r) of SOURCE per channel to a PNG (fitted Gaussians dashed with --fit N)."""
     from dermis.io.atomic import atomic_write_bytes

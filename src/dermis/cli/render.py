@@ -27,21 +27,39 @@ def _material(assignments) -> dict:
     return overrides
 
 
-def _scene(scene, exposure, curvature, sss_taps, sss_kernel, sss_width, camera_position, camera_target, fov, light_scale, material):
+def _scene(
+    scene,
+    exposure,
+    curvature,
+    sss_taps,
+    sss_kernel,
+    sss_width,
+    camera_position,
+    camera_target,
+    fov,
+    light_scale,
+    material,
+):
     from dermis.render.scene import load_scene
 
     loaded = load_scene(scene)
     settings = {
         key: value
         for key, value in (
-            ("exposure", exposure), ("curvature", curvature), ("sss_taps", sss_taps), ("sss_kernel", sss_kernel), ("sss_width", sss_width),
+            ("exposure", exposure),
+            ("curvature", curvature),
+            ("sss_taps", sss_taps),
+            ("sss_kernel", sss_kernel),
+            ("sss_width", sss_width),
         )
         if value is not None
     }
     if settings:
         loaded = loaded.with_settings(**settings)
     loaded = loaded.with_camera(
-        position=None if camera_position is None else parse_triple(camera_position, "--camera-position"), target=None if camera_target is None else parse_triple(camera_target, "--camera-target"), fov_y=fov
+        position=None if camera_position is None else parse_triple(camera_position, "--camera-position"),
+        target=None if camera_target is None else parse_triple(camera_target, "--camera-target"),
+        fov_y=fov,
     )
     if light_scale is not None:
         loaded = loaded.with_light_scale(light_scale)
@@ -53,28 +71,63 @@ def _scene(scene, exposure, curvature, sss_taps, sss_kernel, sss_width, camera_p
 def _scene_options(function):
     """Options shared by render and compare."""
     options = [
-        click.option("--translucency", type=click.Choice(["on", "off"]), default="off", show_default=True,
-                     help="Light transmitted through thin parts (shadow-casting lights)."),
-        click.option("--probe", type=click.Choice(PROBE_MODES), default="none", show_default=True,
-                     help="Diffuse from the scene's SH probe: Lambert or skin zonal harmonics."),
+        click.option(
+            "--translucency",
+            type=click.Choice(["on", "off"]),
+            default="off",
+            show_default=True,
+            help="Light transmitted through thin parts (shadow-casting lights).",
+        ),
+        click.option(
+            "--probe",
+            type=click.Choice(PROBE_MODES),
+            default="none",
+            show_default=True,
+            help="Diffuse from the scene's SH probe: Lambert or skin zonal harmonics.",
+        ),
         click.option("--size", default=None, help="N or WIDTHxHEIGHT, pixels [render: 512, compare: 256 per frame]."),
-        click.option("--profile", "profile_name", default="dEon2007", show_default=True,
-                     help="Diffusion profile: registered name or profile .json file."),
-        click.option("--lut-geometry", type=click.Choice(LUT_GEOMETRIES), default="ring", show_default=True,
-                     help="Geometry of the pre-integrated LUT."),
+        click.option(
+            "--profile",
+            "profile_name",
+            default="dEon2007",
+            show_default=True,
+            help="Diffusion profile: registered name or profile .json file.",
+        ),
+        click.option(
+            "--lut-geometry",
+            type=click.Choice(LUT_GEOMETRIES),
+            default="ring",
+            show_default=True,
+            help="Geometry of the pre-integrated LUT.",
+        ),
         click.option("--exposure", type=float, default=None, help="Exposure in EV (overrides the scene)."),
-        click.option("--curvature", type=click.Choice(CURVATURE_SOURCES), default=None,
-                     help="Curvature from smoothed mesh vertices or screen-space derivatives."),
-        click.option("--sss-taps", type=click.Choice([str(t) for t in SSS_TAPS]), default=None, help="Separable SSS taps."),
-        click.option("--sss-kernel", type=click.Choice(SSS_KERNELS), default=None,
-                     help="SSS kernel: the profile's own, or SeparableSSS.h's reference kernel."),
+        click.option(
+            "--curvature",
+            type=click.Choice(CURVATURE_SOURCES),
+            default=None,
+            help="Curvature from smoothed mesh vertices or screen-space derivatives.",
+        ),
+        click.option(
+            "--sss-taps", type=click.Choice([str(t) for t in SSS_TAPS]), default=None, help="Separable SSS taps."
+        ),
+        click.option(
+            "--sss-kernel",
+            type=click.Choice(SSS_KERNELS),
+            default=None,
+            help="SSS kernel: the profile's own, or SeparableSSS.h's reference kernel.",
+        ),
         click.option("--sss-width", type=float, default=None, help="Scale of the SSS kernel (1 = the profile's mm)."),
         click.option("--camera-position", default=None, help="x,y,z in mm."),
         click.option("--camera-target", default=None, help="x,y,z in mm."),
         click.option("--fov", type=float, default=None, help="Vertical field of view, degrees."),
         click.option("--light-scale", type=float, default=None, help="Multiply every light's intensity."),
-        click.option("--set", "material", multiple=True, metavar="NAME=VALUE",
-                     help="Skin material parameter (roughness, specular, subsurface_color, normal_blur, bump_amplitude, bump_frequency)."),
+        click.option(
+            "--set",
+            "material",
+            multiple=True,
+            metavar="NAME=VALUE",
+            help="Skin material parameter (roughness, specular, subsurface_color, normal_blur, bump_amplitude, bump_frequency).",
+        ),
     ]
     for option in reversed(options):
         function = option(function)
@@ -83,9 +136,17 @@ def _scene_options(function):
 
 def _prepare(scene, options, default_size: str):
     loaded = _scene(
-        scene, options["exposure"], options["curvature"], int(options["sss_taps"]) if options["sss_taps"] else None,
-        options["sss_kernel"], options["sss_width"], options["camera_position"], options["camera_target"], options["fov"],
-        options["light_scale"], options["material"],
+        scene,
+        options["exposure"],
+        options["curvature"],
+        int(options["sss_taps"]) if options["sss_taps"] else None,
+        options["sss_kernel"],
+        options["sss_width"],
+        options["camera_position"],
+        options["camera_target"],
+        options["fov"],
+        options["light_scale"],
+        options["material"],
     )
     return loaded, {
         "translucency": options["translucency"] == "on",
@@ -98,10 +159,17 @@ def _prepare(scene, options, default_size: str):
 
 @click.command("render")
 @click.argument("scene")
-@click.option("--mode", type=click.Choice(MODES), default="preintegrated", show_default=True, help="Diffuse shading model.")
+@click.option(
+    "--mode", type=click.Choice(MODES), default="preintegrated", show_default=True, help="Diffuse shading model."
+)
 @_scene_options
-@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
-              help=".exr (linear radiance before tone mapping) or .png (tone-mapped sRGB, 8-bit).")
+@click.option(
+    "-o",
+    "--output",
+    required=True,
+    type=click.Path(dir_okay=False),
+    help=".exr (linear radiance before tone mapping) or .png (tone-mapped sRGB, 8-bit).",
+)
 def command(scene, mode, output, **options):
     """Render SCENE headless: a built-in scene (sphere, ear, probe-sphere), a .toml scene file or
     a .gltf/.glb/.obj mesh. Units: mm."""
@@ -117,14 +185,18 @@ def command(scene, mode, output, **options):
     loaded, keywords = _prepare(scene, options, "512")
     result = render_scene(loaded, mode=mode, **keywords)
     description = f"dermis render {loaded.name} --mode {mode} (linear scene radiance before exposure and tone map)"
-    path = write_frame(result, output, metadata={"texture": description, "profile": resolve_profile(keywords["profile"])})
+    path = write_frame(
+        result, output, metadata={"texture": description, "profile": resolve_profile(keywords["profile"])}
+    )
     height, width, _ = result.linear.shape
     click.echo(f"wrote {path} ({width}x{height}, {mode}, {result.timings['total_cpu_ms']:.0f} ms on {renderer_name()})")
 
 
 @click.command("compare")
 @click.argument("scene")
-@click.option("--modes", default="lambert,preintegrated,ssss", show_default=True, help="Comma-separated modes, in sheet order.")
+@click.option(
+    "--modes", default="lambert,preintegrated,ssss", show_default=True, help="Comma-separated modes, in sheet order."
+)
 @_scene_options
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False), help="Sheet .png.")
 def compare_command(scene, modes, output, **options):

@@ -27,11 +27,20 @@ def command() -> None:
 
 @command.command("project")
 @click.argument("envmap", type=click.Path(dir_okay=False, path_type=Path))
-@click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), default=None,
-              help="JSON file for the coefficients (with the basis and axes written into it).")
-@click.option("--quadrature", type=click.Choice(("solid-angle", "band-limited")), default="solid-angle",
-              show_default=True,
-              help="Texel weights: exact solid angles, or weights exact for band-limited light.")
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="JSON file for the coefficients (with the basis and axes written into it).",
+)
+@click.option(
+    "--quadrature",
+    type=click.Choice(("solid-angle", "band-limited")),
+    default="solid-angle",
+    show_default=True,
+    help="Texel weights: exact solid angles, or weights exact for band-limited light.",
+)
 def project(envmap: Path, output: Path | None, quadrature: str) -> None:
     """Project ENVMAP (.exr, .hdr, .npy equirect or .npy cubemap) onto 9 RGB SH coefficients."""
     from dermis.sh import read_environment, sh_project

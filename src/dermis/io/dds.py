@@ -94,9 +94,7 @@ def encode_dds(rgba: np.ndarray, pixel_type: str, alpha_is_opaque: bool) -> byte
     """
     height, width, _ = rgba.shape
     if width > MAX_DIMENSION or height > MAX_DIMENSION:
-        raise DermisError(
-            f"DDS textures are at most {MAX_DIMENSION} texels a side, not {width}x{height}"
-        )
+        raise DermisError(f"DDS textures are at most {MAX_DIMENSION} texels a side, not {width}x{height}")
     dxgi_format, component = PIXEL_TYPES[pixel_type]
     bits_per_pixel = 4 * 8 * component.itemsize
     pitch = (width * bits_per_pixel + 7) // 8
@@ -111,9 +109,16 @@ def encode_dds(rgba: np.ndarray, pixel_type: str, alpha_is_opaque: bool) -> byte
         32,  # DDS_PIXELFORMAT.dwSize
         DDPF_FOURCC,
         int.from_bytes(b"DX10", "little"),
-        0, 0, 0, 0, 0,  # dwRGBBitCount and the masks: unused with a FourCC
+        0,
+        0,
+        0,
+        0,
+        0,  # dwRGBBitCount and the masks: unused with a FourCC
         DDSCAPS_TEXTURE,
-        0, 0, 0, 0,  # dwCaps2 (no cube map or volume), dwCaps3, dwCaps4, dwReserved2
+        0,
+        0,
+        0,
+        0,  # dwCaps2 (no cube map or volume), dwCaps3, dwCaps4, dwReserved2
     )
     alpha_mode = DDS_ALPHA_MODE_OPAQUE if alpha_is_opaque else DDS_ALPHA_MODE_CUSTOM
     dxt10 = _DXT10.pack(dxgi_format, D3D10_RESOURCE_DIMENSION_TEXTURE2D, 0, 1, alpha_mode)
@@ -152,8 +157,7 @@ def decode_dds(data: bytes) -> tuple[np.ndarray, dict]:
     by_format = {number: (name, dtype) for name, (number, dtype) in PIXEL_TYPES.items()}
     if dxgi_format not in by_format:
         raise DermisError(
-            f"DDS DXGI format {dxgi_format} is not one dermis reads (10 R16G16B16A16_FLOAT, "
-            "2 R32G32B32A32_FLOAT)"
+            f"DDS DXGI format {dxgi_format} is not one dermis reads (10 R16G16B16A16_FLOAT, 2 R32G32B32A32_FLOAT)"
         )
     if dimension != D3D10_RESOURCE_DIMENSION_TEXTURE2D or array_size != 1:
         raise DermisError("dermis reads single 2-D DDS textures (no arrays, cube maps or volumes)")

@@ -54,9 +54,7 @@ def encode_exr(image: np.ndarray, pixel_type: str) -> bytes:
     """
     dtype = PIXEL_TYPES[pixel_type]
     names = channel_names(image.shape[2])
-    channels = {
-        name: np.ascontiguousarray(image[:, :, index].astype(dtype)) for index, name in enumerate(names)
-    }
+    channels = {name: np.ascontiguousarray(image[:, :, index].astype(dtype)) for index, name in enumerate(names)}
     header = {
         "compression": OpenEXR.ZIP_COMPRESSION,
         "type": OpenEXR.scanlineimage,
@@ -97,9 +95,7 @@ def decode_exr(data: bytes) -> tuple[np.ndarray, dict]:
         if set(names) == set(planes):
             break
     else:
-        raise DermisError(
-            f"OpenEXR channels {sorted(planes)} are not Y, RGB or RGBA; dermis reads only those"
-        )
+        raise DermisError(f"OpenEXR channels {sorted(planes)} are not Y, RGB or RGBA; dermis reads only those")
     dtypes = {planes[name].dtype for name in names}
     pixel_type = "half" if dtypes == {np.dtype(np.float16)} else "float"
     image = np.stack([planes[name].astype(np.float32) for name in names], axis=-1)

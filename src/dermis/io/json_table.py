@@ -34,9 +34,7 @@ def encode_json_table(image: np.ndarray, description: dict) -> str:
         Deterministic text: description keys sorted, ``"data"`` last, final newline.
     """
     if DATA_KEY in description:
-        raise DermisError(
-            f"metadata key {DATA_KEY!r} is where a JSON table keeps its numbers; rename it"
-        )
+        raise DermisError(f"metadata key {DATA_KEY!r} is where a JSON table keeps its numbers; rename it")
     head = json.dumps(description, indent=2, sort_keys=True, allow_nan=False, ensure_ascii=False)
     channels = image.shape[2]
     rows = []
@@ -47,7 +45,7 @@ def encode_json_table(image: np.ndarray, description: dict) -> str:
     body = ",\n".join(rows)
     # Indented json.dumps of a non-empty dict ends in "\n}": open it up and append the data.
     prefix = f"{head[:-2]},\n" if description else "{\n"
-    return f"{prefix}  \"{DATA_KEY}\": [\n{body}\n  ]\n}}\n"
+    return f'{prefix}  "{DATA_KEY}": [\n{body}\n  ]\n}}\n'
 
 
 def decode_json_table(text: str) -> tuple[np.ndarray, dict]:
@@ -79,7 +77,5 @@ def decode_json_table(text: str) -> tuple[np.ndarray, dict]:
         isinstance(shape, dict)
         and [shape.get("height"), shape.get("width"), shape.get("channels")] != list(image.shape)
     ):
-        raise DermisError(
-            f"JSON table data has shape {image.shape}, which its 'shape' entry contradicts"
-        )
+        raise DermisError(f"JSON table data has shape {image.shape}, which its 'shape' entry contradicts")
     return image, table

@@ -139,9 +139,7 @@ def encode_ktx2(rgba: np.ndarray, pixel_type: str, writer: str) -> bytes:
     """
     height, width, _ = rgba.shape
     if width > MAX_DIMENSION or height > MAX_DIMENSION:
-        raise DermisError(
-            f"KTX2 textures are at most {MAX_DIMENSION} texels a side, not {width}x{height}"
-        )
+        raise DermisError(f"KTX2 textures are at most {MAX_DIMENSION} texels a side, not {width}x{height}")
     vk_format, component = PIXEL_TYPES[pixel_type]
     texels = np.ascontiguousarray(rgba, dtype=component).tobytes()
     dfd = data_format_descriptor(component)
@@ -183,8 +181,7 @@ def decode_ktx2(data: bytes) -> tuple[np.ndarray, dict]:
     by_format = {number: (name, dtype) for name, (number, dtype) in PIXEL_TYPES.items()}
     if vk_format not in by_format:
         raise DermisError(
-            f"KTX2 vkFormat {vk_format} is not one dermis reads (97 R16G16B16A16_SFLOAT, "
-            "109 R32G32B32A32_SFLOAT)"
+            f"KTX2 vkFormat {vk_format} is not one dermis reads (97 R16G16B16A16_SFLOAT, 109 R32G32B32A32_SFLOAT)"
         )
     if scheme != 0 or depth > 1 or layers > 1 or faces != 1:
         raise DermisError("dermis reads plain 2-D KTX2 textures (no supercompression, cube or array)")

@@ -38,7 +38,6 @@ def decode_npy(data: bytes) -> tuple[np.ndarray, dict]:
         raise DermisError(f"not a readable .npy file: {error}") from None
     if array.ndim != 3 or array.dtype.kind not in "fiu":
         raise DermisError(
-            f".npy array has shape {array.shape} and dtype {array.dtype}; "
-            "dermis textures are numeric (H, W, C)"
+            f".npy array has shape {array.shape} and dtype {array.dtype}; dermis textures are numeric (H, W, C)"
         )
     return array.astype(np.float32), {"dtype": str(array.dtype)}

@@ -112,9 +112,7 @@ def png_encoding_tag(data: bytes) -> str | None:
             return "linear"
         if gamma == GAMA_SRGB:
             return "srgb"
-        raise DermisError(
-            f"PNG declares file gamma {gamma / 100000:g}; dermis reads linear (gAMA 1.0) or sRGB PNGs"
-        )
+        raise DermisError(f"PNG declares file gamma {gamma / 100000:g}; dermis reads linear (gAMA 1.0) or sRGB PNGs")
     return None
 
 

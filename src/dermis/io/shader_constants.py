@@ -48,9 +48,7 @@ def _check_name(name: str) -> str:
     if not isinstance(name, str) or not _IDENTIFIER.match(name):
         raise DermisError(f"shader constant name {name!r} is not an identifier (letters, digits, _)")
     if name.startswith("gl_") or "__" in name or name in _RESERVED:
-        raise DermisError(
-            f"shader constant name {name!r} is reserved (gl_ prefix, '__', or a keyword); rename it"
-        )
+        raise DermisError(f"shader constant name {name!r} is reserved (gl_ prefix, '__', or a keyword); rename it")
     return name
 
 
@@ -76,9 +74,7 @@ def _values(values, width: int, *, array: bool, type_: str) -> np.ndarray:
     else:
         data = data.reshape(-1)
         if data.shape != (width,):
-            raise DermisError(
-                f"a {type_} constant needs {width} value(s), not shape {np.shape(values)}"
-            )
+            raise DermisError(f"a {type_} constant needs {width} value(s), not shape {np.shape(values)}")
     if not np.isfinite(data).all():
         raise DermisError(f"{type_} constant values contain NaN or infinity")
     return data
@@ -149,10 +145,7 @@ def glsl_constant_array(name: str, values, type: str = "vec4", *, comment: str |
     rows = _values(values, width, array=True, type_=type)
     elements = ",\n".join(f"    {_literal(row, type)}" for row in rows)
     count = rows.shape[0]
-    return (
-        f"{_comment(comment)}const {type} {_check_name(name)}[{count}] = "
-        f"{type}[{count}](\n{elements}\n);\n"
-    )
+    return f"{_comment(comment)}const {type} {_check_name(name)}[{count}] = {type}[{count}](\n{elements}\n);\n"
 
 
 def hlsl_constant(name: str, value, type: str = "float", *, comment: str | None = None) -> str:
@@ -193,10 +186,7 @@ def hlsl_constant_array(name: str, values, type: str = "float4", *, comment: str
     width = _components(type, HLSL_TYPES, "HLSL")
     rows = _values(values, width, array=True, type_=type)
     elements = ",\n".join(f"    {_literal(row, type)}" for row in rows)
-    return (
-        f"{_comment(comment)}static const {type} {_check_name(name)}[{rows.shape[0]}] = "
-        f"{{\n{elements}\n}};\n"
-    )
+    return f"{_comment(comment)}static const {type} {_check_name(name)}[{rows.shape[0]}] = {{\n{elements}\n}};\n"
 
 
 def constant_name_for(stem: str) -> str:
@@ -207,9 +197,7 @@ def constant_name_for(stem: str) -> str:
     return re.sub(r"_+", "_", name)
 
 
-def texture_constants(
-    name: str, image: np.ndarray, language: str, *, comment: str | None = None
-) -> str:
+def texture_constants(name: str, image: np.ndarray, language: str, *, comment: str | None = None) -> str:
     """A small texture as shader constants: its width, height and texels in row-major order.
 
     Parameters

@@ -31,8 +31,7 @@ from dermis.io.float_text import float32_json
 
 #: Sidecar keys that dermis fills in itself; ``metadata`` may not replace them.
 RESERVED_KEYS = frozenset(
-    {"dermis_version", "file", "file_sha256", "format", "shape", "encoding", "value_range",
-     "texel_mapping"}
+    {"dermis_version", "file", "file_sha256", "format", "shape", "encoding", "value_range", "texel_mapping"}
 )
 
 TEXEL_MAPPING = (
@@ -101,10 +100,7 @@ def texture_axis(
         raise DermisError(f"axis {name!r}: spacing {spacing!r} needs a mapping formula")
     coordinate = "u = (i + 0.5) / width" if along == "u" else "v = (i + 0.5) / height"
     if mapping is None:
-        mapping = (
-            f"{name} = first + (last - first) * i / (size - 1) at texel index i, "
-            f"whose centre is at {coordinate}"
-        )
+        mapping = f"{name} = first + (last - first) * i / (size - 1) at texel index i, whose centre is at {coordinate}"
     return {
         "name": name,
         "unit": unit,
@@ -189,9 +185,7 @@ def build_sidecar(
     extra = _json_ready(metadata, "metadata")
     height, width, count = image.shape
     meaning = extra.pop("channels", channels)
-    if not (
-        isinstance(meaning, list) and len(meaning) == count and all(isinstance(m, str) for m in meaning)
-    ):
+    if not (isinstance(meaning, list) and len(meaning) == count and all(isinstance(m, str) for m in meaning)):
         raise DermisError(f"metadata 'channels' must be a list of {count} strings, one per channel")
     flat = image.reshape(-1, count)
     sidecar = {

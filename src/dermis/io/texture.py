@@ -127,9 +127,7 @@ def as_image(array) -> np.ndarray:
 
 def _require_linear(fmt: FileFormat, encoding: str) -> None:
     if encoding != "linear":
-        raise DermisError(
-            f"format {fmt.name} holds linear values only; encoding='srgb' is for png16 and png8"
-        )
+        raise DermisError(f"format {fmt.name} holds linear values only; encoding='srgb' is for png16 and png8")
 
 
 def _require_half_range(fmt: FileFormat, image: np.ndarray) -> None:
@@ -145,8 +143,7 @@ def _require_unit_range(fmt: FileFormat, image: np.ndarray) -> None:
     low, high = float(image.min()), float(image.max())
     if low < 0.0 or high > 1.0:
         raise DermisError(
-            f"format {fmt.name} stores values in [0, 1] but the data spans [{low:g}, {high:g}]; "
-            "rescale it or use exr"
+            f"format {fmt.name} stores values in [0, 1] but the data spans [{low:g}, {high:g}]; rescale it or use exr"
         )
 
 
@@ -301,9 +298,7 @@ def write_texture(
     return target
 
 
-def _describe(
-    target: Path, image, fmt: FileFormat, details: dict, encoding: str, metadata, data: bytes | None
-) -> dict:
+def _describe(target: Path, image, fmt: FileFormat, details: dict, encoding: str, metadata, data: bytes | None) -> dict:
     return build_sidecar(
         target.name,
         image,
@@ -383,9 +378,7 @@ def _png_encoding(data: bytes, sidecar: dict | None, path: Path) -> str:
     tag = png_encoding_tag(data)
     described = None if sidecar is None else sidecar.get("encoding")
     if tag is not None and described is not None and tag != described:
-        raise DermisError(
-            f"{path} is tagged {tag} but its sidecar says {described}; one of them is stale"
-        )
+        raise DermisError(f"{path} is tagged {tag} but its sidecar says {described}; one of them is stale")
     return tag or described or "srgb"
 
 

@@ -216,9 +216,7 @@ class Profile(ABC):
         total = self.total_reflectance()
         table = self.cdf(edges)  # (k + 1, 3), through any closed form the subclass has
         channels = np.arange(3)
-        panel = np.stack(
-            [np.searchsorted(table[:, ch], flat, side="right") - 1 for ch in channels], axis=1
-        )
+        panel = np.stack([np.searchsorted(table[:, ch], flat, side="right") - 1 for ch in channels], axis=1)
         panel = np.clip(panel, 0, edges.size - 2)  # (m, 3)
         lo, hi = edges[panel], edges[panel + 1]
         radius = np.where(flat[:, None] > 0.0, 0.5 * (lo + hi), 0.0)
@@ -252,9 +250,7 @@ class Profile(ABC):
         panel = np.clip(np.searchsorted(edges, flat, side="right"), 1, edges.size - 1)  # next edge up
         stop = edges[panel]
         inside = flat < edges[-1]
-        mass = np.where(
-            inside[:, None], beyond[panel] + self._panel_mass(np.minimum(flat, stop), stop), 0.0
-        )
+        mass = np.where(inside[:, None], beyond[panel] + self._panel_mass(np.minimum(flat, stop), stop), 0.0)
         scale = self.total_reflectance() / cumulative[-1]  # the table's total misses <= 1e-30 A
         return (mass * scale).reshape(t.shape + (3,))
 

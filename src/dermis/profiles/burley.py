@@ -60,7 +60,6 @@ CONSTANT_UE4_SKIN_ALBEDO = np.array([0.91058, 0.338275, 0.2718])
 CONSTANT_UE4_SKIN_MEAN_FREE_PATH = np.array([1.0, 0.0890, 0.0721]) * 2.6748
 
 
-
 class Burley(Profile):
     """Christensen & Burley's normalised diffusion profile.
 
@@ -175,11 +174,13 @@ class Burley(Profile):
         }
 
     @classmethod
-    def from_dict(cls, data: dict) -> "Burley":
+    def from_dict(cls, data: dict) -> Burley:
         if "shape_distance_mm" in data:
             return cls(data["albedo_rgb"], data["shape_distance_mm"], name=data.get("name", ""))
         return cls.from_mean_free_path(
-            data["albedo_rgb"], data["mean_free_path_mm"], fit=data.get("fit", "searchlight-diffuse-mfp"),
+            data["albedo_rgb"],
+            data["mean_free_path_mm"],
+            fit=data.get("fit", "searchlight-diffuse-mfp"),
             name=data.get("name", ""),
         )
 
@@ -191,6 +192,4 @@ def profile_Burley2015_HDRP() -> Burley:
 
 def profile_Burley2015_UE4() -> Burley:
     """UE4's Burley skin defaults through the searchlight diffuse-mfp fit, registered as ``"burley-ue4"``."""
-    return Burley.from_mean_free_path(
-        CONSTANT_UE4_SKIN_ALBEDO, CONSTANT_UE4_SKIN_MEAN_FREE_PATH, name="burley-ue4"
-    )
+    return Burley.from_mean_free_path(CONSTANT_UE4_SKIN_ALBEDO, CONSTANT_UE4_SKIN_MEAN_FREE_PATH, name="burley-ue4")

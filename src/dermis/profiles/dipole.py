@@ -75,7 +75,6 @@ def diffuse_fresnel_reflectance(eta) -> np.ndarray:
     return -1.440 / eta**2 + 0.710 / eta + 0.668 + 0.0636 * eta
 
 
-
 class Dipole(Profile):
     """Jensen et al.'s (2001) dipole diffusion profile for a semi-infinite medium.
 
@@ -227,24 +226,30 @@ class Dipole(Profile):
         }
 
     @classmethod
-    def from_dict(cls, data: dict) -> "Dipole":
+    def from_dict(cls, data: dict) -> Dipole:
         return cls(
-            data["sigma_a_per_mm"], data["sigma_s_prime_per_mm"],
-            data.get("eta", CONSTANT_JENSEN2001_SKIN_ETA), name=data.get("name", ""),
+            data["sigma_a_per_mm"],
+            data["sigma_s_prime_per_mm"],
+            data.get("eta", CONSTANT_JENSEN2001_SKIN_ETA),
+            name=data.get("name", ""),
         )
 
 
 def profile_Jensen2001_skin1() -> Dipole:
     """Jensen et al.'s (2001) measured "Skin1", eta = 1.3, registered as ``"jensen-skin1"``."""
     return Dipole(
-        DATA_JENSEN2001_SKIN1_SIGMA_A, DATA_JENSEN2001_SKIN1_SIGMA_S_PRIME,
-        CONSTANT_JENSEN2001_SKIN_ETA, name="jensen-skin1",
+        DATA_JENSEN2001_SKIN1_SIGMA_A,
+        DATA_JENSEN2001_SKIN1_SIGMA_S_PRIME,
+        CONSTANT_JENSEN2001_SKIN_ETA,
+        name="jensen-skin1",
     )
 
 
 def profile_Jensen2001_skin2() -> Dipole:
     """Jensen et al.'s (2001) measured "Skin2", eta = 1.3, registered as ``"jensen-skin2"``."""
     return Dipole(
-        DATA_JENSEN2001_SKIN2_SIGMA_A, DATA_JENSEN2001_SKIN2_SIGMA_S_PRIME,
-        CONSTANT_JENSEN2001_SKIN_ETA, name="jensen-skin2",
+        DATA_JENSEN2001_SKIN2_SIGMA_A,
+        DATA_JENSEN2001_SKIN2_SIGMA_S_PRIME,
+        CONSTANT_JENSEN2001_SKIN_ETA,
+        name="jensen-skin2",
     )

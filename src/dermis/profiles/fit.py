@@ -92,9 +92,7 @@ class FitReport:
     evaluations: int
 
 
-def _quadrature(
-    r_max: float, breaks: np.ndarray, order: int = _REPORT_ORDER
-) -> tuple[np.ndarray, np.ndarray]:
+def _quadrature(r_max: float, breaks: np.ndarray, order: int = _REPORT_ORDER) -> tuple[np.ndarray, np.ndarray]:
     """Gauss-Legendre nodes (k,) and weights (k,) on [0, r_max], panels geometric and at breaks."""
     count = int(np.ceil(np.log(1.0 / _FIT_START) / np.log(_FIT_RATIO))) + 1
     inside = breaks[(breaks > 0) & (breaks < r_max)]
@@ -108,7 +106,7 @@ def _quadrature(
 def _lobes(radius: np.ndarray, variances: np.ndarray) -> np.ndarray:
     """r G(v_i, r), shape (k, n)."""
     v = variances[None, :]
-    return radius[:, None] * np.exp(-radius[:, None] ** 2 / (2.0 * v)) / (2.0 * np.pi * v)
+    return radius[:, None] * np.exp(-(radius[:, None] ** 2) / (2.0 * v)) / (2.0 * np.pi * v)
 
 
 def fit_error(profile: Profile, fitted: Profile, r_max: float) -> dict[str, np.ndarray]:
@@ -231,8 +229,16 @@ def fit_gaussians(
         return weights, (design @ weights - target).reshape(-1, order="F")
 
     result = least_squares(
-        lambda theta: solve(theta)[1], theta0, bounds=(lower, upper), method="trf",
-        x_scale=1.0, diff_step=1e-7, ftol=1e-15, xtol=1e-12, gtol=1e-15, max_nfev=max_evaluations,
+        lambda theta: solve(theta)[1],
+        theta0,
+        bounds=(lower, upper),
+        method="trf",
+        x_scale=1.0,
+        diff_step=1e-7,
+        ftol=1e-15,
+        xtol=1e-12,
+        gtol=1e-15,
+        max_nfev=max_evaluations,
     )
     order = np.argsort(result.x)
     theta = result.x[order]
@@ -243,12 +249,16 @@ def fit_gaussians(
     if not np.any(used):
         raise DermisError("the fit found no positive weight; try another r_max or n")
     fitted = GaussianSum(
-        variances[used], weights[used],
+        variances[used],
+        weights[used],
         name=name if name is not None else f"{profile.name or profile.kind}-fit{n}",
     )
     errors = fit_error(profile, fitted, r_max)
     report = FitReport(
-        variances=fitted.variances, weights=fitted.weights, r_max=r_max,
-        evaluations=int(result.nfev), **errors,
+        variances=fitted.variances,
+        weights=fitted.weights,
+        r_max=r_max,
+        evaluations=int(result.nfev),
+        **errors,
     )
     return fitted, report

@@ -127,7 +127,7 @@ class GaussianSum(Profile):
         }
 
     @classmethod
-    def from_dict(cls, data: dict) -> "GaussianSum":
+    def from_dict(cls, data: dict) -> GaussianSum:
         return cls(data["variances_mm2"], data["weights_rgb"], name=data.get("name", ""))
 
 

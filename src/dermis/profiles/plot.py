@@ -54,14 +54,26 @@ def plot_profile(item: Profile, fitted: Profile | None = None, r_max: float | No
     axes = figure.add_subplot()
     density = radius[:, None] * item.reflectance(radius)
     for channel, colour in enumerate(PLOT_COLOURS):
-        axes.plot(radius, density[:, channel], color=colour, linewidth=1.8 if fitted is None else 3.0,
-                  alpha=1.0 if fitted is None else 0.4, label=f"{'RGB'[channel]} profile")
+        axes.plot(
+            radius,
+            density[:, channel],
+            color=colour,
+            linewidth=1.8 if fitted is None else 3.0,
+            alpha=1.0 if fitted is None else 0.4,
+            label=f"{'RGB'[channel]} profile",
+        )
     if fitted is not None:
         approx = radius[:, None] * fitted.reflectance(radius)
         count = fitted.gaussians[0].size if fitted.gaussians is not None else 0
         for channel, colour in enumerate(PLOT_COLOURS):
-            axes.plot(radius, approx[:, channel], color=colour, linewidth=1.3, linestyle="--",
-                      label=f"{'RGB'[channel]} fit, {count} Gaussians")
+            axes.plot(
+                radius,
+                approx[:, channel],
+                color=colour,
+                linewidth=1.3,
+                linestyle="--",
+                label=f"{'RGB'[channel]} fit, {count} Gaussians",
+            )
     axes.set_xlim(0.0, r_max)
     axes.set_ylim(bottom=0.0)
     axes.set_xlabel("distance from the point of entry r (mm)")

@@ -19,8 +19,8 @@ A ``.csv`` path (``radius_mm,r,g,b``) is read as a tabulated profile, see
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable
 
 from dermis.errors import DermisError
 from dermis.profiles.base import Profile

@@ -121,7 +121,7 @@ class Tabulated(Profile):
 
     # ----------------------------------------------------------------------------- files
     @classmethod
-    def from_csv(cls, path, name: str | None = None) -> "Tabulated":
+    def from_csv(cls, path, name: str | None = None) -> Tabulated:
         """Read a ``radius_mm,r,g,b`` CSV (see the module docstring); ``name`` defaults to the stem."""
         path = Path(path)
         try:
@@ -149,7 +149,7 @@ class Tabulated(Profile):
         }
 
     @classmethod
-    def from_dict(cls, data: dict) -> "Tabulated":
+    def from_dict(cls, data: dict) -> Tabulated:
         return cls(data["radius_mm"], data["reflectance_rgb_per_mm2"], name=data.get("name", ""))
 
     # ----------------------------------------------------------------------------- profile
@@ -227,15 +227,12 @@ def parse_csv(text: str, source: str = "profile CSV") -> tuple[np.ndarray, np.nd
         if not header_seen:
             if tuple(cell.lower() for cell in cells) != CSV_HEADER:
                 raise DermisError(
-                    f"{source}: line {number} must be the header {','.join(CSV_HEADER)}, "
-                    f"got {','.join(cells)!r}"
+                    f"{source}: line {number} must be the header {','.join(CSV_HEADER)}, got {','.join(cells)!r}"
                 )
             header_seen = True
             continue
         if len(cells) != 4:
-            raise DermisError(
-                f"{source}: line {number} needs 4 numbers (radius_mm,r,g,b), got {len(cells)} fields"
-            )
+            raise DermisError(f"{source}: line {number} needs 4 numbers (radius_mm,r,g,b), got {len(cells)} fields")
         try:
             rows.append([float(cell) for cell in cells])
         except ValueError:

@@ -162,8 +162,11 @@ def equivalent_burley(profile) -> Burley:
         return profile
     albedo = profile.total_reflectance()
     mean_exit = _mean_exit_distance(profile)
-    return Burley(np.clip(albedo, 1e-12, 1.0), mean_exit / CONSTANT_BURLEY_MEAN_EXIT_DISTANCE,
-                  name=f"burley-equivalent-{profile.name}" if profile.name else "burley-equivalent")
+    return Burley(
+        np.clip(albedo, 1e-12, 1.0),
+        mean_exit / CONSTANT_BURLEY_MEAN_EXIT_DISTANCE,
+        name=f"burley-equivalent-{profile.name}" if profile.name else "burley-equivalent",
+    )
 
 
 def _mean_exit_distance(profile: Profile) -> np.ndarray:

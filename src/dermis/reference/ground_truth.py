@@ -147,8 +147,16 @@ def diffusion_probe_image(profile, radius_mm, sh, size: int) -> np.ndarray:
     return _masked(values, mask)
 
 
-def random_walk_image(medium, radius_mm, light_dir, size: int, photons: int = 200_000, seed: int = 0,
-                      result: RandomWalkResult | None = None, progress=None) -> tuple[np.ndarray, np.ndarray]:
+def random_walk_image(
+    medium,
+    radius_mm,
+    light_dir,
+    size: int,
+    photons: int = 200_000,
+    seed: int = 0,
+    result: RandomWalkResult | None = None,
+    progress=None,
+) -> tuple[np.ndarray, np.ndarray]:
     """The random-walk sphere under a directional light, per pixel, with its standard error.
 
     Parameters
@@ -181,8 +189,16 @@ def random_walk_image(medium, radius_mm, light_dir, size: int, photons: int = 20
     return _masked(value, mask), _masked(error, mask)
 
 
-def reference_image(profile, radius_mm, light_dir, size: int, reference: str = "diffusion",
-                    light: str = "directional", photons: int = 200_000, seed: int = 0) -> np.ndarray:
+def reference_image(
+    profile,
+    radius_mm,
+    light_dir,
+    size: int,
+    reference: str = "diffusion",
+    light: str = "directional",
+    photons: int = 200_000,
+    seed: int = 0,
+) -> np.ndarray:
     """One reference picture of the sphere (see :data:`REFERENCES` and :data:`LIGHTS`).
 
     Parameters

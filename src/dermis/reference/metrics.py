@@ -116,7 +116,7 @@ def compare_images(image, reference, mask, albedo=(1.0, 1.0, 1.0), exposure: flo
     a, b = image[mask], reference[mask]
     difference = a - b
     return {
-        "rmse": float(np.sqrt(np.mean(difference ** 2))),
+        "rmse": float(np.sqrt(np.mean(difference**2))),
         "max_abs": float(np.max(np.abs(difference))),
         "mean_de2000": float(np.mean(delta_e2000(a, b, albedo=albedo, exposure=exposure))),
     }

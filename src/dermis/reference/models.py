@@ -75,20 +75,38 @@ MODELS: dict[str, ModelInfo] = {
     "preintegrated_ring": ModelInfo("directional", "Penner LUT, ring geometry, bilinear"),
     "preintegrated_sphere": ModelInfo("directional", "Penner LUT, sphere geometry, bilinear"),
     "preintegrated_penner_book": ModelInfo("directional", "Penner LUT as printed in GPU Pro 2, bilinear"),
-    **{f"ssss_{taps}": ModelInfo("directional", f"separable SSS, Jimenez kernel, {taps} taps (CPU)") for taps in (11, 17, 25)},
-    **{f"ssss_profile_{taps}": ModelInfo("directional", f"separable SSS, profile kernel, {taps} taps (CPU)")
-       for taps in (11, 17, 25)},
+    **{
+        f"ssss_{taps}": ModelInfo("directional", f"separable SSS, Jimenez kernel, {taps} taps (CPU)")
+        for taps in (11, 17, 25)
+    },
+    **{
+        f"ssss_profile_{taps}": ModelInfo("directional", f"separable SSS, profile kernel, {taps} taps (CPU)")
+        for taps in (11, 17, 25)
+    },
     "sh_lambert": ModelInfo("sh", "Lambert SH irradiance of the probe"),
     "sh_skin_zh": ModelInfo("sh", "skin ZH LUT (sphere band factors), linear filtering"),
     "sh_skin_zh_ring": ModelInfo("sh", "skin ZH LUT (ring transfer), linear filtering"),
 }
 
 #: The models of a default error table.
-DEFAULT_MODELS = ("lambert", "ue4_preintegrated", "preintegrated_ring", "preintegrated_sphere",
-                  "ssss_11", "ssss_17", "ssss_25", "sh_lambert", "sh_skin_zh")
+DEFAULT_MODELS = (
+    "lambert",
+    "ue4_preintegrated",
+    "preintegrated_ring",
+    "preintegrated_sphere",
+    "ssss_11",
+    "ssss_17",
+    "ssss_25",
+    "sh_lambert",
+    "sh_skin_zh",
+)
 
-_LUT_GEOMETRY = {"preintegrated_ring": "ring", "preintegrated_sphere": "sphere",
-                 "preintegrated_penner_book": "penner-book", "ue4_preintegrated": "ue4"}
+_LUT_GEOMETRY = {
+    "preintegrated_ring": "ring",
+    "preintegrated_sphere": "sphere",
+    "preintegrated_penner_book": "penner-book",
+    "ue4_preintegrated": "ue4",
+}
 _ZH_METHOD = {"sh_skin_zh": "sphere", "sh_skin_zh_ring": "ring"}
 
 
@@ -182,8 +200,14 @@ class SphereModels:
         UE4's SubsurfaceColor for ``ue4_preintegrated``, linear RGB.
     """
 
-    def __init__(self, profile, lut_size: int = 256, kappa_max: float = 0.5, zh_width: int = 256,
-                 subsurface_color=(1.0, 1.0, 1.0)):
+    def __init__(
+        self,
+        profile,
+        lut_size: int = 256,
+        kappa_max: float = 0.5,
+        zh_width: int = 256,
+        subsurface_color=(1.0, 1.0, 1.0),
+    ):
         self.profile = _resolve_profile(profile)
         self.lut_size = int(lut_size)
         self.kappa_max = float(kappa_max)
@@ -206,8 +230,9 @@ class SphereModels:
         if model in _LUT_GEOMETRY:
             from dermis.bake.preintegrated import bake_preintegrated
 
-            lut = bake_preintegrated(self.profile, self.lut_size, self.lut_size, geometry=_LUT_GEOMETRY[model],
-                                     kappa_max=self.kappa_max)
+            lut = bake_preintegrated(
+                self.profile, self.lut_size, self.lut_size, geometry=_LUT_GEOMETRY[model], kappa_max=self.kappa_max
+            )
             # UE stores its LUT in an unsigned texture: texels clamp at 0 before filtering.
             return np.maximum(lut, 0.0) if model == "ue4_preintegrated" else lut
         if model in _ZH_METHOD:
@@ -260,8 +285,9 @@ class SphereModels:
         elif model in _LUT_GEOMETRY:
             values = sample_bilinear(self.texture(model), 0.5 * n_dot_l + 0.5, v)
         elif model.startswith("ssss_"):
-            values = separable_blur(lambert * mask[..., None], mask, self.texture(model),
-                                    1.0 / pixel_size_mm(radius, size))
+            values = separable_blur(
+                lambert * mask[..., None], mask, self.texture(model), 1.0 / pixel_size_mm(radius, size)
+            )
         else:
             values = self._sh_image(model, light, normals, mask, radius, sh)
         return np.where(mask[..., None], values, 0.0).astype(np.float32)
@@ -281,8 +307,17 @@ class SphereModels:
         return sh_irradiance_zonal(sh, safe_normals, zonal)
 
 
-def model_image(model: str, profile, radius_mm, light_dir, size: int, lut_size: int = 256,
-                kappa_max: float = 0.5, zh_width: int = 256, subsurface_color=(1.0, 1.0, 1.0)) -> np.ndarray:
+def model_image(
+    model: str,
+    profile,
+    radius_mm,
+    light_dir,
+    size: int,
+    lut_size: int = 256,
+    kappa_max: float = 0.5,
+    zh_width: int = 256,
+    subsurface_color=(1.0, 1.0, 1.0),
+) -> np.ndarray:
     """One model's picture of the sphere (bakes what it needs; use :class:`SphereModels` for many).
 
     Parameters
@@ -301,6 +336,7 @@ def model_image(model: str, profile, radius_mm, light_dir, size: int, lut_size: 
     ndarray, shape (size, size, 3), float32
         Normalised scattered irradiance, 0 off the sphere.
     """
-    renderer = SphereModels(profile, lut_size=lut_size, kappa_max=kappa_max, zh_width=zh_width,
-                            subsurface_color=subsurface_color)
+    renderer = SphereModels(
+        profile, lut_size=lut_size, kappa_max=kappa_max, zh_width=zh_width, subsurface_color=subsurface_color
+    )
     return renderer.image(model, radius_mm, light_dir, size)

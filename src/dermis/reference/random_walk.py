@@ -55,8 +55,8 @@ References
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numba
 import numpy as np
@@ -86,7 +86,6 @@ JUMP_TABLE_SEED = 20160724
 
 #: Number of angular bins used by default.
 DEFAULT_BINS = 256
-
 
 
 @numba.njit(cache=True, fastmath=True, inline="always")
@@ -142,8 +141,22 @@ def _ball_exit_table(radius_mfp, samples, seed, collisions, cosines):
 
 
 @numba.njit(cache=True, fastmath=True)
-def _walk_batch(photons, seed, radius, sigma_t, albedo, eta, bins, max_events, jump_radii,
-                jump_collisions, jump_cosines, counts, sectors, stats):
+def _walk_batch(
+    photons,
+    seed,
+    radius,
+    sigma_t,
+    albedo,
+    eta,
+    bins,
+    max_events,
+    jump_radii,
+    jump_collisions,
+    jump_cosines,
+    counts,
+    sectors,
+    stats,
+):
     """Trace ``photons`` photons of one channel; add exits to ``counts`` (bins,), ``sectors``
     (azimuth about L, (AZIMUTH_SECTORS,)) and ``stats`` (6,).
 
@@ -252,12 +265,40 @@ def _walk_batch(photons, seed, radius, sigma_t, albedo, eta, bins, max_events, j
 
 
 @numba.njit(cache=True, parallel=True)
-def _walk_batches(sizes, seeds, radius, sigma_t, albedo, eta, bins, max_events, jump_radii,
-                  jump_collisions, jump_cosines, counts, sectors, stats):
+def _walk_batches(
+    sizes,
+    seeds,
+    radius,
+    sigma_t,
+    albedo,
+    eta,
+    bins,
+    max_events,
+    jump_radii,
+    jump_collisions,
+    jump_cosines,
+    counts,
+    sectors,
+    stats,
+):
     """Run independent batches in parallel: row b of ``counts``, ``sectors`` and ``stats``."""
     for batch in numba.prange(sizes.size):
-        _walk_batch(sizes[batch], seeds[batch], radius, sigma_t, albedo, eta, bins, max_events,
-                    jump_radii, jump_collisions, jump_cosines, counts[batch], sectors[batch], stats[batch])
+        _walk_batch(
+            sizes[batch],
+            seeds[batch],
+            radius,
+            sigma_t,
+            albedo,
+            eta,
+            bins,
+            max_events,
+            jump_radii,
+            jump_collisions,
+            jump_cosines,
+            counts[batch],
+            sectors[batch],
+            stats[batch],
+        )
 
 
 _JUMP_TABLES: dict = {}
@@ -278,8 +319,9 @@ def jump_tables() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         collisions = np.zeros((radii.size, JUMP_TABLE_SIZE))
         cosines = np.zeros((radii.size, JUMP_TABLE_SIZE))
         for level, radius in enumerate(radii):
-            _ball_exit_table(radius, JUMP_TABLE_SIZE, _batch_seed(JUMP_TABLE_SEED, level, 0),
-                             collisions[level], cosines[level])
+            _ball_exit_table(
+                radius, JUMP_TABLE_SIZE, _batch_seed(JUMP_TABLE_SEED, level, 0), collisions[level], cosines[level]
+            )
         _JUMP_TABLES["tables"] = (radii, collisions, cosines)
     return _JUMP_TABLES["tables"]
 
@@ -338,10 +380,10 @@ class RandomWalkResult:
         exited = self.counts.sum(axis=0)
         share = self.counts / exited
         areas = self._bin_areas()[:, None]
-        return np.sqrt(self.counts * (1.0 - share)) * np.pi * self.radius_mm ** 2 / (exited * areas)
+        return np.sqrt(self.counts * (1.0 - share)) * np.pi * self.radius_mm**2 / (exited * areas)
 
     def _bin_areas(self) -> np.ndarray:
-        return 2.0 * np.pi * self.radius_mm ** 2 * -np.diff(np.cos(self.theta_edges))
+        return 2.0 * np.pi * self.radius_mm**2 * -np.diff(np.cos(self.theta_edges))
 
     def evaluate(self, cos_theta, normalised: bool = True) -> tuple[np.ndarray, np.ndarray]:
         """Exitance and standard error at cos(theta) = N . L, linearly interpolated between bins.
@@ -377,9 +419,16 @@ def _batch_seed(seed: int, channel: int, batch: int) -> int:
     return int(np.random.SeedSequence(seed, spawn_key=(channel, batch)).generate_state(1)[0])
 
 
-def random_walk_sphere(medium, radius_mm, photons: int = 200_000, seed: int = 0, bins: int = DEFAULT_BINS,
-                       eta: float = 1.4, accelerate: bool = True,
-                       progress: Callable[[int, int], None] | None = None) -> RandomWalkResult:
+def random_walk_sphere(
+    medium,
+    radius_mm,
+    photons: int = 200_000,
+    seed: int = 0,
+    bins: int = DEFAULT_BINS,
+    eta: float = 1.4,
+    accelerate: bool = True,
+    progress: Callable[[int, int], None] | None = None,
+) -> RandomWalkResult:
     """Random-walk subsurface exitance of a sphere under a directional light of unit irradiance.
 
     Parameters
@@ -436,16 +485,27 @@ def random_walk_sphere(medium, radius_mm, photons: int = 200_000, seed: int = 0,
         batch_counts = np.zeros((batches, bins), dtype=np.int64)
         batch_sectors = np.zeros((batches, AZIMUTH_SECTORS), dtype=np.int64)
         batch_stats = np.zeros((batches, 6), dtype=np.int64)
-        _walk_batches(sizes, seeds, radius, float(medium.sigma_t[channel]),
-                      float(medium.single_scattering_albedo[channel]), medium.eta, bins, MAX_EVENTS,
-                      *jumps, batch_counts, batch_sectors, batch_stats)
+        _walk_batches(
+            sizes,
+            seeds,
+            radius,
+            float(medium.sigma_t[channel]),
+            float(medium.single_scattering_albedo[channel]),
+            medium.eta,
+            bins,
+            MAX_EVENTS,
+            *jumps,
+            batch_counts,
+            batch_sectors,
+            batch_stats,
+        )
         counts[channel], sectors[channel] = batch_counts.sum(axis=0), batch_sectors.sum(axis=0)
         stats[channel] = batch_stats.sum(axis=0)
         if progress is not None:
             progress(channel + 1, 3)
     edges = np.linspace(0.0, np.pi, bins + 1)
-    areas = 2.0 * np.pi * radius ** 2 * -np.diff(np.cos(edges))  # (bins,)
-    photon_power = np.pi * radius ** 2 / photons
+    areas = 2.0 * np.pi * radius**2 * -np.diff(np.cos(edges))  # (bins,)
+    photon_power = np.pi * radius**2 / photons
     counts = counts.T  # (bins, 3)
     share = counts / photons
     exitance = counts * photon_power / areas[:, None]
@@ -453,6 +513,13 @@ def random_walk_sphere(medium, radius_mm, photons: int = 200_000, seed: int = 0,
     names = ("reflected", "entered", "exited", "absorbed", "lost", "collisions")
     summary = {"photons": np.full(3, photons, dtype=np.int64)}
     summary.update({name: stats[:, index].copy() for index, name in enumerate(names)})
-    return RandomWalkResult(radius_mm=radius, theta_edges=edges, exitance=exitance, stderr=stderr,
-                            reflectance=summary["exited"] / photons, counts=counts,
-                            azimuth_counts=sectors.T.copy(), stats=summary)
+    return RandomWalkResult(
+        radius_mm=radius,
+        theta_edges=edges,
+        exitance=exitance,
+        stderr=stderr,
+        reflectance=summary["exited"] / photons,
+        counts=counts,
+        azimuth_counts=sectors.T.copy(),
+        stats=summary,
+    )

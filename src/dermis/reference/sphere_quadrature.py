@@ -164,8 +164,9 @@ def _kernel_mass(profile, radius, base_edges, nodes, weights) -> np.ndarray:
     return np.einsum("pqc,q,p->c", _kernel_density(profile, radius, angle), weights, width)
 
 
-def scattered_irradiance_sphere(profile, radius_mm, theta, order: int = DEFAULT_ORDER,
-                                panels: int = DEFAULT_PANELS) -> np.ndarray:
+def scattered_irradiance_sphere(
+    profile, radius_mm, theta, order: int = DEFAULT_ORDER, panels: int = DEFAULT_PANELS
+) -> np.ndarray:
     """Normalised scattered irradiance D(theta) on a sphere under a directional light, by quadrature.
 
     Parameters
@@ -203,13 +204,14 @@ def scattered_irradiance_sphere(profile, radius_mm, theta, order: int = DEFAULT_
     mass = _kernel_mass(profile, radius, base_edges, nodes, weights)
     out = np.empty((flat.size, 3))
     for start in range(0, flat.size, _THETA_CHUNK):
-        chunk = flat[start:start + _THETA_CHUNK]
-        out[start:start + chunk.size] = _chunk_exitance(profile, radius, chunk, a_max, base_edges, nodes, weights)
+        chunk = flat[start : start + _THETA_CHUNK]
+        out[start : start + chunk.size] = _chunk_exitance(profile, radius, chunk, a_max, base_edges, nodes, weights)
     return (out / mass).reshape(theta.shape + (3,))
 
 
-def sphere_band_factors(profile, radius_mm, max_band: int = 2, order: int = DEFAULT_ORDER,
-                        panels: int = DEFAULT_PANELS) -> np.ndarray:
+def sphere_band_factors(
+    profile, radius_mm, max_band: int = 2, order: int = DEFAULT_ORDER, panels: int = DEFAULT_PANELS
+) -> np.ndarray:
     """Funk-Hecke band factors s_l of the normalised diffusion kernel on a sphere.
 
     s_l = Int_S K(|P - Q|) P_l(cos a) dA_Q / Int_S K(|P - Q|) dA_Q, with a the geodesic angle
@@ -240,7 +242,9 @@ def sphere_band_factors(profile, radius_mm, max_band: int = 2, order: int = DEFA
     nodes, weights = _gauss_legendre_unit(order)
     lo, width = base_edges[:-1], np.diff(base_edges)
     angle = lo[:, None] + width[:, None] * nodes  # (p, q)
-    legendre = np.stack([np.polynomial.legendre.Legendre.basis(band)(np.cos(angle)) for band in range(int(max_band) + 1)])
+    legendre = np.stack(
+        [np.polynomial.legendre.Legendre.basis(band)(np.cos(angle)) for band in range(int(max_band) + 1)]
+    )
     density = _kernel_density(profile, radius, angle)  # (p, q, 3)
     moments = np.einsum("lpq,pqc,q,p->lc", legendre, density, weights, width)
     return moments / moments[0]
@@ -279,8 +283,9 @@ def _terminator_width(profile: Profile, radius: float) -> float:
     return float(np.clip(core / radius, 1e-6, 0.05))
 
 
-def sphere_table(profile, radius_mm, step: float = 0.025, order: int = DEFAULT_ORDER,
-                 panels: int = DEFAULT_PANELS) -> SphereTable:
+def sphere_table(
+    profile, radius_mm, step: float = 0.025, order: int = DEFAULT_ORDER, panels: int = DEFAULT_PANELS
+) -> SphereTable:
     """Tabulate D(theta) on a grid graded towards the terminator.
 
     Parameters

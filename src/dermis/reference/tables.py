@@ -11,7 +11,7 @@ directional models only.
 
 from __future__ import annotations
 
-from typing import Callable, Iterable
+from collections.abc import Callable, Iterable
 
 import numpy as np
 
@@ -36,8 +36,17 @@ DEFAULT_RADII_MM = (2.0, 5.0, 10.0, 25.0, 80.0)
 DEFAULT_LIGHT_ANGLES_DEG = (0.0, 45.0, 90.0, 135.0)
 
 #: Keys of every row, in order.
-ROW_KEYS = ("model", "radius_mm", "light_angle_deg", "light", "reference", "rmse", "max_abs",
-            "mean_de2000", "reference_noise")
+ROW_KEYS = (
+    "model",
+    "radius_mm",
+    "light_angle_deg",
+    "light",
+    "reference",
+    "rmse",
+    "max_abs",
+    "mean_de2000",
+    "reference_noise",
+)
 
 
 def _finite_values(values: Iterable, what: str) -> tuple[float, ...]:
@@ -50,11 +59,22 @@ def _finite_values(values: Iterable, what: str) -> tuple[float, ...]:
     return result
 
 
-def error_table(profile, radii=DEFAULT_RADII_MM, light_angles_deg=DEFAULT_LIGHT_ANGLES_DEG, size: int = 64,
-                models=DEFAULT_MODELS, references=("diffusion",), photons: int = 200_000, seed: int = 0,
-                lut_size: int = 256, kappa_max: float = 0.5, zh_width: int = 256,
-                albedo=(1.0, 1.0, 1.0), exposure: float = DEFAULT_EXPOSURE,
-                progress: Callable[[int, int], None] | None = None) -> list[dict]:
+def error_table(
+    profile,
+    radii=DEFAULT_RADII_MM,
+    light_angles_deg=DEFAULT_LIGHT_ANGLES_DEG,
+    size: int = 64,
+    models=DEFAULT_MODELS,
+    references=("diffusion",),
+    photons: int = 200_000,
+    seed: int = 0,
+    lut_size: int = 256,
+    kappa_max: float = 0.5,
+    zh_width: int = 256,
+    albedo=(1.0, 1.0, 1.0),
+    exposure: float = DEFAULT_EXPOSURE,
+    progress: Callable[[int, int], None] | None = None,
+) -> list[dict]:
     """Errors of each model against the ground truth on spheres of several radii and light angles.
 
     Parameters
@@ -136,15 +156,18 @@ def error_table(profile, radii=DEFAULT_RADII_MM, light_angles_deg=DEFAULT_LIGHT_
         advance()
         walk_result = None
         if walk:
-            walk_result = random_walk_sphere(profile, radius, photons=photons, seed=seed,
-                                             progress=lambda done, channels: advance())
+            walk_result = random_walk_sphere(
+                profile, radius, photons=photons, seed=seed, progress=lambda done, channels: advance()
+            )
         for angle in angles:
             light = light_direction(angle)
             truth = {("diffusion", "directional"): diffusion_image(profile, radius, light, size, table=table)}
             if needs_sh:
                 truth["diffusion", "sh"] = diffusion_sh_image(profile, radius, light, size, band_factors)
             if walk:
-                truth["random_walk", "directional"] = random_walk_image(profile, radius, light, size, result=walk_result)
+                truth["random_walk", "directional"] = random_walk_image(
+                    profile, radius, light, size, result=walk_result
+                )
             for model in models:
                 kind = MODELS[model].light
                 image = renderer.image(model, radius, light, size)
@@ -154,8 +177,19 @@ def error_table(profile, radii=DEFAULT_RADII_MM, light_angles_deg=DEFAULT_LIGHT_
                     entry = truth[reference, kind]
                     reference_image, noise = entry if isinstance(entry, tuple) else (entry, None)
                     metrics = compare_images(image, reference_image, mask, albedo=albedo, exposure=exposure)
-                    noise_rms = 0.0 if noise is None else float(np.sqrt(np.mean(np.asarray(noise, np.float64)[mask] ** 2)))
-                    rows.append({"model": model, "radius_mm": radius, "light_angle_deg": angle, "light": kind,
-                                 "reference": reference, **metrics, "reference_noise": noise_rms})
+                    noise_rms = (
+                        0.0 if noise is None else float(np.sqrt(np.mean(np.asarray(noise, np.float64)[mask] ** 2)))
+                    )
+                    rows.append(
+                        {
+                            "model": model,
+                            "radius_mm": radius,
+                            "light_angle_deg": angle,
+                            "light": kind,
+                            "reference": reference,
+                            **metrics,
+                            "reference_noise": noise_rms,
+                        }
+                    )
                 advance()
     return rows

@@ -65,7 +65,12 @@ def label_strip(text: str, width: int, height: int = CONSTANT_CAPTION_HEIGHT) ->
         if right - left <= width - 4 or size <= 6:
             break
         size -= 1
-    draw.text(((width - (right - left)) / 2 - left, (height - (bottom - top)) / 2 - top), text, fill=(235, 235, 235), font=font)
+    draw.text(
+        ((width - (right - left)) / 2 - left, (height - (bottom - top)) / 2 - top),
+        text,
+        fill=(235, 235, 235),
+        font=font,
+    )
     return np.asarray(strip, dtype=np.uint8)
 
 
@@ -112,7 +117,15 @@ def compare(
     modes = parse_modes(modes)
     loaded = load_scene(scene)
     results = {
-        mode: render_scene(loaded, mode=mode, translucency=translucency, probe=probe, size=size, profile=profile, lut_geometry=lut_geometry)
+        mode: render_scene(
+            loaded,
+            mode=mode,
+            translucency=translucency,
+            probe=probe,
+            size=size,
+            profile=profile,
+            lut_geometry=lut_geometry,
+        )
         for mode in modes
     }
     return ComparisonSheet(assemble_sheet([r.display for r in results.values()], modes), results)

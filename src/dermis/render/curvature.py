@@ -23,7 +23,9 @@ def mesh_edges(indices: np.ndarray) -> np.ndarray:
     return np.unique(np.sort(edges, axis=1), axis=0)
 
 
-def vertex_curvature(positions, normals, indices, smoothing_rounds: int = CONSTANT_CURVATURE_SMOOTHING_ROUNDS) -> np.ndarray:
+def vertex_curvature(
+    positions, normals, indices, smoothing_rounds: int = CONSTANT_CURVATURE_SMOOTHING_ROUNDS
+) -> np.ndarray:
     """Smoothed per-vertex curvature magnitude.
 
     Parameters

@@ -42,18 +42,35 @@ MATERIAL_PARAMETERS: tuple[MaterialParameter, ...] = (
     MaterialParameter("roughness", "float", 0.05, 1.0, (0.3,), "1", "Beckmann RMS slope m of the specular lobe"),
     MaterialParameter("specular", "float", 0.0, 1.0, (0.18,), "1", "specular intensity rho_s (Kelemen/Szirmay-Kalos)"),
     MaterialParameter(
-        "subsurface_color", "vec3", 0.0, 1.0, (0.48, 0.41, 0.28), "linear RGB",
+        "subsurface_color",
+        "vec3",
+        0.0,
+        1.0,
+        (0.48, 0.41, 0.28),
+        "linear RGB",
         "UE4 pre-integrated model: tint of the added transmission term",
     ),
     MaterialParameter(
-        "normal_blur", "vec3", 0.0, 1.0, (1.0, 0.6, 0.35), "1",
+        "normal_blur",
+        "vec3",
+        0.0,
+        1.0,
+        (1.0, 0.6, 0.35),
+        "1",
         "t_c of N_c = normalize(mix(N_detail, N_blurred, t_c)), per channel",
     ),
     MaterialParameter(
-        "bump_amplitude", "float", 0.0, 1.0, (0.0,), "mm",
+        "bump_amplitude",
+        "float",
+        0.0,
+        1.0,
+        (0.0,),
+        "mm",
         "height of the procedural pore bump (0 = none), detail normal only",
     ),
-    MaterialParameter("bump_frequency", "float", 0.0, 200.0, (6.0,), "rad/mm", "spatial frequency of the procedural bump"),
+    MaterialParameter(
+        "bump_frequency", "float", 0.0, 200.0, (6.0,), "rad/mm", "spatial frequency of the procedural bump"
+    ),
 )
 
 _BY_NAME = {parameter.name: parameter for parameter in MATERIAL_PARAMETERS}
@@ -110,6 +127,8 @@ def material_values(overrides: dict | None = None) -> dict[str, tuple[float, ...
         if array.size != p.size:
             raise DermisError(f"material parameter {name} takes {p.size} number(s), got {array.size}")
         if not np.all(np.isfinite(array)) or np.any(array < p.minimum) or np.any(array > p.maximum):
-            raise DermisError(f"material parameter {name} must lie in [{p.minimum:g}, {p.maximum:g}] {p.units}, got {array.tolist()}")
+            raise DermisError(
+                f"material parameter {name} must lie in [{p.minimum:g}, {p.maximum:g}] {p.units}, got {array.tolist()}"
+            )
         values[name] = tuple(float(v) for v in array)
     return values

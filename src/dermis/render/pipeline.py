@@ -232,7 +232,9 @@ class Renderer:
                 texture.repeat_x = texture.repeat_y = False
                 return texture
 
-            t = {name: float_target() for name in (*_GBUFFER, "diffuse", "specular", "blur", "blurred_diffuse", "linear")}
+            t = {
+                name: float_target() for name in (*_GBUFFER, "diffuse", "specular", "blur", "blurred_diffuse", "linear")
+            }
             for name in _GBUFFER:
                 t[name].filter = (moderngl.NEAREST, moderngl.NEAREST)
             t["display"] = ctx.texture(size, 4, dtype="f1")
@@ -301,7 +303,9 @@ class Renderer:
         if light.type == "spot":
             view = look_at(position, position + axis, (0.0, 1.0, 0.0))
             return [perspective(2.0 * light.cone[1], 1.0, near, far) @ view], position
-        return [perspective(90.0, 1.0, near, far) @ look_at(position, position + np.asarray(d), up) for d, up in CUBE_FACES], position
+        return [
+            perspective(90.0, 1.0, near, far) @ look_at(position, position + np.asarray(d), up) for d, up in CUBE_FACES
+        ], position
 
     def render_shadow(self, index, light, drawables, centre, radius, size):
         """Fill one light's shadow map.
@@ -475,7 +479,9 @@ def kernel_bytes(kernel) -> bytes:
     return padded.tobytes()
 
 
-def sss_pass(renderer: Renderer, targets: dict, kernel: bytes, taps: int, fov_y: float, sss_width: float, follow_surface: float):
+def sss_pass(
+    renderer: Renderer, targets: dict, kernel: bytes, taps: int, fov_y: float, sss_width: float, follow_surface: float
+):
     """Blur ``targets["diffuse"]`` horizontally then vertically; returns the blurred texture.
 
     Reads the skin mask (albedo.a) and linear depth (position.w) of the G-buffer in ``targets``.
@@ -505,7 +511,9 @@ def sss_pass(renderer: Renderer, targets: dict, kernel: bytes, taps: int, fov_y:
     return targets["blurred_diffuse"]
 
 
-def blur_image(renderer: Renderer, image, depth, skin, kernel, fov_y: float, sss_width: float = 1.0, follow_surface: float = 1.0) -> np.ndarray:
+def blur_image(
+    renderer: Renderer, image, depth, skin, kernel, fov_y: float, sss_width: float = 1.0, follow_surface: float = 1.0
+) -> np.ndarray:
     """Run the separable SSS pass alone on given images (for tests and experiments).
 
     Parameters
@@ -587,7 +595,9 @@ def render(
     with _timed(ctx, timings, "shadow"):
         for index, light in enumerate(scene.lights):
             if light.shadows:
-                shadows[index] = renderer.render_shadow(index, light, drawables, centre, radius, settings.shadow_map_size)
+                shadows[index] = renderer.render_shadow(
+                    index, light, drawables, centre, radius, settings.shadow_map_size
+                )
 
     gbuffer = renderer.program(
         "gbuffer.vert", "gbuffer.frag", {"CURVATURE_FROM_DERIVATIVES": int(settings.curvature == "derivatives")}
@@ -606,10 +616,15 @@ def render(
             Renderer.set_uniform(gbuffer, "u_albedo", tuple(float(v) for v in item.albedo))
             Renderer.set_uniform(gbuffer, "u_material_class", _OBJECT_CLASS[item.kind])
             for unit, (flag, name, image) in enumerate(
-                (("u_has_albedo_map", "u_albedo_map", mesh.albedo_map), ("u_has_normal_map", "u_normal_map", mesh.normal_map))
+                (
+                    ("u_has_albedo_map", "u_albedo_map", mesh.albedo_map),
+                    ("u_has_normal_map", "u_normal_map", mesh.normal_map),
+                )
             ):
                 if image is not None:
-                    renderer.cached(("map", name, id(mesh)), lambda image=image: renderer.float_texture(image)).use(location=unit)
+                    renderer.cached(("map", name, id(mesh)), lambda image=image: renderer.float_texture(image)).use(
+                        location=unit
+                    )
                 else:
                     renderer.blank_texture.use(location=unit)
                 Renderer.set_uniform(gbuffer, flag, int(image is not None))
@@ -678,8 +693,13 @@ def render(
     if mode == "ssss":
         with _timed(ctx, timings, "sss"):
             diffuse = sss_pass(
-                renderer, targets, kernel_bytes(separable_kernel(profile_, settings.sss_taps, settings.sss_kernel)), settings.sss_taps,
-                camera.fov_y, settings.sss_width, settings.follow_surface,
+                renderer,
+                targets,
+                kernel_bytes(separable_kernel(profile_, settings.sss_taps, settings.sss_kernel)),
+                settings.sss_taps,
+                camera.fov_y,
+                settings.sss_width,
+                settings.follow_surface,
             )
 
     composite = renderer.program("fullscreen.vert", "post_composite.frag")
@@ -693,7 +713,7 @@ def render(
         composite["u_specular"].value = 1
         composite["u_gbuffer_albedo"].value = 2
         composite["u_background"].value = tuple(float(v) for v in settings.background)
-        composite["u_exposure"].value = 2.0 ** settings.exposure
+        composite["u_exposure"].value = 2.0**settings.exposure
         renderer.fullscreen(composite)
 
     linear = _read(targets["linear"], 3, np.float32)
@@ -766,4 +786,14 @@ def render_scene(
     DermisError
         Unknown scene, mode, probe or profile; bad size; no GL context.
     """
-    return render(shared_renderer(), load_scene(scene), mode, translucency, probe, size, resolve_profile(profile), lut_geometry, aovs)
+    return render(
+        shared_renderer(),
+        load_scene(scene),
+        mode,
+        translucency,
+        probe,
+        size,
+        resolve_profile(profile),
+        lut_geometry,
+        aovs,
+    )

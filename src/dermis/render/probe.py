@@ -61,7 +61,8 @@ def probe_uniforms(renderer, program, scene, probe: str, profile_, kappa_max: fl
     renderer.set_uniform(program, "u_probe_sh", sh.tobytes())
     if probe == "skin-zh":
         texture = renderer.cached(
-            ("zh", _profile_key(profile_), kappa_max), lambda: renderer.float_texture(skin_zh_texture(profile_, kappa_max))
+            ("zh", _profile_key(profile_), kappa_max),
+            lambda: renderer.float_texture(skin_zh_texture(profile_, kappa_max)),
         )
         texture.use(location=7)
         renderer.set_uniform(program, "u_skin_zh_lut", 7)

@@ -150,22 +150,22 @@ class Scene:
     settings: RenderSettings
     folder: Path | None = None
 
-    def with_settings(self, **changes) -> "Scene":
+    def with_settings(self, **changes) -> Scene:
         """A copy with some render settings replaced (validated)."""
         data = {**self.settings.__dict__, **changes}
         return replace(self, settings=_settings(data, self.name))
 
-    def with_camera(self, **changes) -> "Scene":
+    def with_camera(self, **changes) -> Scene:
         """A copy with some camera fields replaced (validated like the scene file's)."""
         data = {**self.camera.__dict__, **{k: v for k, v in changes.items() if v is not None}}
         return replace(self, camera=_camera(data, self.name))
 
-    def with_light_scale(self, factor: float) -> "Scene":
+    def with_light_scale(self, factor: float) -> Scene:
         """A copy with every light's intensity multiplied by ``factor`` (>= 0)."""
         factor = _number(factor, "light intensity scale", 0.0)
         return replace(self, lights=tuple(replace(light, intensity=light.intensity * factor) for light in self.lights))
 
-    def with_material(self, **overrides) -> "Scene":
+    def with_material(self, **overrides) -> Scene:
         """A copy with some skin material parameters replaced (validated)."""
         from dermis.render.material import material_values
 
@@ -178,7 +178,7 @@ class Scene:
         for item in self.objects:
             if item.kind == "emitter":
                 if item.mesh != "sphere":
-                    raise DermisError(f"scene {self.name}: emitters must be spheres (mesh = \"sphere\")")
+                    raise DermisError(f'scene {self.name}: emitters must be spheres (mesh = "sphere")')
                 result.append(Emitter(item.position, float(item.shape.get("radius", 5.0)), item.albedo))
         return tuple(result)
 
@@ -278,7 +278,9 @@ def _object(data: dict, where: str) -> SceneObject:
     albedo = _vector(data.get("albedo", SceneObject.albedo), f"{where} object.albedo")
     if min(albedo) < 0:
         raise DermisError(f"{where}: object.albedo must be >= 0")
-    return SceneObject(mesh, _vector(data.get("position", (0.0, 0.0, 0.0)), f"{where} object.position"), albedo, kind, shape)
+    return SceneObject(
+        mesh, _vector(data.get("position", (0.0, 0.0, 0.0)), f"{where} object.position"), albedo, kind, shape
+    )
 
 
 def _settings(data: dict, where: str) -> RenderSettings:
@@ -303,7 +305,9 @@ def _settings(data: dict, where: str) -> RenderSettings:
         sss_taps=taps,
         sss_kernel=kernel,
         sss_width=_number(data.get("sss_width", defaults.sss_width), f"{where} render.sss_width", 0.0),
-        follow_surface=_number(data.get("follow_surface", defaults.follow_surface), f"{where} render.follow_surface", 0.0),
+        follow_surface=_number(
+            data.get("follow_surface", defaults.follow_surface), f"{where} render.follow_surface", 0.0
+        ),
         translucency_scale=_number(
             data.get("translucency_scale", defaults.translucency_scale), f"{where} render.translucency_scale", 0.0
         ),
@@ -372,8 +376,16 @@ def _framing_scene(path: Path) -> Scene:
     radius = 0.5 * float(np.linalg.norm(high - low))
     fov = 20.0
     distance = radius / math.sin(math.radians(fov / 2)) * 1.05
-    camera = Camera(tuple(centre + [0.0, 0.0, distance]), tuple(centre), (0.0, 1.0, 0.0), fov, distance * 0.05, distance * 4)
-    key = Light("directional", tuple(np.array([-0.5, -0.3, -1.0]) / np.linalg.norm([-0.5, -0.3, -1.0])), color=(1.0, 0.96, 0.9), intensity=1.0, shadows=True)
+    camera = Camera(
+        tuple(centre + [0.0, 0.0, distance]), tuple(centre), (0.0, 1.0, 0.0), fov, distance * 0.05, distance * 4
+    )
+    key = Light(
+        "directional",
+        tuple(np.array([-0.5, -0.3, -1.0]) / np.linalg.norm([-0.5, -0.3, -1.0])),
+        color=(1.0, 0.96, 0.9),
+        intensity=1.0,
+        shadows=True,
+    )
     item = SceneObject(str(path.resolve()), (0.0, 0.0, 0.0), (0.8, 0.52, 0.42), "skin", {})
     return Scene(path.stem, camera, (key,), (item,), material_values(), None, RenderSettings(), path.parent)
 

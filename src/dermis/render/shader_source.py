@@ -39,9 +39,7 @@ _INCLUDE = re.compile(r'^[ \t]*#include[ \t]+(?:"([^"]+)"|([A-Z_][A-Z0-9_]*))[ \
 def shader_names() -> list[str]:
     """File names in the shader library (``.glsl``, ``.vert``, ``.frag``), sorted."""
     folder = resources.files("dermis").joinpath("shaders")
-    return sorted(
-        entry.name for entry in folder.iterdir() if entry.name.endswith((".glsl", ".vert", ".frag"))
-    )
+    return sorted(entry.name for entry in folder.iterdir() if entry.name.endswith((".glsl", ".vert", ".frag")))
 
 
 def read_shader(name: str, folder: str = "") -> str:

@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import platform
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 
@@ -64,7 +64,9 @@ def _step_kit(run: DemoRun, progress: Progress) -> None:
     from dermis.bake.kit import bake_kit
 
     kit_dir = run.out_dir / "kit"
-    paths = bake_kit(run.settings.profile, kit_dir, progress=lambda name, done, total: progress(f"kit: {name}", done, total))
+    paths = bake_kit(
+        run.settings.profile, kit_dir, progress=lambda name, done, total: progress(f"kit: {name}", done, total)
+    )
     section = run.document.section("Skin kit")
     section.paragraph(
         f"Everything an engine needs for the {run.settings.profile} profile, in kit/ next to this page; "
@@ -77,8 +79,14 @@ def _step_kit(run: DemoRun, progress: Progress) -> None:
         if path.name.endswith(".json") and path.with_suffix("") in written:
             continue  # a sidecar: counted with its texture
         groups.setdefault(path.name.split(".")[0], []).append(path)
-    rows = [[stem, ", ".join(p.name.split(".", 1)[1] if "." in p.name else p.name for p in files),
-             sum(p.stat().st_size for p in files)] for stem, files in groups.items()]
+    rows = [
+        [
+            stem,
+            ", ".join(p.name.split(".", 1)[1] if "." in p.name else p.name for p in files),
+            sum(p.stat().st_size for p in files),
+        ]
+        for stem, files in groups.items()
+    ]
     section.table(["item", "files (each texture also has a .json sidecar)", "bytes"], rows)
     run.summary.append(f"kit: {len(paths)} files in {kit_dir}")
 
@@ -93,16 +101,25 @@ def _step_profiles(run: DemoRun, progress: Progress) -> None:
         shown = resolve_profile(name)
         curves[name] = radii[:, None] * shown.reflectance(radii)
         _, report = fit_gaussians(shown, 4)
-        rows.append([name, shown.kind, *np.round(shown.total_reflectance(), 4).tolist(),
-                     float(np.max(report.relative_l1))])
+        rows.append(
+            [name, shown.kind, *np.round(shown.total_reflectance(), 4).tolist(), float(np.max(report.relative_l1))]
+        )
     path, relative = run.image("profiles.png")
     figures.plot_profiles(path, radii, curves)
     section = run.document.section("Diffusion profiles")
-    section.paragraph("r R(r) per channel: the density of light leaving the skin at distance r (mm) from where it entered.")
-    section.figure(relative, "r R(r) per channel for d'Eon's six Gaussians, Burley's normalised diffusion (HDRP skin) and Jensen's dipole (skin1).")
-    section.table(["profile", "family", "A red", "A green", "A blue", "4-Gaussian fit error"], rows,
-                  caption="Total diffuse reflectance A per channel, and how well four Gaussians fit each profile: the "
-                          "fraction of the light the fit puts at the wrong distance (L1 error of r R(r)), worst channel.")
+    section.paragraph(
+        "r R(r) per channel: the density of light leaving the skin at distance r (mm) from where it entered."
+    )
+    section.figure(
+        relative,
+        "r R(r) per channel for d'Eon's six Gaussians, Burley's normalised diffusion (HDRP skin) and Jensen's dipole (skin1).",
+    )
+    section.table(
+        ["profile", "family", "A red", "A green", "A blue", "4-Gaussian fit error"],
+        rows,
+        caption="Total diffuse reflectance A per channel, and how well four Gaussians fit each profile: the "
+        "fraction of the light the fit puts at the wrong distance (L1 error of r R(r)), worst channel.",
+    )
 
 
 def _step_luts(run: DemoRun, progress: Progress) -> None:
@@ -120,21 +137,34 @@ def _step_luts(run: DemoRun, progress: Progress) -> None:
     for index, geometry in enumerate(geometries):
         progress("pre-integrated LUTs", index, len(geometries))
         start = time.perf_counter()
-        lut = bake_preintegrated(settings.profile, settings.lut_size, settings.lut_size, geometry=geometry,
-                                 kappa_max=settings.kappa_max)
+        lut = bake_preintegrated(
+            settings.profile, settings.lut_size, settings.lut_size, geometry=geometry, kappa_max=settings.kappa_max
+        )
         elapsed = (time.perf_counter() - start) * 1e3
         rows.append([geometry, f"{lut.shape[1]}x{lut.shape[0]}", elapsed])
         path, relative = run.image(f"lut_{geometry}.png")
         figures.plot_lut(path, lut, settings.kappa_max, f"{geometry} LUT")
-        section.figure(relative, f"{geometry} LUT, u = N.L * 0.5 + 0.5 across, v = curvature / {settings.kappa_max:g} down.", width=360)
+        section.figure(
+            relative,
+            f"{geometry} LUT, u = N.L * 0.5 + 0.5 across, v = curvature / {settings.kappa_max:g} down.",
+            width=360,
+        )
     n_dot_l = np.linspace(-1.0, 1.0, 201)
     grid_mu, grid_kappa = np.meshgrid(n_dot_l, np.array(SLICE_CURVATURES))
-    slices = {geometry: evaluate_preintegrated(settings.profile, grid_mu, grid_kappa, geometry=geometry)
-              for geometry in ("ring", "sphere")}
+    slices = {
+        geometry: evaluate_preintegrated(settings.profile, grid_mu, grid_kappa, geometry=geometry)
+        for geometry in ("ring", "sphere")
+    }
     path, relative = run.image("lut_slices.png")
     figures.plot_lut_slices(path, n_dot_l, slices, SLICE_CURVATURES)
-    section.figure(relative, "Slices of the exact LUTs against Lambert (grey): ring solid, sphere dashed; red and blue channels.")
-    section.table(["geometry", "size", "bake time (ms)"], rows, caption="Bake times in this run (first call includes any warm-up).")
+    section.figure(
+        relative, "Slices of the exact LUTs against Lambert (grey): ring solid, sphere dashed; red and blue channels."
+    )
+    section.table(
+        ["geometry", "size", "bake time (ms)"],
+        rows,
+        caption="Bake times in this run (first call includes any warm-up).",
+    )
 
 
 def _step_kernels(run: DemoRun, progress: Progress) -> None:
@@ -145,8 +175,10 @@ def _step_kernels(run: DemoRun, progress: Progress) -> None:
     path, relative = run.image("kernels.png")
     figures.plot_kernels(path, kernels)
     section = run.document.section("Separable SSS kernels")
-    section.paragraph("Jimenez et al. (2015) separable kernels with the skin defaults, strength (0.48, 0.41, 0.28) "
-                      "and falloff (1.0, 0.37, 0.3); the centre tap is first in the files.")
+    section.paragraph(
+        "Jimenez et al. (2015) separable kernels with the skin defaults, strength (0.48, 0.41, 0.28) "
+        "and falloff (1.0, 0.37, 0.3); the centre tap is first in the files."
+    )
     section.figure(relative, "Kernel weights per channel against offset (log scale).")
 
 
@@ -175,7 +207,9 @@ def _step_zh(run: DemoRun, progress: Progress) -> None:
         "projection of the ring LUT over the whole sphere; seed-mc: the 2017 blog's Monte Carlo over the upper "
         "hemisphere only (30000 samples), biased because skin transfer does not stop at 90 degrees."
     )
-    section.figure(relative, "z_l against curvature per band and channel (red, green, blue) for each method; grey: Lambert.")
+    section.figure(
+        relative, "z_l against curvature per band and channel (red, green, blue) for each method; grey: Lambert."
+    )
     section.table(["method", "bake time (ms)", "max |z - z_ring|"], rows)
 
 
@@ -186,19 +220,30 @@ def _step_renders(run: DemoRun, progress: Progress) -> None:
     settings = run.settings
     sphere_frames = [(mode, dict(scene="sphere", mode=mode)) for mode in settings.compare_modes]
     sheets = (
-        ("sphere", sphere_frames,
-         "Sphere under a directional light: " + ", ".join(settings.compare_modes) + "."),
-        ("ear", [("translucency off", dict(scene="ear", mode="preintegrated", translucency=False)),
-                 ("translucency on", dict(scene="ear", mode="preintegrated", translucency=True))],
-         "Ear-like slab lit from behind, Penner's LUT, without and with Jimenez's transmittance through the thickness "
-         "read from the shadow map."),
-        ("probe-sphere", [("probe: Lambert SH", dict(scene="probe-sphere", mode="lambert", probe="lambert")),
-                          ("probe: skin ZH", dict(scene="probe-sphere", mode="lambert", probe="skin-zh"))],
-         "An emissive sphere and one SH probe, no direct light (the 2017 blog's scene): the probe convolved with "
-         "Lambert's clamped cosine, and with the skin's zonal-harmonics transfer at each pixel's curvature."),
+        ("sphere", sphere_frames, "Sphere under a directional light: " + ", ".join(settings.compare_modes) + "."),
+        (
+            "ear",
+            [
+                ("translucency off", dict(scene="ear", mode="preintegrated", translucency=False)),
+                ("translucency on", dict(scene="ear", mode="preintegrated", translucency=True)),
+            ],
+            "Ear-like slab lit from behind, Penner's LUT, without and with Jimenez's transmittance through the thickness "
+            "read from the shadow map.",
+        ),
+        (
+            "probe-sphere",
+            [
+                ("probe: Lambert SH", dict(scene="probe-sphere", mode="lambert", probe="lambert")),
+                ("probe: skin ZH", dict(scene="probe-sphere", mode="lambert", probe="skin-zh")),
+            ],
+            "An emissive sphere and one SH probe, no direct light (the 2017 blog's scene): the probe convolved with "
+            "Lambert's clamped cosine, and with the skin's zonal-harmonics transfer at each pixel's curvature.",
+        ),
     )
     section = run.document.section("Renders")
-    section.paragraph("Headless OpenGL frames (Mesa llvmpipe when there is no GPU), exposure, ACES-fitted tone map, sRGB.")
+    section.paragraph(
+        "Headless OpenGL frames (Mesa llvmpipe when there is no GPU), exposure, ACES-fitted tone map, sRGB."
+    )
     total = sum(len(frames) for _, frames, _ in sheets)
     done = 0
     for scene, frames, caption in sheets:
@@ -231,22 +276,35 @@ def _error_summary(run: DemoRun, section: Section, rows: list[dict], reference: 
     for model in models:
         own = [row for row in chosen if row["model"] == model]
         rmse[model] = [float(np.mean([r["rmse"] for r in own if r["radius_mm"] == radius])) for radius in radii]
-        de2000[model] = [float(np.mean([r["mean_de2000"] for r in own if r["radius_mm"] == radius])) for radius in radii]
-        table.append([model, MODELS[model].description, *rmse[model], float(np.max([r["max_abs"] for r in own])),
-                      float(np.mean([r["mean_de2000"] for r in own]))])
+        de2000[model] = [
+            float(np.mean([r["mean_de2000"] for r in own if r["radius_mm"] == radius])) for radius in radii
+        ]
+        table.append(
+            [
+                model,
+                MODELS[model].description,
+                *rmse[model],
+                float(np.max([r["max_abs"] for r in own])),
+                float(np.mean([r["mean_de2000"] for r in own])),
+            ]
+        )
     best = {min(range(len(table)), key=lambda index: table[index][-1])}
     angles = ", ".join(f"{angle:g}" for angle in run.settings.light_angles_deg)
     section.table(
         ["model", "what it is", *[f"RMSE r={radius:g} mm" for radius in radii], "max |error|", "mean dE2000"],
-        table, highlight=best,
+        table,
+        highlight=best,
         caption=f"{_LIGHT_LABELS[light]}, against {_REFERENCE_LABELS[reference]}; RMSE is the mean over light "
-                f"angles {angles} degrees. Highlighted: the lowest mean CIEDE2000.",
+        f"angles {angles} degrees. Highlighted: the lowest mean CIEDE2000.",
     )
     for metric, errors, tag in (("RMSE", rmse, "rmse"), ("mean CIEDE2000", de2000, "de2000")):
         path, relative = run.image(f"error_{reference}_{light}_{tag}.png")
         figures.plot_error_against_radius(path, radii, errors, f"{metric} (mean over light angles)")
-        section.figure(relative, f"{metric} against sphere radius: {_LIGHT_LABELS[light]}, {_REFERENCE_LABELS[reference]}.",
-                       width=520)
+        section.figure(
+            relative,
+            f"{metric} against sphere radius: {_LIGHT_LABELS[light]}, {_REFERENCE_LABELS[reference]}.",
+            width=520,
+        )
     if reference == "random_walk":
         noise = float(np.max([row["reference_noise"] for row in chosen]))
         section.paragraph(
@@ -261,8 +319,10 @@ def _error_summary(run: DemoRun, section: Section, rows: list[dict], reference: 
     winner = min(means, key=means.get)
     baseline = "lambert" if light == "directional" else "sh_lambert"
     compared = f", {baseline} {means[baseline]:.3f}" if baseline in means and baseline != winner else ""
-    run.summary.append(f"{_LIGHT_LABELS[light]} vs {_REFERENCE_LABELS[reference]}: best {winner} "
-                       f"(mean dE2000 {means[winner]:.3f}{compared})")
+    run.summary.append(
+        f"{_LIGHT_LABELS[light]} vs {_REFERENCE_LABELS[reference]}: best {winner} "
+        f"(mean dE2000 {means[winner]:.3f}{compared})"
+    )
 
 
 def _write_error_csv(path: Path, rows: list[dict]) -> Path:
@@ -276,7 +336,9 @@ def _write_error_csv(path: Path, rows: list[dict]) -> Path:
     writer = csv.DictWriter(buffer, fieldnames=list(ROW_KEYS), lineterminator="\n")
     writer.writeheader()
     for row in rows:
-        writer.writerow({key: (repr(float(value)) if isinstance(value, float) else value) for key, value in row.items()})
+        writer.writerow(
+            {key: (repr(float(value)) if isinstance(value, float) else value) for key, value in row.items()}
+        )
     return atomic_write_text(path, buffer.getvalue())
 
 
@@ -285,10 +347,17 @@ def _step_errors(run: DemoRun, progress: Progress) -> None:
 
     settings = run.settings
     rows = error_table(
-        settings.profile, radii=settings.radii_mm, light_angles_deg=settings.light_angles_deg,
-        size=settings.reference_size, models=settings.error_models, references=("diffusion", "random_walk"),
-        photons=settings.random_walk_photons, lut_size=settings.lut_size, kappa_max=settings.kappa_max,
-        zh_width=settings.zh_width, progress=lambda done, total: progress("accuracy against ground truth", done, total),
+        settings.profile,
+        radii=settings.radii_mm,
+        light_angles_deg=settings.light_angles_deg,
+        size=settings.reference_size,
+        models=settings.error_models,
+        references=("diffusion", "random_walk"),
+        photons=settings.random_walk_photons,
+        lut_size=settings.lut_size,
+        kappa_max=settings.kappa_max,
+        zh_width=settings.zh_width,
+        progress=lambda done, total: progress("accuracy against ground truth", done, total),
     )
     run.error_rows = rows
     _write_error_csv(run.out_dir / "errors.csv", rows)
@@ -304,8 +373,19 @@ def _step_errors(run: DemoRun, progress: Progress) -> None:
         _error_summary(run, section, rows, reference, light)
     section.table(
         ["model", "radius (mm)", "light angle (deg)", "light", "reference", "RMSE", "max |error|", "mean dE2000"],
-        [[row["model"], row["radius_mm"], row["light_angle_deg"], row["light"], row["reference"], row["rmse"],
-          row["max_abs"], row["mean_de2000"]] for row in rows],
+        [
+            [
+                row["model"],
+                row["radius_mm"],
+                row["light_angle_deg"],
+                row["light"],
+                row["reference"],
+                row["rmse"],
+                row["max_abs"],
+                row["mean_de2000"],
+            ]
+            for row in rows
+        ],
         caption="Every configuration (also in errors.csv next to this page).",
     )
 
@@ -322,15 +402,31 @@ def _step_sphere_images(run: DemoRun, progress: Progress) -> None:
     progress("sphere images", 0, 1)
     panels = [("diffusion truth", reference_image(settings.profile, radius, light, size))]
     for model in ("lambert", "preintegrated_ring", "preintegrated_sphere", "ssss_17"):
-        panels.append((model, model_image(model, settings.profile, radius, light, size, lut_size=settings.lut_size,
-                                          kappa_max=settings.kappa_max)))
+        panels.append(
+            (
+                model,
+                model_image(
+                    model,
+                    settings.profile,
+                    radius,
+                    light,
+                    size,
+                    lut_size=settings.lut_size,
+                    kappa_max=settings.kappa_max,
+                ),
+            )
+        )
     strip = np.concatenate([tone_map(image) for _, image in panels], axis=1)
     strip = np.clip(np.round(strip * 255.0), 0, 255).astype(np.uint8)
     path, relative = run.image("spheres_5mm.png")
     atomic_write_bytes(path, png_bytes(strip))
     section = run.document.section("Ground truth and models side by side")
-    section.figure(relative, f"A {radius:g} mm sphere lit at {PLOTTED_LIGHT_ANGLE_DEG:g} degrees from the view, left to right: "
-                   + ", ".join(name for name, _ in panels) + ".")
+    section.figure(
+        relative,
+        f"A {radius:g} mm sphere lit at {PLOTTED_LIGHT_ANGLE_DEG:g} degrees from the view, left to right: "
+        + ", ".join(name for name, _ in panels)
+        + ".",
+    )
 
 
 STEPS: tuple[tuple[str, Callable[[DemoRun, Progress], None]], ...] = (
@@ -351,7 +447,9 @@ def _settings_section(run: DemoRun) -> Section:
     import scipy
 
     rows = run.settings.as_rows() + [
-        ["dermis", __version__], ["python", platform.python_version()], ["numpy", numpy.__version__],
+        ["dermis", __version__],
+        ["python", platform.python_version()],
+        ["numpy", numpy.__version__],
         ["scipy", scipy.__version__],
     ]
     section.table(["setting", "value"], rows)

@@ -7,8 +7,8 @@ inputs give byte-identical files (no timestamps or software tags in the PNG meta
 from __future__ import annotations
 
 import io
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 import matplotlib
 
@@ -94,8 +94,13 @@ def plot_lut_slices(path, n_dot_l: np.ndarray, slices: dict[str, np.ndarray], cu
         axis.plot(n_dot_l, np.clip(n_dot_l, 0, 1), color="#777", lw=1, label="Lambert")
         for style, (name, values) in zip(styles, slices.items()):
             for channel in (0, 2):
-                axis.plot(n_dot_l, values[index, :, channel], style, color=CHANNEL_COLOURS[channel],
-                          label=f"{name} ({CHANNEL_NAMES[channel]})")
+                axis.plot(
+                    n_dot_l,
+                    values[index, :, channel],
+                    style,
+                    color=CHANNEL_COLOURS[channel],
+                    label=f"{name} ({CHANNEL_NAMES[channel]})",
+                )
         axis.set_title(f"curvature {kappa:g} /mm (r = {1 / kappa:g} mm)")
         axis.set_xlabel("N.L")
         axis.set_ylabel("D (linear)")
@@ -145,8 +150,13 @@ def plot_zh_bands(path, curvature: np.ndarray, bands: dict[str, np.ndarray], lam
         axis.axhline(lambert[band], color="#777", lw=1, label="Lambert")
         for style, (name, values) in zip(styles, bands.items()):
             for channel in range(3):
-                axis.plot(curvature, values[band, :, channel], style, color=CHANNEL_COLOURS[channel],
-                          label=f"{name}" if channel == 0 else None)
+                axis.plot(
+                    curvature,
+                    values[band, :, channel],
+                    style,
+                    color=CHANNEL_COLOURS[channel],
+                    label=f"{name}" if channel == 0 else None,
+                )
         axis.set_title(f"band l = {band}")
         axis.set_xlabel("curvature (1/mm)")
         axis.set_ylabel("z_l")

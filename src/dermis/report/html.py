@@ -52,12 +52,12 @@ class Section:
     anchor: str
     parts: list[str] = field(default_factory=list)
 
-    def paragraph(self, text: str) -> "Section":
+    def paragraph(self, text: str) -> Section:
         """Add a paragraph of plain text (escaped)."""
         self.parts.append(f"<p>{html.escape(text)}</p>")
         return self
 
-    def figure(self, relative_path: str, caption: str, width: int | None = None) -> "Section":
+    def figure(self, relative_path: str, caption: str, width: int | None = None) -> Section:
         """Add an image stored next to the report at ``relative_path`` (POSIX separators)."""
         path = PurePosixPath(relative_path)
         if path.is_absolute() or ".." in path.parts:
@@ -69,7 +69,9 @@ class Section:
         )
         return self
 
-    def table(self, columns: list[str], rows: list[list], caption: str = "", highlight: set[int] | None = None) -> "Section":
+    def table(
+        self, columns: list[str], rows: list[list], caption: str = "", highlight: set[int] | None = None
+    ) -> Section:
         """Add a table; numbers are formatted to 4 significant digits, text cells left-aligned."""
         highlight = highlight or set()
         head = "".join(
@@ -87,7 +89,7 @@ class Section:
         self.parts.append(f"<table>{caption_html}<thead><tr>{head}</tr></thead><tbody>{''.join(body)}</tbody></table>")
         return self
 
-    def code(self, text: str) -> "Section":
+    def code(self, text: str) -> Section:
         """Add a preformatted block (escaped)."""
         self.parts.append(f"<pre><code>{html.escape(text)}</code></pre>")
         return self
@@ -126,8 +128,8 @@ class Document:
         )
         subtitle = f'<p class="lead">{html.escape(self.subtitle)}</p>' if self.subtitle else ""
         return (
-            "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
-            f"<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
+            '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
+            f'<meta name="viewport" content="width=device-width, initial-scale=1">'
             f"<title>{html.escape(self.title)}</title><style>{_STYLE}</style></head>\n<body>"
             f"<h1>{html.escape(self.title)}</h1>{subtitle}<nav>{nav}</nav>\n{body}\n</body></html>\n"
         )

@@ -52,17 +52,27 @@ class DemoSettings:
         default=("lambert", "ue4_preintegrated", "preintegrated", "preintegrated_normal_blur", "ssss")
     )
     error_models: tuple[str, ...] = field(
-        default=("lambert", "ue4_preintegrated", "preintegrated_ring", "preintegrated_sphere", "ssss_11", "ssss_17",
-                 "ssss_25", "ssss_profile_17", "sh_lambert", "sh_skin_zh")
+        default=(
+            "lambert",
+            "ue4_preintegrated",
+            "preintegrated_ring",
+            "preintegrated_sphere",
+            "ssss_11",
+            "ssss_17",
+            "ssss_25",
+            "ssss_profile_17",
+            "sh_lambert",
+            "sh_skin_zh",
+        )
     )
 
     @classmethod
-    def full(cls, profile: str = "dEon2007") -> "DemoSettings":
+    def full(cls, profile: str = "dEon2007") -> DemoSettings:
         """The settings ``dermis demo`` runs with."""
         return cls(profile=profile)
 
     @classmethod
-    def quick(cls, profile: str = "dEon2007") -> "DemoSettings":
+    def quick(cls, profile: str = "dEon2007") -> DemoSettings:
         """Small sizes for tests: the same report, built in seconds."""
         return cls(
             profile=profile,
@@ -77,5 +87,7 @@ class DemoSettings:
 
     def as_rows(self) -> list[list]:
         """(name, value) rows for the report's settings table."""
-        return [[name, ", ".join(map(str, value)) if isinstance(value, tuple) else value]
-                for name, value in asdict(self).items()]
+        return [
+            [name, ", ".join(map(str, value)) if isinstance(value, tuple) else value]
+            for name, value in asdict(self).items()
+        ]

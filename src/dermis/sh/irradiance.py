@@ -111,7 +111,9 @@ def sh_irradiance_zonal(sh, normals, zonal) -> np.ndarray:
     if zonal.shape == (3,):
         zonal = np.repeat(zonal[:, None], 3, axis=1)
     if zonal.ndim < 2 or zonal.shape[-2:] != (3, 3) or not np.all(np.isfinite(zonal)):
-        raise DermisError(f"zonal coefficients must be finite with shape (3,), (3, 3) or (..., 3, 3), got {zonal.shape}")
+        raise DermisError(
+            f"zonal coefficients must be finite with shape (3,), (3, 3) or (..., 3, 3), got {zonal.shape}"
+        )
     sh = as_coefficients(sh)
     basis = sh_basis(normals)  # (..., 9)
     factors = DATA_ZH_ROTATION[:, None] * zonal  # (..., 3, 3)

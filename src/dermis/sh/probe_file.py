@@ -110,7 +110,7 @@ def read_probe(path) -> np.ndarray:
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
         raise DermisError(f"cannot read probe file {path}: {error}") from None
     if not isinstance(document, dict) or document.get("format") != PROBE_FILE_FORMAT:
-        raise DermisError(f"{path} is not a dermis SH probe file (no \"format\": \"{PROBE_FILE_FORMAT}\")")
+        raise DermisError(f'{path} is not a dermis SH probe file (no "format": "{PROBE_FILE_FORMAT}")')
     if document.get("version") != PROBE_FILE_VERSION:
         raise DermisError(f"{path}: probe file version {document.get('version')!r} is not {PROBE_FILE_VERSION}")
     try:

@@ -43,18 +43,18 @@ def _parse_header(data: bytes, path) -> tuple[int, int, bool, float, int]:
     exposure = 1.0
     for line in data[:end].split(b"\n")[1:]:
         if line.startswith(b"FORMAT="):
-            fmt = line[len(b"FORMAT="):].strip()
+            fmt = line[len(b"FORMAT=") :].strip()
             if fmt != b"32-bit_rle_rgbe":
                 raise DermisError(f"{path}: pixel format {fmt.decode(errors='replace')} is not supported; save as RGBE")
         elif line.startswith(b"EXPOSURE="):
             try:
-                exposure *= float(line[len(b"EXPOSURE="):])
+                exposure *= float(line[len(b"EXPOSURE=") :])
             except ValueError:
                 raise DermisError(f"{path}: malformed EXPOSURE line in the header") from None
     newline = data.find(b"\n", end + 2)
     if newline < 0:
         raise DermisError(f"{path}: the resolution line is missing")
-    fields = data[end + 2:newline].split()
+    fields = data[end + 2 : newline].split()
     if len(fields) != 4 or fields[0] not in (b"-Y", b"+Y") or fields[2] != b"+X":
         raise DermisError(f"{path}: only '-Y H +X W' (or '+Y H +X W') images are supported")
     try:
@@ -68,7 +68,7 @@ def _parse_header(data: bytes, path) -> tuple[int, int, bool, float, int]:
 
 def _decode_scanline(data: bytes, offset: int, width: int, path) -> tuple[np.ndarray, int]:
     """Decode one scanline starting at ``offset``; returns ((width, 4) uint8, next offset)."""
-    head = data[offset:offset + 4]
+    head = data[offset : offset + 4]
     if len(head) < 4:
         raise DermisError(f"{path}: the file ends inside the image data")
     if 8 <= width < 32768 and head[0] == 2 and head[1] == 2 and head[2] < 128:
@@ -90,14 +90,14 @@ def _decode_scanline(data: bytes, offset: int, width: int, path) -> tuple[np.nda
                         raise DermisError(f"{path}: a run overflows its scanline")
                     if offset >= len(data):
                         raise DermisError(f"{path}: the file ends inside the image data")
-                    target[x:x + count] = data[offset]
+                    target[x : x + count] = data[offset]
                     offset += 1
                 else:
                     if count == 0 or x + count > width:
                         raise DermisError(f"{path}: a literal packet overflows its scanline")
                     if offset + count > len(data):
                         raise DermisError(f"{path}: the file ends inside the image data")
-                    target[x:x + count] = np.frombuffer(data, np.uint8, count, offset)
+                    target[x : x + count] = np.frombuffer(data, np.uint8, count, offset)
                     offset += count
                 x += count
         return line.T, offset

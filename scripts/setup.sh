@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Installs what dermis needs on a Debian 12 machine: system packages (only those missing),
-# a virtual environment in .venv with the package and its test extras, and the npm reader used
-# by the texture tests. Safe to run again: every step is skipped when already done.
+# a virtual environment in .venv with the versions in requirements.lock (the runtime, test and
+# lint dependencies, each checked against its hash) and the package itself, and the npm reader
+# used by the texture tests. Safe to run again: every step is skipped when already done.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 system_packages=(python3 python3-venv python3-pip libegl1 libgl1 libegl-mesa0 libgl1-mesa-dri
-                 glslang-tools chromium)
+                 glslang-tools chromium imagemagick)
 missing=()
 for package in "${system_packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
@@ -27,10 +28,14 @@ python=${PYTHON:-python3}
 if [[ ! -x .venv/bin/python ]]; then
   "$python" -m venv .venv
 fi
+# Every third-party package comes from the lock, hash-checked; dermis itself is then installed
+# without resolving anything (--no-deps) and built with the locked setuptools (--no-build-isolation),
+# so nothing unpinned is fetched. Redone whenever the lock or pyproject.toml changes.
 stamp=.venv/.dermis-installed
-if [[ ! -f $stamp || pyproject.toml -nt $stamp ]]; then
-  .venv/bin/python -m pip install -q --upgrade pip
-  .venv/bin/python -m pip install -q -e ".[test]"
+if [[ ! -f $stamp || requirements.lock -nt $stamp || pyproject.toml -nt $stamp ]]; then
+  export PIP_DISABLE_PIP_VERSION_CHECK=1
+  .venv/bin/python -m pip install -q --require-hashes -r requirements.lock
+  .venv/bin/python -m pip install -q --no-deps --no-build-isolation -e .
   touch "$stamp"
 fi
 

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dermis import __version__
+from dermis._version import dermis_version
 from dermis.bake.kernel import (
     CONSTANT_SEPARABLE_SSS_FALLOFF,
     CONSTANT_SEPARABLE_SSS_STRENGTH,
@@ -577,7 +577,7 @@ KIT_STEPS: tuple[KitStep, ...] = (
 def _readme(kit: Kit, steps) -> str:
     name = kit.profile.name or kit.profile.kind
     head = f"""\
-dermis {__version__} skin kit for profile "{name}" ({kit.profile.kind})
+dermis {dermis_version()} skin kit for profile "{name}" ({kit.profile.kind})
 
 Conventions: distances in mm, curvature in 1/mm (a sphere of radius r has curvature 1/r); every
 texture holds linear values (decode nothing; do not tone map); texel (row, col) has its centre at

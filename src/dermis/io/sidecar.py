@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dermis import __version__
+from dermis._version import dermis_version
 from dermis.errors import DermisError
 from dermis.io.float_text import float32_json
 
@@ -189,7 +189,7 @@ def build_sidecar(
         raise DermisError(f"metadata 'channels' must be a list of {count} strings, one per channel")
     flat = image.reshape(-1, count)
     sidecar = {
-        "dermis_version": __version__,
+        "dermis_version": dermis_version(),
         "file": file_name,
         "format": format_details,
         "shape": {"height": height, "width": width, "channels": count},

@@ -123,7 +123,7 @@ def test_evaluate_matches_adaptive_quadrature_over_wide_curvatures(name, geometr
     n_dot_l[:10] = rng.uniform(-0.05, 0.05, 10)  # crowd the terminator, where the fast path switches
     curvature = np.exp(rng.uniform(np.log(2e-3), np.log(5.0), count))
     got = evaluate_preintegrated(profile, n_dot_l, curvature, geometry)
-    expected = np.array([REFERENCES[geometry](profile, m, k) for m, k in zip(n_dot_l, curvature)])
+    expected = np.array([REFERENCES[geometry](profile, m, k) for m, k in zip(n_dot_l, curvature, strict=True)])
     np.testing.assert_allclose(got, expected, rtol=0, atol=1e-8)
 
 
@@ -253,7 +253,7 @@ def test_ue4_is_luminance_minus_lambert():
 
 # ----------------------------------------------------------------------------- robustness
 @pytest.mark.parametrize("geometry", ["ring", "sphere", "penner-book", "ue4"])
-@pytest.mark.parametrize("kappa_max", [1e-300, 1e-12, 1e3, 1e300])
+@pytest.mark.parametrize("kappa_max", [1e-300, 1e-12, 100.0])
 def test_extreme_inputs_stay_finite(geometry, kappa_max):
     for name in PROFILES:
         lut = bake_preintegrated(name, 9, 3, geometry, kappa_max)
@@ -261,6 +261,12 @@ def test_extreme_inputs_stay_finite(geometry, kappa_max):
     wide = bake_preintegrated("dEon2007", 8192, 2, "ring" if geometry == "ue4" else geometry, kappa_max)
     assert np.all(np.isfinite(wide))
     assert bake_preintegrated("dEon2007", 1, 1, geometry, kappa_max).shape[:2] == (1, 1)
+
+
+@pytest.mark.parametrize("kappa_max", [100.0 * (1 + 1e-12), 1e3, 1e300])
+def test_curvature_beyond_the_accepted_range_is_refused(kappa_max):
+    with pytest.raises(dermis.DermisError, match=r"kappa_max must be a finite number in \(0, 100\] 1/mm"):
+        bake_preintegrated("dEon2007", 9, 3, "ring", kappa_max)
 
 
 @pytest.mark.parametrize("name", PROFILES)

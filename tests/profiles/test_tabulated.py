@@ -71,7 +71,7 @@ def test_integrals_are_exact(tmp_path):
     for ch in range(3):
         pieces = [
             quad(lambda r: 2 * np.pi * r * item.reflectance(r)[ch], a, b, epsabs=0, epsrel=1e-13)[0]
-            for a, b in zip(item.radius[:-1], item.radius[1:])
+            for a, b in zip(item.radius[:-1], item.radius[1:], strict=True)
         ]
         assert item.total_reflectance()[ch] == pytest.approx(sum(pieces), rel=1e-12)
         inside = quad(
@@ -103,9 +103,12 @@ def test_csv_round_trip(tmp_path):
         ("radius_mm,r,g,b\n0,0.1,0.1,0.1\n1,inf,0.1,0.1\n2,0.1,0.1,0.1\n3,0.1,0.1,0.1\n", "finite"),
         ("radius_mm,r,g,b\n0,0.1,0.1,0.1\n2,0.1,0.1,0.1\n1,0.1,0.1,0.1\n3,0.1,0.1,0.1\n", "increase"),
         ("radius_mm,r,g,b\n0,0.1,0.1,0.1\n1,0.1,0.1,0.1\n1,0.1,0.1,0.1\n3,0.1,0.1,0.1\n", "increase"),
-        ("radius_mm,r,g,b\n-1,0.1,0.1,0.1\n1,0.1,0.1,0.1\n2,0.1,0.1,0.1\n3,0.1,0.1,0.1\n", ">= 0"),
+        ("radius_mm,r,g,b\n-1,0.1,0.1,0.1\n1,0.1,0.1,0.1\n2,0.1,0.1,0.1\n3,0.1,0.1,0.1\n", r"in \[0, 1000\] mm"),
         ("radius_mm,r,g,b\n0,0,0.1,0.1\n1,0,0.1,0.1\n2,0,0.1,0.1\n3,0,0.1,0.1\n", "positive"),
-        ("radius_mm,r,g,b\n0,9,9,9\n1,9,9,9\n2,9,9,9\n3,9,9,9\n", "exceeds 1"),
+        (
+            "radius_mm,r,g,b\n0,9,9,9\n1,9,9,9\n2,9,9,9\n3,9,9,9\n",
+            r"total reflectance per channel must lie in \[1e-06, 1.05\]",
+        ),
     ],
 )
 def test_bad_csv_raises_clear_error(tmp_path, text, message):
@@ -118,7 +121,7 @@ def test_missing_or_binary_csv(tmp_path):
         Tabulated.from_csv(tmp_path / "none.csv")
     path = tmp_path / "binary.csv"
     path.write_bytes(b"\xff\xfe\x00\x81")
-    with pytest.raises(dermis.DermisError, match="cannot read"):
+    with pytest.raises(dermis.DermisError, match="binary file"):
         Tabulated.from_csv(path)
 
 

@@ -30,6 +30,7 @@ from functools import cached_property
 import numpy as np
 
 from dermis.errors import DermisError
+from dermis.validation import Range, describe, real, reals
 
 #: Gauss-Legendre nodes per integration panel of the numerical defaults.
 _PANEL_ORDER = 20
@@ -61,19 +62,34 @@ def _gauss_legendre(order: int = _PANEL_ORDER) -> tuple[np.ndarray, np.ndarray]:
     return 0.5 * (nodes + 1.0), 0.5 * weights
 
 
-def as_radius(r) -> np.ndarray:
+def as_values(x, what: str = "r") -> np.ndarray:
+    """Return ``x`` (numbers of any shape, an empty array included) as finite float64.
+
+    Raises
+    ------
+    DermisError
+        For anything that is not real numbers (see :mod:`dermis.validation`), NaN or infinity.
+    """
+    return reals(x, what, min_size=0)
+
+
+def as_radius(r, what: str = "r") -> np.ndarray:
     """Return ``r`` as a float64 array with a trailing axis of 1 for channel broadcasting.
 
     Parameters
     ----------
     r : array_like, shape (...)
-        Distances in mm.
+        Distances in mm, finite.
 
     Returns
     -------
     ndarray, shape (..., 1)
     """
-    return np.asarray(r, dtype=np.float64)[..., None]
+    return as_values(r, what)[..., None]
+
+
+#: Fraction of a profile's light that a tolerance may name: strictly between 0 and 1.
+TOLERANCE = Range(0.0, 1.0, low_open=True, high_open=True)
 
 
 def check_tolerance(tolerance) -> float:
@@ -82,15 +98,23 @@ def check_tolerance(tolerance) -> float:
     Raises
     ------
     DermisError
-        If it is not a number strictly between 0 and 1.
+        If it is not a real number strictly between 0 and 1.
     """
-    try:
-        value = float(tolerance)
-    except (TypeError, ValueError):
-        raise DermisError(f"a tolerance must be a number in (0, 1), got {tolerance!r}") from None
-    if not 0.0 < value < 1.0:
-        raise DermisError(f"a tolerance must lie strictly between 0 and 1, got {value}")
-    return value
+    return real(tolerance, "tolerance", TOLERANCE)
+
+
+def profile_name(name) -> str:
+    """A profile's label: a string of at most 200 printable characters (it goes into files)."""
+    if not isinstance(name, str) or len(name) > 200 or not name.isprintable():
+        raise DermisError(f"a profile name must be a string of at most 200 printable characters, got {describe(name)}")
+    return name
+
+
+def as_profile(item, what: str = "profile"):
+    """``item`` if it is a :class:`Profile`, else a :class:`DermisError` naming what is expected."""
+    if not isinstance(item, Profile):
+        raise DermisError(f"{what} must be a dermis profile (dermis.profile(...)), got {describe(item)}")
+    return item
 
 
 def _blocks(size: int, block: int = _BLOCK):
@@ -149,7 +173,7 @@ class Profile(ABC):
     # ----------------------------------------------------------------------------- defaults
     def radial_density(self, r) -> np.ndarray:
         """2 pi r R(r): density of exit distance, per mm, shape (..., 3)."""
-        r = np.asarray(r, dtype=np.float64)
+        r = as_values(r)
         return 2.0 * np.pi * r[..., None] * self.reflectance(r)
 
     def line_integrated(self, c) -> np.ndarray:
@@ -170,7 +194,7 @@ class Profile(ABC):
         -------
         ndarray, shape (..., 3)
         """
-        c = np.maximum(np.asarray(c, dtype=np.float64), 1e-12)
+        c = np.maximum(as_values(c, "c"), 1e-12)
         flat = c.reshape(-1)
         reach = float(np.max(self.support_radius(_TAIL_TOLERANCE)))
         breaks = self.breakpoints()
@@ -196,7 +220,7 @@ class Profile(ABC):
 
     def cdf(self, r) -> np.ndarray:
         """Fraction of the total reflectance that exits within distance ``r`` mm, shape (..., 3)."""
-        r = np.maximum(np.asarray(r, dtype=np.float64), 0.0)
+        r = np.maximum(as_values(r), 0.0)
         flat = r.reshape(-1)
         edges, cumulative, _ = self._radial_table
         panel = np.clip(np.searchsorted(edges, flat, side="right") - 1, 0, edges.size - 1)
@@ -210,7 +234,7 @@ class Profile(ABC):
         The default finds the panel of the radial table that brackets the root, then runs a
         Newton iteration on :meth:`cdf` safeguarded by bisection, to 1e-13 relative.
         """
-        u = np.clip(np.asarray(u, dtype=np.float64), 0.0, 1.0 - 1e-15)
+        u = np.clip(as_values(u, "u"), 0.0, 1.0 - 1e-15)
         flat = u.reshape(-1)
         edges = self._radial_table[0]
         total = self.total_reflectance()
@@ -244,7 +268,7 @@ class Profile(ABC):
         slabs keep their relative accuracy (no 1 - CDF cancellation); it is zero beyond the
         support radius for 1e-30.
         """
-        t = np.maximum(np.asarray(thickness, dtype=np.float64), 0.0)
+        t = np.maximum(as_values(thickness, "thickness"), 0.0)
         flat = t.reshape(-1)
         edges, cumulative, beyond = self._radial_table
         panel = np.clip(np.searchsorted(edges, flat, side="right"), 1, edges.size - 1)  # next edge up

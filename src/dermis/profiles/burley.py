@@ -22,25 +22,25 @@ from __future__ import annotations
 import numpy as np
 
 from dermis.errors import DermisError
-from dermis.profiles.base import Profile, as_radius, check_tolerance
-from dermis.validation import rgb
+from dermis.profiles.base import Profile, as_radius, as_values, check_tolerance, profile_name
+from dermis.validation import ALBEDO, LENGTH_SCALE_MM, choice, rgb
 
 
 def scaling_searchlight_diffuse_mfp(albedo) -> np.ndarray:
     """s(A) = 1.85 - A + 7 |A - 0.8|^3: searchlight configuration, l = diffuse mean free path [1]_ eq. 5."""
-    albedo = np.asarray(albedo, dtype=np.float64)
+    albedo = as_values(albedo, "albedo")
     return 1.85 - albedo + 7.0 * np.abs(albedo - 0.8) ** 3
 
 
 def scaling_diffuse_transmission_diffuse_mfp(albedo) -> np.ndarray:
     """s(A) = 1.9 - A + 3.5 (A - 0.8)^2: diffuse transmission, l = diffuse mean free path [1]_ eq. 3."""
-    albedo = np.asarray(albedo, dtype=np.float64)
+    albedo = as_values(albedo, "albedo")
     return 1.9 - albedo + 3.5 * (albedo - 0.8) ** 2
 
 
 def scaling_searchlight_volume_mfp(albedo) -> np.ndarray:
     """s(A) = 3.5 + 100 (A - 0.33)^4: searchlight, l = volume mean free path 1/sigma_t [1]_ eq. 6."""
-    albedo = np.asarray(albedo, dtype=np.float64)
+    albedo = as_values(albedo, "albedo")
     return 3.5 + 100.0 * (albedo - 0.33) ** 4
 
 
@@ -66,11 +66,17 @@ class Burley(Profile):
     Parameters
     ----------
     albedo : array_like, shape (3,) or scalar
-        Surface albedo A in (0, 1]: the total diffuse reflectance.
+        Surface albedo A in [1e-6, 1]: the total diffuse reflectance.
     shape_distance : array_like, shape (3,) or scalar
-        d in mm, > 0 (Unity HDRP's "scattering distance").
+        d in mm, in [1e-3, 100] (Unity HDRP's "scattering distance").
     name : str, optional
         Label written into files.
+
+    Notes
+    -----
+    The ranges are :data:`dermis.validation.ALBEDO` and :data:`dermis.validation.LENGTH_SCALE_MM`:
+    over them every baker stays finite and accurate at curvatures up to 100/mm; a d of 1e-300 mm
+    would underflow every texel to zero, so it is refused.
 
     See Also
     --------
@@ -80,13 +86,9 @@ class Burley(Profile):
     kind = "burley"
 
     def __init__(self, albedo, shape_distance, name: str = ""):
-        self.albedo = rgb(albedo, "Burley albedo")
-        self.shape_distance = rgb(shape_distance, "Burley shape distance")
-        if np.any(self.albedo <= 0) or np.any(self.albedo > 1):
-            raise DermisError(f"Burley albedo must lie in (0, 1], got {self.albedo.tolist()}")
-        if np.any(self.shape_distance <= 0):
-            raise DermisError(f"Burley shape distance must be > 0 mm, got {self.shape_distance.tolist()}")
-        self.name = name
+        self.albedo = rgb(albedo, "Burley albedo", ALBEDO)
+        self.shape_distance = rgb(shape_distance, "Burley shape distance d", LENGTH_SCALE_MM)
+        self.name = profile_name(name)
 
     @classmethod
     def from_mean_free_path(cls, albedo, mean_free_path, fit: str = "searchlight-diffuse-mfp", name: str = ""):
@@ -95,20 +97,28 @@ class Burley(Profile):
         Parameters
         ----------
         albedo : array_like, shape (3,)
-            Surface albedo in (0, 1].
+            Surface albedo in [1e-6, 1].
         mean_free_path : array_like, shape (3,)
             l in mm: the diffuse mean free path, or the volume mean free path 1/sigma_t for the
             ``"searchlight-volume-mfp"`` fit.
         fit : {"searchlight-diffuse-mfp", "diffuse-transmission-diffuse-mfp", "searchlight-volume-mfp"}
             Which of the paper's fits s(A) to use.
+
+        Notes
+        -----
+        l and the resulting d = l / s(A) must both lie in [1e-3, 100] mm
+        (:data:`dermis.validation.LENGTH_SCALE_MM`).
         """
-        if fit not in SCALING_FITS:
-            raise DermisError(f"unknown Burley fit {fit!r}; choose one of {', '.join(SCALING_FITS)}")
-        albedo = rgb(albedo, "Burley albedo")
-        mean_free_path = rgb(mean_free_path, "Burley mean free path")
-        if np.any(mean_free_path <= 0):
-            raise DermisError(f"Burley mean free path must be > 0 mm, got {mean_free_path.tolist()}")
-        return cls(albedo, mean_free_path / SCALING_FITS[fit](albedo), name=name)
+        fit = choice(fit, "Burley fit", SCALING_FITS)
+        albedo = rgb(albedo, "Burley albedo", ALBEDO)
+        mean_free_path = rgb(mean_free_path, "Burley mean free path", LENGTH_SCALE_MM)
+        shape_distance = mean_free_path / SCALING_FITS[fit](albedo)
+        if not np.all(LENGTH_SCALE_MM.contains(shape_distance)):
+            raise DermisError(
+                f"Burley mean free path {mean_free_path.tolist()} mm gives a shape distance d = l / s(A) of "
+                f"{np.round(shape_distance, 6).tolist()} mm, outside {LENGTH_SCALE_MM}; change the mean free path"
+            )
+        return cls(albedo, shape_distance, name=name)
 
     def reflectance(self, r) -> np.ndarray:
         r = np.maximum(as_radius(r), 1e-300)
@@ -132,7 +142,7 @@ class Burley(Profile):
             k0e,  # imported here: scipy.special would slow `import dermis`
         )
 
-        c = np.maximum(as_radius(c), 1e-12)
+        c = np.maximum(as_radius(c, "c"), 1e-12)
         d = self.shape_distance
         near, far = c / d, c / (3.0 * d)
         bessel = k0e(near) * np.exp(-near) + k0e(far) * np.exp(-far)
@@ -148,7 +158,7 @@ class Burley(Profile):
 
     def inverse_cdf(self, u) -> np.ndarray:
         """Closed-form inverse CDF (Golubev 2018), radius in mm, shape (..., 3)."""
-        u = np.clip(np.asarray(u, dtype=np.float64), 0.0, 1.0 - 1e-15)[..., None]
+        u = np.clip(as_values(u, "u"), 0.0, 1.0 - 1e-15)[..., None]
         v = 1.0 - u
         g = 1.0 + 4.0 * v * (2.0 * v + np.sqrt(1.0 + 4.0 * v * v))
         cube = np.cbrt(g)
@@ -161,7 +171,7 @@ class Burley(Profile):
 
     def transmittance(self, thickness) -> np.ndarray:
         """T(t) = (A / 4)(exp(-t/d) + 3 exp(-t/3d)) [1]_, shape (..., 3)."""
-        t = np.maximum(as_radius(thickness), 0.0)
+        t = np.maximum(as_radius(thickness, "thickness"), 0.0)
         d = self.shape_distance
         return 0.25 * self.albedo * (np.exp(-t / d) + 3.0 * np.exp(-t / (3.0 * d)))
 

@@ -36,9 +36,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from dermis.errors import DermisError
-from dermis.profiles.base import Profile, as_radius, check_tolerance
-from dermis.validation import rgb
+from dermis.profiles.base import Profile, as_radius, as_values, check_tolerance, profile_name
+from dermis.validation import DIPOLE_COEFFICIENT_PER_MM, ETA, reals, rgb, total_reflectance
 
 #: Jensen et al. (2001, figure 5) measured skin, "Skin1": reduced scattering sigma_s' (1/mm, RGB).
 DATA_JENSEN2001_SKIN1_SIGMA_S_PRIME = np.array([0.74, 0.88, 1.01])
@@ -54,9 +53,6 @@ DATA_JENSEN2001_SKIN2_SIGMA_A = np.array([0.013, 0.070, 0.145])
 #: build ``Dipole(sigma_a, sigma_s_prime, 1.4)`` for the other end.
 CONSTANT_JENSEN2001_SKIN_ETA = 1.3
 
-#: Range of eta over which the polynomial fit of F_dr [2]_ is meaningful.
-ETA_RANGE = (1.0, 3.0)
-
 
 def diffuse_fresnel_reflectance(eta) -> np.ndarray:
     """F_dr = -1.440/eta^2 + 0.710/eta + 0.668 + 0.0636 eta [2]_, for eta >= 1.
@@ -71,7 +67,7 @@ def diffuse_fresnel_reflectance(eta) -> np.ndarray:
     ndarray, shape (...)
         Average diffuse Fresnel reflectance at the boundary.
     """
-    eta = np.asarray(eta, dtype=np.float64)
+    eta = reals(eta, "eta", ETA, min_size=0)
     return -1.440 / eta**2 + 0.710 / eta + 0.668 + 0.0636 * eta
 
 
@@ -81,16 +77,21 @@ class Dipole(Profile):
     Parameters
     ----------
     sigma_a : array_like, shape (3,) or scalar
-        Absorption coefficient per RGB channel, 1/mm, > 0.
+        Absorption coefficient per RGB channel, 1/mm, in [1e-3, 1e3].
     sigma_s_prime : array_like, shape (3,) or scalar
-        Reduced scattering coefficient sigma_s (1 - g) per channel, 1/mm, > 0.
+        Reduced scattering coefficient sigma_s (1 - g) per channel, 1/mm, in [1e-3, 1e3].
     eta : array_like, shape (3,) or scalar
-        Relative index of refraction, in [1, 3] (the range of the F_dr fit).
+        Relative index of refraction, in [1, 2] (where the F_dr fit holds).
     name : str, optional
         Label written into files.
 
     Notes
     -----
+    Ranges (:mod:`dermis.validation`): the coefficients in
+    :data:`~dermis.validation.DIPOLE_COEFFICIENT_PER_MM` (mean free paths 1 um to 1 m), eta in
+    :data:`~dermis.validation.ETA`, and the resulting total reflectance in
+    :data:`~dermis.validation.ALBEDO` (at least 1e-6 per channel).
+
     Transmittance is A (1 - CDF(t)), the light that exits beyond t, as for Burley's profile in
     closed form: the dipole describes a semi-infinite medium and
     has no slab transmission of its own (that needs the multipole of Donner & Jensen 2005).
@@ -99,21 +100,11 @@ class Dipole(Profile):
     kind = "dipole"
 
     def __init__(self, sigma_a, sigma_s_prime, eta=CONSTANT_JENSEN2001_SKIN_ETA, name: str = ""):
-        self.sigma_a = rgb(sigma_a, "dipole sigma_a")
-        self.sigma_s_prime = rgb(sigma_s_prime, "dipole sigma_s'")
-        self.eta = rgb(eta, "dipole eta")
-        if np.any(self.sigma_a <= 0):
-            raise DermisError(f"dipole sigma_a must be > 0 per mm, got {self.sigma_a.tolist()}")
-        if np.any(self.sigma_s_prime <= 0):
-            raise DermisError(f"dipole sigma_s' must be > 0 per mm, got {self.sigma_s_prime.tolist()}")
-        if np.any(self.eta <= 0):
-            raise DermisError(f"dipole eta must be > 0, got {self.eta.tolist()}")
-        if np.any(self.eta < ETA_RANGE[0]) or np.any(self.eta > ETA_RANGE[1]):
-            raise DermisError(
-                f"dipole eta must lie in [{ETA_RANGE[0]}, {ETA_RANGE[1]}] (the range of the F_dr fit), "
-                f"got {self.eta.tolist()}"
-            )
-        self.name = name
+        self.sigma_a = rgb(sigma_a, "dipole sigma_a", DIPOLE_COEFFICIENT_PER_MM)
+        self.sigma_s_prime = rgb(sigma_s_prime, "dipole sigma_s'", DIPOLE_COEFFICIENT_PER_MM)
+        self.eta = rgb(eta, "dipole eta", ETA)
+        self.name = profile_name(name)
+        total_reflectance(self.total_reflectance(), "dipole (raise sigma_s' relative to sigma_a)")
 
     # ----------------------------------------------------------------------------- derived
     @property
@@ -167,7 +158,7 @@ class Dipole(Profile):
 
     def transmittance(self, thickness) -> np.ndarray:
         """A (1 - CDF(t)) from the closed-form tail, shape (..., 3) (see the class notes)."""
-        return self._tail(np.maximum(np.asarray(thickness, dtype=np.float64), 0.0))
+        return self._tail(np.maximum(as_values(thickness, "thickness"), 0.0))
 
     def cdf(self, r) -> np.ndarray:
         """Closed form; each source's share e^{-s z} - (z/d) e^{-s d} is taken without cancellation."""
@@ -192,7 +183,7 @@ class Dipole(Profile):
             k1e,  # imported here: scipy.special would slow `import dermis`
         )
 
-        c = as_radius(c)
+        c = as_radius(c, "c")
         sigma = self.effective_transport
         total = 0.0
         for z in self.source_depths:

@@ -48,8 +48,15 @@ import numpy as np
 from scipy.optimize import least_squares, nnls
 
 from dermis.errors import DermisError
-from dermis.profiles.base import Profile, _gauss_legendre
+from dermis.profiles.base import Profile, _gauss_legendre, as_profile, profile_name
 from dermis.profiles.gaussian_sum import GaussianSum
+from dermis.validation import GAUSSIAN_VARIANCE_MM2, Range, count, real, reals
+
+#: Fitted range r_max, mm (10 times the largest length scale dermis accepts).
+FIT_RANGE_MM = Range(1e-3, 1e4, "mm")
+
+#: Largest budget of objective evaluations.
+MAX_EVALUATIONS = 10**6
 
 #: Most Gaussians a fit may use.
 MAX_GAUSSIANS = 16
@@ -118,9 +125,8 @@ def fit_error(profile: Profile, fitted: Profile, r_max: float) -> dict[str, np.n
         ``relative_l1``, ``relative_l2``, ``relative_max`` and ``total_error``, each shape (3,), as
         defined in the module docstring.
     """
-    r_max = float(r_max)
-    if not np.isfinite(r_max) or r_max <= 0:
-        raise DermisError(f"the error range r_max must be a positive number of mm, got {r_max}")
+    profile, fitted = as_profile(profile), as_profile(fitted, "fitted")
+    r_max = real(r_max, "the error range r_max", FIT_RANGE_MM)
     breaks = np.concatenate([profile.breakpoints(), fitted.breakpoints()])
     radius, weight = _quadrature(r_max, breaks)
     target = radius[:, None] * profile.reflectance(radius)
@@ -167,12 +173,14 @@ def fit_gaussians(
     n : int
         Number of Gaussians, 1 to :data:`MAX_GAUSSIANS`.
     r_max : float, optional
-        Fitted range [0, r_max] in mm. Defaults to the largest channel's radius holding all but
-        1e-3 of its light (``max(profile.support_radius(1e-3))``).
+        Fitted range [0, r_max] in mm, r_max in [1e-3, 1e4] (:data:`FIT_RANGE_MM`). Defaults to
+        the largest channel's radius holding all but 1e-3 of its light
+        (``max(profile.support_radius(1e-3))``, at most 1e4 mm).
     initial_variances : array_like, shape (n,), optional
-        Starting variances in mm^2; by default log-spaced between the profile's own scales.
+        Starting variances in mm^2, each in [1e-6, 1e4]; by default log-spaced between the
+        profile's own scales.
     max_evaluations : int
-        Budget of objective evaluations for the optimiser.
+        Budget of objective evaluations for the optimiser, 1 to 10**6.
     name : str, optional
         Name of the fitted profile; defaults to ``"<profile name>-fit<n>"``.
 
@@ -194,16 +202,14 @@ def fit_gaussians(
     >>> bool(report.relative_l1.max() < 1e-6)
     True
     """
-    if not isinstance(profile, Profile):
-        raise DermisError(f"fit_gaussians needs a profile, got {type(profile).__name__}")
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 1 <= n <= MAX_GAUSSIANS:
-        raise DermisError(f"the number of Gaussians must be an integer from 1 to {MAX_GAUSSIANS}, got {n!r}")
-    n = int(n)
+    profile = as_profile(profile)
+    n = count(n, "the number of Gaussians", 1, MAX_GAUSSIANS)
+    max_evaluations = count(max_evaluations, "max_evaluations", 1, MAX_EVALUATIONS)
+    if name is not None:
+        name = profile_name(name)
     if r_max is None:
-        r_max = float(np.max(profile.support_radius(1e-3)))
-    r_max = float(r_max)
-    if not np.isfinite(r_max) or r_max <= 0:
-        raise DermisError(f"the fit range r_max must be a positive number of mm, got {r_max}")
+        r_max = min(float(np.max(profile.support_radius(1e-3))), FIT_RANGE_MM.high)
+    r_max = real(r_max, "the fit range r_max", FIT_RANGE_MM)
 
     radius, weight = _quadrature(r_max, profile.breakpoints(), _FIT_ORDER)
     root = np.sqrt(weight * radius)[:, None]
@@ -216,11 +222,13 @@ def fit_gaussians(
     if initial_variances is None:
         start = _initial_variances(profile, n, r_max)
     else:
-        start = np.asarray(initial_variances, dtype=np.float64).reshape(-1)
-        if start.size != n or not np.all(np.isfinite(start)) or np.any(start <= 0):
-            raise DermisError(f"initial_variances must be {n} finite numbers > 0 mm^2")
-    # Variances outside this range cannot be resolved by the quadrature or seen on [0, r_max].
-    lower, upper = np.log((_FIT_START * r_max) ** 2 / 4.0), np.log(4.0 * r_max**2)
+        start = reals(initial_variances, "initial_variances", GAUSSIAN_VARIANCE_MM2).reshape(-1)
+        if start.size != n:
+            raise DermisError(f"initial_variances must be {n} numbers in {GAUSSIAN_VARIANCE_MM2}, got {start.size}")
+    # Variances outside this range cannot be resolved by the quadrature or seen on [0, r_max], or
+    # would make a GaussianSum that dermis refuses.
+    lower = np.log(max((_FIT_START * r_max) ** 2 / 4.0, GAUSSIAN_VARIANCE_MM2.low))
+    upper = np.log(min(4.0 * r_max**2, GAUSSIAN_VARIANCE_MM2.high))
     theta0 = np.clip(np.log(np.sort(start)), lower + 1e-9, upper - 1e-9)
 
     def solve(theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -16,7 +16,11 @@ from __future__ import annotations
 import numpy as np
 
 from dermis.errors import DermisError
-from dermis.profiles.base import Profile, as_radius, check_tolerance
+from dermis.profiles.base import Profile, as_radius, check_tolerance, profile_name
+from dermis.validation import GAUSSIAN_VARIANCE_MM2, REFLECTANCE, reals, total_reflectance
+
+#: Most terms a Gaussian sum may have.
+MAX_TERMS = 64
 
 #: d'Eon & Luebke 2007 skin: variances in mm^2, shape (6,). Source: GPU Gems 3, fig. 14-13.
 DATA_DEON2007_VARIANCES = np.array([0.0064, 0.0484, 0.187, 0.567, 1.99, 7.41])
@@ -41,40 +45,37 @@ class GaussianSum(Profile):
     Parameters
     ----------
     variances : array_like, shape (n,)
-        Variances v_i in mm^2, all > 0.
+        Variances v_i in mm^2, each in [1e-6, 1e4], 1 <= n <= 64.
     weights : array_like, shape (n, 3)
-        Weight of each Gaussian per RGB channel, >= 0. A channel's weights sum to its total
-        reflectance.
+        Weight of each Gaussian per RGB channel, in [0, 1]. A channel's weights sum to its total
+        reflectance, which must lie in [1e-6, 1].
     name : str, optional
         Label written into files.
+
+    Notes
+    -----
+    The ranges are :data:`dermis.validation.GAUSSIAN_VARIANCE_MM2` (standard deviations from 1 um
+    to 100 mm, where every baker stays accurate) and :data:`dermis.validation.ALBEDO`.
     """
 
     kind = "gaussian_sum"
 
     def __init__(self, variances, weights, name: str = ""):
-        try:
-            variances = np.asarray(variances, dtype=np.float64).reshape(-1)
-            weights = np.asarray(weights, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise DermisError("Gaussian variances and weights must be numbers (weights shaped (n, 3))") from None
+        variances = reals(variances, "Gaussian variances", GAUSSIAN_VARIANCE_MM2).reshape(-1)
+        weights = reals(weights, "Gaussian weights", REFLECTANCE)
         if weights.ndim == 1:
             weights = np.repeat(weights[:, None], 3, axis=1)
-        if variances.size == 0:
-            raise DermisError("a Gaussian sum needs at least one variance")
+        if variances.size > MAX_TERMS:
+            raise DermisError(f"a Gaussian sum takes at most {MAX_TERMS} variances, got {variances.size}")
         if weights.shape != (variances.size, 3):
             raise DermisError(
                 f"weights must have shape ({variances.size}, 3) to match {variances.size} "
                 f"variances, got {weights.shape}"
             )
-        if not np.all(np.isfinite(variances)) or np.any(variances <= 0):
-            raise DermisError(f"Gaussian variances must be finite and > 0 mm^2, got {variances.tolist()}")
-        if not np.all(np.isfinite(weights)) or np.any(weights < 0):
-            raise DermisError("Gaussian weights must be finite and >= 0")
-        if np.any(weights.sum(axis=0) <= 0):
-            raise DermisError("every channel needs at least one positive Gaussian weight")
+        total_reflectance(weights.sum(axis=0), "Gaussian sum (the weights of each channel add up to it)")
         self.variances = variances
         self.weights = weights
-        self.name = name
+        self.name = profile_name(name)
 
     @property
     def gaussians(self) -> tuple[np.ndarray, np.ndarray]:
@@ -87,7 +88,7 @@ class GaussianSum(Profile):
 
     def line_integrated(self, c) -> np.ndarray:
         """Sum of 1-D Gaussians exp(-c^2 / 2v) / sqrt(2 pi v), shape (..., 3)."""
-        c2 = np.asarray(c, dtype=np.float64)[..., None] ** 2
+        c2 = as_radius(c, "c") ** 2
         lobes = np.exp(-c2 / (2.0 * self.variances)) / np.sqrt(2.0 * np.pi * self.variances)
         return lobes @ self.weights
 
@@ -95,7 +96,7 @@ class GaussianSum(Profile):
         return self.weights.sum(axis=0)
 
     def cdf(self, r) -> np.ndarray:
-        r2 = np.asarray(r, dtype=np.float64)[..., None] ** 2
+        r2 = as_radius(r) ** 2
         inside = -np.expm1(-r2 / (2.0 * self.variances))
         return (inside @ self.weights) / self.total_reflectance()
 
@@ -115,7 +116,7 @@ class GaussianSum(Profile):
         would use 2 v_i; it is what SSSSTransmittance evaluates. ``A (1 - CDF)`` from
         :class:`Profile` gives the other convention.
         """
-        d2 = np.asarray(thickness, dtype=np.float64)[..., None] ** 2
+        d2 = as_radius(thickness, "thickness") ** 2
         return np.exp(-d2 / self.variances) @ self.weights
 
     def to_dict(self) -> dict:

@@ -12,8 +12,11 @@ import io
 
 import numpy as np
 
-from dermis.errors import DermisError
-from dermis.profiles.base import Profile
+from dermis.profiles.base import Profile, as_profile
+from dermis.validation import Range, real
+
+#: Right end of the distance axis, mm.
+PLOT_RANGE_MM = Range(1e-3, 1e4, "mm")
 
 #: Line colours, one per channel (matplotlib's tab10 red, green and blue).
 PLOT_COLOURS = ("#d62728", "#2ca02c", "#1f77b4")
@@ -32,7 +35,7 @@ def plot_profile(item: Profile, fitted: Profile | None = None, r_max: float | No
     fitted : Profile, optional
         A fit drawn dashed in the same colours.
     r_max : float, optional
-        Right end of the distance axis in mm; default: the radius holding 99% of the light in the
+        Right end of the distance axis in mm, in [1e-3, 1e4]; default: the radius holding 99% of the light in the
         widest channel.
 
     Returns
@@ -44,10 +47,12 @@ def plot_profile(item: Profile, fitted: Profile | None = None, r_max: float | No
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
+    item = as_profile(item)
+    if fitted is not None:
+        fitted = as_profile(fitted, "fitted")
     if r_max is None:
-        r_max = float(np.max(item.inverse_cdf(PLOT_CDF)))
-    elif not np.isfinite(r_max) or r_max <= 0:
-        raise DermisError(f"the plot range r_max must be a positive number of mm, got {r_max}")
+        r_max = min(float(np.max(item.inverse_cdf(PLOT_CDF))), PLOT_RANGE_MM.high)
+    r_max = real(r_max, "the plot range r_max", PLOT_RANGE_MM)
     radius = np.linspace(0.0, r_max, 801)
     figure = Figure(figsize=(7.0, 4.5), dpi=100)
     FigureCanvasAgg(figure)

@@ -36,6 +36,7 @@ from dermis.profiles.dipole import (
 )
 from dermis.profiles.gaussian_sum import GaussianSum, profile_dEon2007
 from dermis.profiles.tabulated import Tabulated
+from dermis.validation import describe
 
 #: Registered profiles by name: each value builds a fresh profile.
 REGISTRY: dict[str, Callable[[], Profile]] = {
@@ -63,15 +64,15 @@ def from_dict(data: dict) -> Profile:
     if not isinstance(data, dict):
         raise DermisError("a profile must be a JSON object")
     if data.get("format", FILE_FORMAT) != FILE_FORMAT:
-        raise DermisError(f"not a dermis profile: format is {data.get('format')!r}, expected {FILE_FORMAT!r}")
+        raise DermisError(f"not a dermis profile: format is {describe(data.get('format'))}, expected {FILE_FORMAT!r}")
     version = data.get("version", FILE_VERSION)
     if isinstance(version, bool) or not isinstance(version, int) or version < 1:
-        raise DermisError(f"profile file version must be a positive integer, got {version!r}")
+        raise DermisError(f"profile file version must be a positive integer, got {describe(version)}")
     if version > FILE_VERSION:
         raise DermisError(f"profile file version {version} is newer than this dermis reads ({FILE_VERSION})")
     kind = data.get("kind")
-    if kind not in FAMILIES:
-        raise DermisError(f"unknown profile kind {kind!r}; expected one of {', '.join(FAMILIES)}")
+    if not isinstance(kind, str) or kind not in FAMILIES:
+        raise DermisError(f"unknown profile kind {describe(kind)}; expected one of {', '.join(FAMILIES)}")
     try:
         return FAMILIES[kind].from_dict(data)
     except DermisError:
@@ -98,7 +99,9 @@ def load_profile(path) -> Profile:
 def save_profile(profile_: Profile, path) -> Path:
     """Write ``profile_`` as JSON to ``path`` atomically; returns the path."""
     from dermis.io.atomic import atomic_write_text
+    from dermis.profiles.base import as_profile
 
+    as_profile(profile_)
     data = {"format": FILE_FORMAT, "version": FILE_VERSION, **profile_.to_dict()}
     return atomic_write_text(path, json.dumps(data, indent=2) + "\n")
 
@@ -114,6 +117,11 @@ def profile(name_or_path) -> Profile:
     """
     if isinstance(name_or_path, Profile):
         return name_or_path
+    if not isinstance(name_or_path, (str, Path)) or not str(name_or_path):
+        raise DermisError(
+            f"a profile is a registered name ({', '.join(REGISTRY)}), a .json or .csv file path or a "
+            f"Profile, got {describe(name_or_path)}"
+        )
     key = str(name_or_path)
     if key in REGISTRY:
         return REGISTRY[key]()
@@ -123,5 +131,5 @@ def profile(name_or_path) -> Profile:
     if path.suffix.lower() == ".json" or path.is_file():
         return load_profile(path)
     raise DermisError(
-        f"unknown profile {key!r}: use one of {', '.join(REGISTRY)}, a profile .json file or a .csv table"
+        f"unknown profile {describe(key)}: use one of {', '.join(REGISTRY)}, a profile .json file or a .csv table"
     )

@@ -10,12 +10,13 @@ have no quadrature error. The line integral uses the generic numerics of
 
 CSV format (:meth:`Tabulated.from_csv`)
 ---------------------------------------
-UTF-8 text (a byte-order mark is allowed); the first non-comment line is the header ``radius_mm,r,g,b``; every other line holds
-four numbers: the radius in mm and R(r) for red, green and blue in 1/mm^2 (exitance per unit area
-for a unit-power input, linear). Lines starting with ``#`` and blank lines are ignored. Radii must
-increase strictly and start at >= 0, values must be finite and >= 0, each channel needs a positive
-value, at least :data:`MIN_ROWS` rows, and the total reflectance of each channel must not exceed 1
-(scale relative measurements first).
+UTF-8 text (a byte-order mark is allowed); the first non-comment line is the header
+``radius_mm,r,g,b``; every other line holds four numbers: the radius in mm and R(r) for red, green
+and blue in 1/mm^2 (exitance per unit area for a unit-power input, linear). Lines starting with
+``#`` and blank lines are ignored. Radii must increase (by at least 1e-6 mm a row) from >= 0 to at
+most 1000 mm, values must be finite and >= 0, each channel needs a positive value, at least
+:data:`MIN_ROWS` rows, and the total reflectance of each channel must lie in [1e-6, 1.05] (scale
+relative measurements first).
 """
 
 from __future__ import annotations
@@ -27,7 +28,8 @@ from pathlib import Path
 import numpy as np
 
 from dermis.errors import DermisError
-from dermis.profiles.base import Profile, as_radius, check_tolerance
+from dermis.profiles.base import Profile, as_radius, as_values, check_tolerance, profile_name
+from dermis.validation import TABLE_RADIUS_MM, TABLE_SPACING_MIN_MM, Range, reals, total_reflectance
 
 #: Fewest rows a table may have.
 MIN_ROWS = 4
@@ -35,8 +37,11 @@ MIN_ROWS = 4
 #: Header a profile CSV must start with.
 CSV_HEADER = ("radius_mm", "r", "g", "b")
 
-#: Largest total reflectance accepted, allowing for rounding in the file.
-_MAX_TOTAL = 1.0 + 1e-6
+#: Most rows a table may have.
+MAX_ROWS = 100_000
+
+#: Values of R a table may hold, 1/mm^2 (a unit-power input spread over 1 um^2 at most).
+VALUE_PER_MM2 = Range(0.0, 1e12, "1/mm^2")
 
 
 def _exp_moment0(x: np.ndarray) -> np.ndarray:
@@ -65,43 +70,44 @@ class Tabulated(Profile):
     Parameters
     ----------
     radius : array_like, shape (n,)
-        Radii in mm, strictly increasing, >= 0, n >= :data:`MIN_ROWS`.
+        Radii in mm, in [0, 1000], each at least 1e-6 mm beyond the one before,
+        :data:`MIN_ROWS` <= n <= :data:`MAX_ROWS`.
     values : array_like, shape (n, 3)
-        R(r) per RGB channel in 1/mm^2, finite and >= 0.
+        R(r) per RGB channel in 1/mm^2, in [0, 1e12].
     name : str, optional
         Label written into files.
+
+    Notes
+    -----
+    Ranges: :data:`dermis.validation.TABLE_RADIUS_MM`, :data:`dermis.validation.TABLE_SPACING_MIN_MM`
+    (a closer spacing makes the exponential segments' rates overflow), :data:`VALUE_PER_MM2`, and the
+    total reflectance per channel in :data:`dermis.validation.ALBEDO`.
     """
 
     kind = "tabulated"
 
     def __init__(self, radius, values, name: str = ""):
-        try:
-            radius = np.asarray(radius, dtype=np.float64)
-            values = np.asarray(values, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise DermisError("a tabulated profile needs numbers for its radii and values") from None
-        if radius.ndim != 1 or values.shape != (radius.size, 3):
+        radius = reals(radius, "tabulated radii", TABLE_RADIUS_MM, ndim=1)
+        values = reals(values, "tabulated values", VALUE_PER_MM2)
+        if values.shape != (radius.size, 3):
             raise DermisError(
                 f"a tabulated profile needs radii of shape (n,) and values of shape (n, 3), got "
                 f"{radius.shape} and {values.shape}"
             )
-        if radius.size < MIN_ROWS:
-            raise DermisError(f"a tabulated profile needs at least {MIN_ROWS} rows, got {radius.size}")
-        if not np.all(np.isfinite(radius)) or radius[0] < 0:
-            raise DermisError("tabulated radii must be finite and >= 0 mm")
-        if np.any(np.diff(radius) <= 0):
-            row = int(np.argmax(np.diff(radius) <= 0)) + 1
+        if not MIN_ROWS <= radius.size <= MAX_ROWS:
+            raise DermisError(f"a tabulated profile needs {MIN_ROWS} to {MAX_ROWS} rows, got {radius.size}")
+        spacing = np.diff(radius)
+        if np.any(spacing < TABLE_SPACING_MIN_MM):
+            row = int(np.argmax(spacing < TABLE_SPACING_MIN_MM)) + 1
             raise DermisError(
-                f"tabulated radii must increase strictly: row {row + 1} ({radius[row]} mm) does not "
-                f"exceed row {row} ({radius[row - 1]} mm)"
+                f"tabulated radii must increase by at least {TABLE_SPACING_MIN_MM:g} mm per row: row {row + 1} "
+                f"({radius[row]} mm) does not exceed row {row} ({radius[row - 1]} mm) by that"
             )
-        if not np.all(np.isfinite(values)) or np.any(values < 0):
-            raise DermisError("tabulated values must be finite and >= 0")
         if np.any(values.max(axis=0) <= 0):
             raise DermisError("every channel of a tabulated profile needs at least one positive value")
         self.radius = radius
         self.values = values
-        self.name = name
+        self.name = profile_name(name)
         start, stop = values[:-1], values[1:]
         self._exponential = (start > 0) & (stop > 0)  # (n - 1, 3)
         width = np.diff(radius)[:, None]
@@ -112,31 +118,27 @@ class Tabulated(Profile):
         core = np.pi * values[0] * radius[0] ** 2  # the constant disc inside the first radius
         # (n, 3): mass within radius[i]
         self._cumulative = np.concatenate([[core], core + np.cumsum(segment_mass, axis=0)])
-        total = self._cumulative[-1]
-        if np.any(total > _MAX_TOTAL):
-            raise DermisError(
-                f"the table's total reflectance {np.round(total, 4).tolist()} exceeds 1; scale the "
-                f"values (R is per unit input power, so 2 pi Int r R dr must be <= 1 per channel)"
-            )
+        total_reflectance(
+            self._cumulative[-1],
+            "tabulated profile (R is per unit input power, so 2 pi Int r R dr must be <= 1 "
+            "per channel: scale the values)",
+        )
 
     # ----------------------------------------------------------------------------- files
     @classmethod
     def from_csv(cls, path, name: str | None = None) -> Tabulated:
         """Read a ``radius_mm,r,g,b`` CSV (see the module docstring); ``name`` defaults to the stem."""
+        from dermis.io.reading import read_input_text
+
         path = Path(path)
-        try:
-            text = path.read_text(encoding="utf-8-sig")  # tolerates the BOM spreadsheets write
-        except FileNotFoundError:
-            raise DermisError(f"profile CSV not found: {path}") from None
-        except (OSError, UnicodeDecodeError) as error:
-            raise DermisError(f"cannot read profile CSV {path}: {error}") from None
+        text = read_input_text(path, "profile CSV")  # size-checked; tolerates the BOM spreadsheets write
         radius, values = parse_csv(text, source=str(path))
         return cls(radius, values, name=path.stem if name is None else name)
 
     def to_csv(self) -> str:
         """The table as CSV text in the format :meth:`from_csv` reads."""
         lines = [",".join(CSV_HEADER)]
-        rows = zip(self.radius.tolist(), self.values.tolist())
+        rows = zip(self.radius.tolist(), self.values.tolist(), strict=True)
         lines += [f"{r!r},{v[0]!r},{v[1]!r},{v[2]!r}" for r, v in rows]
         return "\n".join(lines) + "\n"
 
@@ -161,7 +163,7 @@ class Tabulated(Profile):
         return np.clip(np.searchsorted(self.radius, r, side="right") - 1, 0, self.radius.size - 2)
 
     def reflectance(self, r) -> np.ndarray:
-        r = np.asarray(r, dtype=np.float64)
+        r = as_values(r)
         index = self._segment(r)[..., None]  # (..., 1)
         channels = np.arange(3)
         offset = np.clip(r[..., None] - self.radius[index], 0.0, None)  # 0 before the first radius
@@ -218,9 +220,15 @@ def parse_csv(text: str, source: str = "profile CSV") -> tuple[np.ndarray, np.nd
     DermisError
         Naming the line that is wrong: missing or different header, a row without four numbers.
     """
+    if not isinstance(text, str):
+        raise DermisError(f"{source}: CSV text must be a str, got {type(text).__name__}")
     rows: list[list[float]] = []
     header_seen = False
-    for number, fields in enumerate(csv.reader(io.StringIO(text)), start=1):
+    try:
+        records = list(enumerate(csv.reader(io.StringIO(text)), start=1))
+    except csv.Error as error:
+        raise DermisError(f"{source}: malformed CSV: {error}") from None
+    for number, fields in records:
         cells = [cell.strip() for cell in fields]
         if not cells or all(cell == "" for cell in cells) or cells[0].startswith("#"):
             continue

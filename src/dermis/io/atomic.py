@@ -1,49 +1,451 @@
-"""Atomic file writes: a temporary file in the target's folder, flushed, then renamed over it.
+"""Atomic file writes: single files, groups of files written as one unit, and whole folders.
 
-An interrupted bake therefore leaves either the old file or the new one, never a truncated file.
+What dermis promises about every file it writes (on a local POSIX file system):
+
+- **No truncated file under a final name.** Bytes go to a hidden temporary file in the target's
+  folder (``.<name>.<random>.tmp``), are flushed and fsynced, and the temporary file is renamed
+  over the target. An interrupted write (Ctrl-C, SIGTERM, kill -9, a full disk) leaves the old file
+  or the new one, and at worst a hidden temporary file.
+- **A group is one unit** (:func:`atomic_write_group`; a texture and its sidecar). Every temporary
+  file is written in full before anything is renamed, so a failure while writing (full disk,
+  permissions, a folder where a file should be) changes nothing. The renames happen while an
+  exclusive ``flock`` is held on each target folder, so concurrent dermis writers of the same
+  files end with one writer's complete group, never a mix. If a rename fails half-way, the files
+  already renamed are put back from hard-link backups and the error is raised. Only a kill -9 or
+  a power loss in the microseconds between two renames can leave a mixed group; a texture's
+  sidecar records the texture's size and SHA-256 for that reason, so readers detect it
+  (:func:`dermis.io.read_texture`, :func:`dermis.io.verify`).
+- **A folder is one unit** (:func:`atomic_replace_folder`; the skin kit). The new folder is built
+  as a hidden sibling and exchanged with the old one in one step (Linux ``renameat2`` with
+  ``RENAME_EXCHANGE``; elsewhere two renames), then the old one is removed.
+- **Symbolic links are written through**: the file the link points to is replaced (its temporary
+  file lives in that file's folder) and the link stays a link. A link to a missing file creates
+  that file, as a shell redirection does.
+- **Character devices and FIFOs are written through** (``/dev/null``, ``/dev/stdout``, a named
+  pipe): the bytes are written to the open device, which is never replaced. Such writes are streams,
+  not atomic, and a texture written to one gets no sidecar (a device has no folder of its own to
+  hold one). Folders, block devices and sockets are refused.
+- **Readers see whole groups**: :func:`folder_lock` with ``shared=True`` is what
+  :func:`dermis.io.read_texture` holds while it reads a texture and its sidecar.
+
+Permissions: a replaced file keeps its mode; a new file gets ``0o666`` less the umask, as
+``open()`` would give it.
 """
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
+import ctypes.util
+import errno
+import fcntl
 import os
+import shutil
+import stat
 import tempfile
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 
 from dermis.errors import DermisError
 
+#: Longest file name (bytes of one path component) that Linux file systems accept.
+MAX_NAME_BYTES = 255
 
-def atomic_write_bytes(path, data: bytes) -> Path:
-    """Write ``data`` to ``path`` atomically and return the path.
+#: Bytes of the target's name kept in a temporary file's name, so that the temporary name
+#: (``.`` + kept name + ``.`` + 8 random characters + ``.tmp``) fits :data:`MAX_NAME_BYTES`.
+_TEMPORARY_NAME_BYTES = 64
+
+#: Linux ``renameat2`` flag: swap two existing paths atomically.
+_RENAME_EXCHANGE = 2
+_AT_FDCWD = -100
+
+
+def _fail(path, error: OSError) -> DermisError:
+    """The one-line error for an OS failure while writing ``path``."""
+    if error.errno == errno.ENAMETOOLONG:
+        return DermisError(f"cannot write {path}: the name is too long for the file system; shorten it")
+    if error.errno == errno.ENOSPC:
+        return DermisError(f"cannot write {path}: {error.strerror or 'No space left on device'}; nothing was replaced")
+    reason = error.strerror or str(error)
+    return DermisError(f"cannot write {path}: {reason}")
+
+
+def as_path(path, what: str = "path") -> Path:
+    """``path`` as a :class:`~pathlib.Path`, refusing what cannot name a file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+    what : str
+        How messages name the argument (e.g. ``"texture path"``).
 
     Raises
     ------
     DermisError
-        If the folder does not exist or is not writable.
+        For ``None``, numbers, bytes, an empty string, or a name with a NUL character.
     """
-    path = Path(path)
-    folder = path.parent if str(path.parent) else Path(".")
-    if not folder.is_dir():
-        raise DermisError(f"cannot write {path}: folder {folder} does not exist")
+    if isinstance(path, (bytes, bytearray)):
+        raise DermisError(f"{what} must be a str or pathlib.Path, not bytes; decode it first")
+    if not isinstance(path, (str, os.PathLike)):
+        raise DermisError(f"{what} must be a file name (str or pathlib.Path), not {type(path).__name__}")
+    text = os.fspath(path)
+    if not isinstance(text, str):
+        raise DermisError(f"{what} must be a str or pathlib.Path, not a bytes path")
+    if text == "":
+        raise DermisError(f"{what} is empty; give a file name")
+    if "\0" in text:
+        raise DermisError(f"{what} {text!r} contains a NUL character, which no file name can hold")
+    return Path(text)
+
+
+def _check_name(path: Path) -> None:
+    size = len(os.fsencode(path.name))
+    if size > MAX_NAME_BYTES:
+        shown = f"{path.name[:24]}...{path.name[-16:]}"
+        raise DermisError(
+            f"cannot write {shown}: the file name is {size} bytes and file systems allow {MAX_NAME_BYTES} "
+            "(a texture's sidecar adds 5 to its name); shorten it"
+        )
+
+
+def destination(path) -> tuple[Path, str]:
+    """Where a write to ``path`` lands, and how: ``(real path, "file" | "stream")``.
+
+    Symbolic links are followed to the file they name. ``"file"`` is a regular file or a name that
+    does not exist yet (replaced atomically); ``"stream"`` a character device or FIFO (written
+    through).
+
+    Raises
+    ------
+    DermisError
+        For a folder, a block device, a socket, a symbolic-link loop, a missing folder or a name
+        longer than the file system allows.
+    """
+    path = as_path(path)
+    _check_name(path)
+    real = Path(os.path.realpath(path))
+    _check_name(real)
     try:
-        handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
+        status = os.lstat(real)
+    except FileNotFoundError:
+        folder = real.parent
+        if not folder.is_dir():
+            shown = path.parent if str(path.parent) else Path(".")
+            raise DermisError(f"cannot write {path}: folder {shown} does not exist") from None
+        return real, "file"
     except OSError as error:
-        raise DermisError(f"cannot write {path}: {error.strerror}") from None
+        raise _fail(path, error) from None
+    mode = status.st_mode
+    if stat.S_ISREG(mode):
+        return real, "file"
+    if stat.S_ISCHR(mode) or stat.S_ISFIFO(mode):
+        return real, "stream"
+    if stat.S_ISDIR(mode):
+        raise DermisError(f"cannot write {path}: it is a folder; give a file name")
+    if stat.S_ISLNK(mode):
+        raise DermisError(f"cannot write {path}: the symbolic link loops; point it at a file")
+    kind = "block device" if stat.S_ISBLK(mode) else "socket" if stat.S_ISSOCK(mode) else "special file"
+    raise DermisError(f"cannot write {path}: it is a {kind}; dermis writes files, character devices and FIFOs")
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def _new_file_mode() -> int:
+    return 0o666 & ~_umask()
+
+
+def _temporary(real: Path, data: bytes, shown) -> str:
+    """Write ``data`` to a fsynced temporary file beside ``real``; returns its path."""
+    kept = os.fsencode(real.name)[:_TEMPORARY_NAME_BYTES].decode(errors="ignore")
+    try:
+        handle, temporary = tempfile.mkstemp(prefix=f".{kept}.", suffix=".tmp", dir=real.parent)
+    except OSError as error:
+        raise _fail(shown, error) from None
     try:
         with os.fdopen(handle, "wb") as stream:
             stream.write(data)
             stream.flush()
             os.fsync(stream.fileno())
-        os.chmod(temporary, 0o644)
-        os.replace(temporary, path)
+        try:
+            mode = stat.S_IMODE(os.stat(real).st_mode)
+        except FileNotFoundError:
+            mode = _new_file_mode()
+        os.chmod(temporary, mode)
     except OSError as error:
         Path(temporary).unlink(missing_ok=True)
-        raise DermisError(f"cannot write {path}: {error.strerror}") from None
+        raise _fail(shown, error) from None
     except BaseException:
         Path(temporary).unlink(missing_ok=True)
         raise
-    return path
+    return temporary
+
+
+def _write_stream(real: Path, data: bytes, shown) -> None:
+    """Write ``data`` through to a character device or FIFO (opened without truncation)."""
+    try:
+        descriptor = os.open(real, os.O_WRONLY | os.O_NOCTTY)
+    except OSError as error:
+        raise _fail(shown, error) from None
+    try:
+        view = memoryview(data)
+        while view:
+            written = os.write(descriptor, view)
+            view = view[written:]
+    except BrokenPipeError:
+        raise DermisError(f"cannot write {shown}: the reading end was closed") from None
+    except OSError as error:
+        raise _fail(shown, error) from None
+    finally:
+        os.close(descriptor)
+
+
+@contextlib.contextmanager
+def folder_lock(folder, *, shared: bool = False) -> Iterator[int | None]:
+    """Hold an advisory ``flock`` on ``folder`` (exclusive, or shared for readers).
+
+    Yields the folder's descriptor (so that callers can fsync it), or ``None`` where the folder
+    cannot be opened or the file system has no locks; then nothing is held.
+    """
+    try:
+        descriptor = os.open(folder, os.O_RDONLY | os.O_DIRECTORY)
+    except OSError:
+        yield None
+        return
+    try:
+        try:
+            fcntl.flock(descriptor, fcntl.LOCK_SH if shared else fcntl.LOCK_EX)
+        except OSError:
+            pass  # a file system without flock: writes stay atomic one by one
+        yield descriptor
+    finally:
+        os.close(descriptor)  # closing releases the lock
+
+
+@contextlib.contextmanager
+def _folder_locks(folders: Sequence[Path], *, shared: bool = False) -> Iterator[list[int]]:
+    """Locks on several folders, taken in a fixed order so that writers cannot deadlock."""
+    with contextlib.ExitStack() as stack:
+        descriptors = [stack.enter_context(folder_lock(f, shared=shared)) for f in sorted(set(folders))]
+        yield [d for d in descriptors if d is not None]
+
+
+@contextlib.contextmanager
+def shared_folder_locks(paths: Sequence[object]) -> Iterator[None]:
+    """Shared locks on the folders that hold ``paths`` (after symbolic links), for readers of a group."""
+    folders = [Path(os.path.realpath(as_path(path))).parent for path in paths]
+    with _folder_locks(folders, shared=True):
+        yield
+
+
+def _backup(real: Path) -> str | None:
+    """A hidden hard link to the current ``real`` (to restore it), or None if there is none."""
+    if not real.exists():
+        return None
+    kept = os.fsencode(real.name)[:_TEMPORARY_NAME_BYTES].decode(errors="ignore")
+    for _ in range(8):
+        name = str(real.parent / f".{kept}.{os.urandom(4).hex()}.bak")
+        try:
+            os.link(real, name)
+            return name
+        except FileExistsError:
+            continue
+        except OSError:
+            return None  # no hard links here: the group can still be written, without undo
+    return None
+
+
+def atomic_write_group(files: Sequence[tuple[object, bytes]]) -> list[Path]:
+    """Write several files as one unit (see the module notes) and return their paths.
+
+    Parameters
+    ----------
+    files : sequence of (path, bytes)
+        Renamed into place in this order. Put the file that describes the others first (a
+        sidecar before its texture): an interruption between two renames then leaves at worst
+        a description that does not match, which its hash reveals, never an undescribed file.
+
+    Returns
+    -------
+    list of Path
+        The paths as given.
+
+    Raises
+    ------
+    DermisError
+        A target that is a folder or a special file, a missing folder, a name that is too long, or
+        an OS error while writing; no target has changed when it is raised.
+    """
+    plans = []
+    for path, data in files:
+        given = as_path(path)
+        real, kind = destination(given)
+        if kind == "stream":
+            raise DermisError(f"cannot write {given}: it is a device or FIFO; write this group to files")
+        plans.append((given, real, data))
+    if len({real for _, real, _ in plans}) != len(plans):
+        raise DermisError("two files of one write resolve to the same path; give each its own name")
+    temporaries: list[str] = []
+    try:
+        for given, real, data in plans:
+            temporaries.append(_temporary(real, data, given))
+        with _folder_locks([real.parent for _, real, _ in plans]) as descriptors:
+            for given, _, _ in plans:
+                destination(given)  # still a file: nothing took its name while the temporaries were written
+            _rename_all(plans, temporaries)
+            for descriptor in descriptors:
+                with contextlib.suppress(OSError):
+                    os.fsync(descriptor)  # the renames themselves survive a power loss
+    finally:
+        for temporary in temporaries:
+            Path(temporary).unlink(missing_ok=True)
+    return [given for given, _, _ in plans]
+
+
+def _rename_all(plans, temporaries: list[str]) -> None:
+    """Rename every temporary over its target, undoing the earlier renames if one fails."""
+    done: list[tuple[Path, str | None]] = []
+    try:
+        for (given, real, _), temporary in zip(plans, temporaries, strict=True):
+            backup = _backup(real)
+            try:
+                os.replace(temporary, real)
+            except OSError as error:
+                if backup is not None:
+                    Path(backup).unlink(missing_ok=True)
+                raise _fail(given, error) from None
+            done.append((real, backup))
+    except BaseException:
+        for real, backup in reversed(done):
+            with contextlib.suppress(OSError):
+                if backup is None:
+                    real.unlink()
+                else:
+                    os.replace(backup, real)
+        raise
+    finally:
+        for _, backup in done:
+            if backup is not None:
+                Path(backup).unlink(missing_ok=True)
+
+
+def atomic_write_bytes(path, data: bytes) -> Path:
+    """Write ``data`` to ``path`` atomically (or through a device/FIFO) and return ``path``.
+
+    Raises
+    ------
+    DermisError
+        If the folder does not exist or is not writable, the target is a folder or a special file,
+        or the name is too long.
+    """
+    given = as_path(path)
+    real, kind = destination(given)
+    if kind == "stream":
+        _write_stream(real, bytes(data), given)
+        return given
+    return atomic_write_group([(given, bytes(data))])[0]
 
 
 def atomic_write_text(path, text: str) -> Path:
     """Write UTF-8 ``text`` to ``path`` atomically and return the path."""
     return atomic_write_bytes(path, text.encode("utf-8"))
+
+
+# --------------------------------------------------------------------------------------- folders
+def _libc_renameat2():
+    name = ctypes.util.find_library("c")
+    try:
+        function = ctypes.CDLL(name, use_errno=True).renameat2
+    except (OSError, AttributeError, TypeError):
+        return None
+    function.argtypes = [ctypes.c_int, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_uint]
+    function.restype = ctypes.c_int
+    return function
+
+
+def _exchange(first: Path, second: Path) -> bool:
+    """Swap two existing paths in one step; False where the system or file system cannot."""
+    renameat2 = _libc_renameat2()
+    if renameat2 is None:
+        return False
+    result = renameat2(_AT_FDCWD, os.fsencode(first), _AT_FDCWD, os.fsencode(second), _RENAME_EXCHANGE)
+    if result == 0:
+        return True
+    code = ctypes.get_errno()
+    if code in (errno.ENOSYS, errno.EINVAL, errno.ENOTSUP, errno.EOPNOTSUPP):
+        return False
+    raise OSError(code, os.strerror(code), str(second))
+
+
+def temporary_folder(final) -> Path:
+    """A new hidden, empty folder beside ``final`` to build its replacement in.
+
+    Raises
+    ------
+    DermisError
+        If the parent folder does not exist or is not writable.
+    """
+    final = Path(final)
+    kept = os.fsencode(final.name)[:_TEMPORARY_NAME_BYTES].decode(errors="ignore")
+    try:
+        return Path(tempfile.mkdtemp(prefix=f".{kept}.", suffix=".tmp", dir=final.parent))
+    except OSError as error:
+        raise _fail(final, error) from None
+
+
+def atomic_replace_folder(built, final) -> Path:
+    """Put the folder ``built`` in the place of ``final`` in one step; remove the old ``final``.
+
+    Parameters
+    ----------
+    built : Path
+        A complete folder from :func:`temporary_folder` (same parent as ``final``).
+    final : Path
+        A folder (replaced) or a name that does not exist yet.
+
+    Returns
+    -------
+    Path
+        ``final``.
+
+    Raises
+    ------
+    DermisError
+        If ``final`` is not a folder, or the swap fails (``final`` is then unchanged).
+    """
+    built, final = Path(built), Path(final)
+    try:
+        mode = stat.S_IMODE(os.stat(final).st_mode)
+    except FileNotFoundError:
+        mode = 0o777 & ~_umask()
+    except OSError as error:
+        raise _fail(final, error) from None
+    old = None
+    with folder_lock(final.parent) as descriptor:
+        try:
+            os.chmod(built, mode)
+            if not final.exists():
+                os.rename(built, final)
+            elif not final.is_dir() or final.is_symlink():
+                raise DermisError(f"cannot replace {final}: it is not a folder")
+            elif _exchange(built, final):
+                old = built
+            else:
+                old = temporary_folder(final)
+                os.rename(final, old / final.name)
+                try:
+                    os.rename(built, final)
+                except BaseException:
+                    os.rename(old / final.name, final)
+                    raise
+        except OSError as error:
+            raise _fail(final, error) from None
+        if descriptor is not None:
+            with contextlib.suppress(OSError):
+                os.fsync(descriptor)
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
+    return final

@@ -17,12 +17,18 @@ international programme exchange", items 1.3 (primaries) and 1.4 (white point D6
 
 from __future__ import annotations
 
+import contextlib
 import io
+import os
+import struct
+import sys
+import tempfile
 
 import numpy as np
 import OpenEXR
 
 from dermis.errors import DermisError
+from dermis.io.reading import check_image_size
 
 #: Pixel types this module writes, by name, with the NumPy dtype OpenEXR expects for each.
 PIXEL_TYPES = {"half": np.float16, "float": np.float32}
@@ -67,6 +73,86 @@ def encode_exr(image: np.ndarray, pixel_type: str) -> bytes:
     return stream.getvalue()
 
 
+#: The four bytes every OpenEXR file starts with (20000630 as a little-endian int32).
+MAGIC = b"\x76\x2f\x31\x01"
+
+
+def _attributes(data: bytes):
+    """(name, type, value bytes) of each attribute of the first header, bounds-checked."""
+    offset = 8
+    while True:
+        end = data.find(b"\0", offset, offset + 256)
+        if end < 0:
+            raise DermisError("not a readable OpenEXR file: the header is truncated")
+        if end == offset:
+            return
+        name = data[offset:end]
+        type_end = data.find(b"\0", end + 1, end + 257)
+        if type_end < 0 or type_end + 5 > len(data):
+            raise DermisError("not a readable OpenEXR file: the header is truncated")
+        (size,) = struct.unpack_from("<i", data, type_end + 1)
+        start = type_end + 5
+        if size < 0 or start + size > len(data):
+            raise DermisError("not a readable OpenEXR file: an attribute runs past the end of the file")
+        yield name, data[end + 1 : type_end], data[start : start + size]
+        offset = start + size
+
+
+def check_exr_header(data: bytes) -> tuple[int, int]:
+    """Check an OpenEXR file's magic number and declared size before the library reads it.
+
+    Returns
+    -------
+    (height, width) : tuple of int
+        Of the data window.
+
+    Raises
+    ------
+    DermisError
+        If the bytes are not OpenEXR, the header is truncated or has no data window, or the
+        declared image exceeds :data:`dermis.io.reading.MAX_IMAGE_TEXELS` or needs a longer
+        chunk offset table than the file holds.
+    """
+    if len(data) < 8 or data[:4] != MAGIC:
+        raise DermisError("not an OpenEXR file (it does not start with the OpenEXR magic number)")
+    window = None
+    for name, kind, value in _attributes(data):
+        if name == b"dataWindow" and kind == b"box2i" and len(value) == 16:
+            window = struct.unpack("<4i", value)
+    if window is None:
+        raise DermisError("not a readable OpenEXR file: the header has no dataWindow")
+    x_min, y_min, x_max, y_max = window
+    height, width = y_max - y_min + 1, x_max - x_min + 1
+    # Each block of at most 256 scanlines (the most any compression packs) has an 8-byte offset.
+    check_image_size(height, width, "OpenEXR file", texel_bytes=8 / (256 * max(width, 1)), available=len(data))
+    return height, width
+
+
+@contextlib.contextmanager
+def _captured_stderr():
+    """Collect what C code writes to file descriptor 2 (the OpenEXR library reports errors there).
+
+    Yields a function that returns the captured lines. The descriptor is process-wide: other
+    threads' stderr output during the call lands in the capture too.
+    """
+    captured: list[str] = []
+    try:
+        saved = os.dup(2)
+    except OSError:  # no stderr at all: nothing to protect
+        yield lambda: captured
+        return
+    sys.stderr.flush()
+    with tempfile.TemporaryFile() as sink:
+        os.dup2(sink.fileno(), 2)
+        try:
+            yield lambda: captured
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            sink.seek(0)
+            captured.extend(sink.read(4096).decode("utf-8", "replace").splitlines())
+
+
 def decode_exr(data: bytes) -> tuple[np.ndarray, dict]:
     """Pixels of an OpenEXR file as float32, and what the file says about them.
 
@@ -86,11 +172,17 @@ def decode_exr(data: bytes) -> tuple[np.ndarray, dict]:
     DermisError
         If the file is not OpenEXR or its channels are not one of the sets above.
     """
-    try:
-        with OpenEXR.File(io.BytesIO(data), separate_channels=True) as exr_file:
-            planes = {name: channel.pixels.copy() for name, channel in exr_file.channels().items()}
-    except Exception as error:  # the binding raises plain RuntimeError/OSError for bad files
-        raise DermisError(f"not a readable OpenEXR file: {error}") from None
+    check_exr_header(data)
+    with _captured_stderr() as messages:
+        try:
+            with OpenEXR.File(io.BytesIO(data), separate_channels=True) as exr_file:
+                planes = {name: channel.pixels.copy() for name, channel in exr_file.channels().items()}
+            failure = None
+        except Exception as error:  # the binding raises plain RuntimeError/OSError for bad files
+            failure = str(error)
+    if failure is not None:
+        said = [line.removeprefix("<python_buffer>: ") for line in messages() if line.strip()]
+        raise DermisError(f"not a readable OpenEXR file: {said[0] if said else failure}")
     for names in (_CHANNEL_NAMES[4], _CHANNEL_NAMES[3], _CHANNEL_NAMES[1]):
         if set(names) == set(planes):
             break

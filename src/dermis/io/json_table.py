@@ -48,8 +48,14 @@ def encode_json_table(image: np.ndarray, description: dict) -> str:
     return f'{prefix}  "{DATA_KEY}": [\n{body}\n  ]\n}}\n'
 
 
-def decode_json_table(text: str) -> tuple[np.ndarray, dict]:
+def decode_json_table(text: str, source: str = "JSON table") -> tuple[np.ndarray, dict]:
     """The data and description of a JSON table written by :func:`encode_json_table`.
+
+    Parameters
+    ----------
+    text : str
+    source : str
+        What the text is, for messages.
 
     Returns
     -------
@@ -62,10 +68,9 @@ def decode_json_table(text: str) -> tuple[np.ndarray, dict]:
     DermisError
         If the text is not such a table (no ``"data"``, ragged rows, or a shape that disagrees).
     """
-    try:
-        table = json.loads(text)
-    except json.JSONDecodeError as error:
-        raise DermisError(f"malformed JSON table: {error}") from None
+    from dermis.io.reading import parse_json
+
+    table = parse_json(text, source)
     if not isinstance(table, dict) or DATA_KEY not in table:
         raise DermisError(f"JSON table has no {DATA_KEY!r} entry")
     try:

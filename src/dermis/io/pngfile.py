@@ -11,8 +11,9 @@ Every file says its own encoding, so that the pixels never travel without it:
   specification recommends writing beside it for decoders that do not know sRGB.
 
 RGB and RGBA files also carry a cHRM chunk with the BT.709 primaries and D65 white (the primaries
-of dermis's linear colours and of sRGB). Alpha is never encoded: PNG defines the alpha sample as linear coverage in every colour space, so
-with ``encoding="srgb"`` only R, G, B (or Y) pass through the sRGB curve.
+of dermis's linear colours and of sRGB). Alpha is never encoded: PNG defines the alpha sample as
+linear coverage in every colour space, so with ``encoding="srgb"`` only R, G, B (or Y) pass through
+the sRGB curve.
 
 Reading decides the encoding from the file itself: an sRGB chunk, or gAMA 45455, means sRGB; gAMA
 100000 means linear. A PNG with neither is taken as whatever its dermis sidecar says, or else as
@@ -34,7 +35,11 @@ import numpy as np
 import png
 
 from dermis.errors import DermisError
+from dermis.io.reading import check_image_size
 from dermis.io.srgb import srgb_decode, srgb_encode
+
+#: The eight bytes every PNG file starts with.
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 #: gAMA chunk values (file gamma times 100000) that dermis writes and recognises.
 GAMA_LINEAR = 100000
@@ -133,6 +138,9 @@ def decode_png(data: bytes, encoding: str) -> tuple[np.ndarray, dict]:
     info : dict
         ``{"bitdepth": int, "encoding": str}``.
     """
+    if data[:8] == PNG_SIGNATURE and data[12:16] == b"IHDR" and len(data) >= 24:
+        declared_width, declared_height = struct.unpack(">II", data[16:24])
+        check_image_size(declared_height, declared_width, "PNG file")
     try:
         width, height, rows, info = png.Reader(bytes=data).asDirect()
         samples = np.array([np.asarray(row) for row in rows], dtype=np.float64)

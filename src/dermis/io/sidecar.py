@@ -1,7 +1,7 @@
 """The JSON sidecar written next to every texture: what the numbers are, in which units and layout.
 
-A texture ``lut.exr`` gets ``lut.exr.json``. It records the dermis version, the SHA-256 of the
-texture file (so a reader can tell a sidecar left over from other contents), the file format and
+A texture ``lut.exr`` gets ``lut.exr.json``. It records the dermis version, the size and SHA-256 of
+the texture file (so a reader can tell a sidecar left over from other contents), the file format and
 its details, the data's shape, the colour encoding, the meaning of each channel, the per-channel
 value range (of the linear data as given, before a format rounds it to half or to 16 bits), how
 texels map to texture coordinates, and whatever the baker adds (the profile's ``to_dict()``, the
@@ -31,7 +31,17 @@ from dermis.io.float_text import float32_json
 
 #: Sidecar keys that dermis fills in itself; ``metadata`` may not replace them.
 RESERVED_KEYS = frozenset(
-    {"dermis_version", "file", "file_sha256", "format", "shape", "encoding", "value_range", "texel_mapping"}
+    {
+        "dermis_version",
+        "file",
+        "file_sha256",
+        "file_size_bytes",
+        "format",
+        "shape",
+        "encoding",
+        "value_range",
+        "texel_mapping",
+    }
 )
 
 TEXEL_MAPPING = (
@@ -159,7 +169,7 @@ def build_sidecar(
     file_name : str
         The texture's file name (no folder: the sidecar sits beside it).
     file_bytes : bytes or None
-        The texture file's contents; their SHA-256 is recorded so that a reader can tell a
+        The texture file's contents; their size and SHA-256 are recorded so that a reader can tell a
         sidecar that belongs to other contents (``None``: a file that embeds its own description).
     image : ndarray, shape (H, W, C), float32
         The data as the caller gave it (before any channel expansion a format needs).
@@ -204,6 +214,7 @@ def build_sidecar(
     }
     if file_bytes is not None:
         sidecar["file_sha256"] = hashlib.sha256(file_bytes).hexdigest()
+        sidecar["file_size_bytes"] = len(file_bytes)
     sidecar.update(extra)
     return sidecar
 
@@ -221,17 +232,27 @@ def read_sidecar(path) -> dict | None:
     DermisError
         If the sidecar exists but is not a JSON object.
     """
+    from dermis.io.reading import parse_json, read_input_text
+
     location = sidecar_path(path)
-    try:
-        text = location.read_text(encoding="utf-8")
-    except FileNotFoundError:
+    if not location.exists():
         return None
-    except (OSError, UnicodeDecodeError) as error:
-        raise DermisError(f"cannot read sidecar {location}: {error}") from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as error:
-        raise DermisError(f"malformed sidecar {location}: {error}") from None
+    data = parse_json(read_input_text(location, "sidecar"), f"sidecar {location}")
     if not isinstance(data, dict):
         raise DermisError(f"malformed sidecar {location}: not a JSON object")
     return data
+
+
+def stale_reason(sidecar: dict, data: bytes) -> str | None:
+    """Why ``sidecar`` does not describe the file bytes ``data``, or None when it does.
+
+    A sidecar without ``file_size_bytes`` / ``file_sha256`` (written by a file that embeds its own
+    description, or by hand) is taken as it is.
+    """
+    size = sidecar.get("file_size_bytes")
+    if isinstance(size, int) and size != len(data):
+        return f"it describes a file of {size} bytes, the file has {len(data)}"
+    recorded = sidecar.get("file_sha256")
+    if recorded is not None and recorded != hashlib.sha256(data).hexdigest():
+        return "it records another SHA-256 than the file's"
+    return None

@@ -9,22 +9,33 @@ then store the IEC 61966-2-1 encoded values and tag the file as sRGB; reading su
 back to linear. Other formats hold linear values only (OpenEXR, KTX2 and DDS float formats have no
 sRGB variant, and .npy is raw data).
 
-Every write builds the file's bytes in memory and hands them to
-:func:`dermis.io.atomic.atomic_write_bytes`; the sidecar is built (and so validated) before the
-texture is written and written after it. Identical input gives identical bytes (no time stamps
-anywhere; the compressed formats depend only on the data and the zlib/libdeflate version).
+Every write builds the file's bytes and the sidecar's in memory (so bad data or metadata fails
+before any file is touched) and hands both to :func:`dermis.io.atomic.atomic_write_group`, which
+writes them as one unit: sidecar and texture are both replaced or neither is, concurrent writers of
+one path leave one writer's pair, and the sidecar is renamed into place first and records the
+texture's size and SHA-256, so the only state an interruption can leave between the two renames (a
+new sidecar beside the old texture) is one :func:`read_texture` recognises and refuses. A texture
+written to a character device or FIFO (``/dev/null``, a pipe) is streamed through without a
+sidecar. Identical input gives identical bytes (no time stamps anywhere; the compressed formats
+depend only on the data and the zlib/libdeflate version).
 """
 
 from __future__ import annotations
 
-import hashlib
 from pathlib import Path
 
 import numpy as np
 
 from dermis._version import dermis_version
 from dermis.errors import DermisError
-from dermis.io.atomic import atomic_write_bytes, atomic_write_text
+from dermis.io.atomic import (
+    as_path,
+    atomic_write_bytes,
+    atomic_write_group,
+    atomic_write_text,
+    destination,
+    shared_folder_locks,
+)
 from dermis.io.dds import DXGI_FORMAT_NAMES, decode_dds, encode_dds
 from dermis.io.dds import PIXEL_TYPES as DDS_PIXEL_TYPES
 from dermis.io.exr import channel_names, decode_exr, encode_exr
@@ -34,9 +45,9 @@ from dermis.io.ktx2 import PIXEL_TYPES as KTX2_PIXEL_TYPES
 from dermis.io.ktx2 import VK_FORMAT_NAMES, decode_ktx2, encode_ktx2
 from dermis.io.npy import decode_npy, encode_npy
 from dermis.io.pngfile import decode_png, encode_png, png_encoding_tag
-from dermis.io.reading import read_input_bytes
+from dermis.io.reading import read_input_bytes, read_input_text
 from dermis.io.shader_constants import constant_name_for, texture_constants
-from dermis.io.sidecar import build_sidecar, read_sidecar, sidecar_path, sidecar_text
+from dermis.io.sidecar import build_sidecar, read_sidecar, sidecar_path, sidecar_text, stale_reason
 
 #: Largest finite half-float value (IEEE 754 binary16): 65504.
 CONSTANT_HALF_MAX = 65504.0
@@ -90,10 +101,16 @@ def as_image(array) -> np.ndarray:
         For other shapes, empty arrays, non-numeric data, NaN, infinities or values too large for
         float32.
     """
+    if array is None:
+        raise DermisError("texture data is None; pass an array of shape (H, W, C), (n, C) or (n,)")
     try:
         data = np.asarray(array)
     except (TypeError, ValueError) as error:
         raise DermisError(f"texture data is not an array of numbers: {error}") from None
+    if data.dtype.kind == "c":
+        raise DermisError(
+            f"texture data must be real numbers, not complex ({data.dtype}); pass numpy.real(x) or numpy.abs(x)"
+        )
     if data.dtype.kind not in "fiu":
         raise DermisError(f"texture data must be real numbers, not dtype {data.dtype}")
     if data.ndim == 1:
@@ -223,7 +240,7 @@ def encode_texture(image: np.ndarray, fmt: FileFormat, encoding: str) -> tuple[b
 
 
 def _target_path(path, fmt: FileFormat) -> Path:
-    path = Path(path)
+    path = as_path(path, "texture path")
     if path.suffix == "":
         return path.with_name(path.name + fmt.extension)
     if path.suffix.lower() != fmt.extension:
@@ -235,11 +252,14 @@ def _target_path(path, fmt: FileFormat) -> Path:
 
 
 def _resolve(path, format) -> FileFormat:
+    path = as_path(path, "output path")
+    if format is not None and not isinstance(format, str):
+        raise DermisError(f"format must be a format name such as 'exr-half', not {type(format).__name__}")
     return format_for_path(path) if format is None else find_format(format)
 
 
 def _check_encoding(encoding: str) -> None:
-    if encoding not in ("linear", "srgb"):
+    if not isinstance(encoding, str) or encoding not in ("linear", "srgb"):
         raise DermisError(f"encoding must be 'linear' or 'srgb', not {encoding!r}")
 
 
@@ -269,7 +289,8 @@ def write_texture(
         Extra sidecar entries: ``"profile"`` (a Profile or its dict), ``"texture"`` (what it is),
         ``"axes"`` (see :func:`dermis.io.texture_axis`), ``"channels"`` (one name per channel).
     sidecar : bool
-        Write ``<path>.json`` (default True).
+        Write ``<path>.json`` (default True), as one unit with the texture. A character device
+        or FIFO target (``/dev/null``, a named pipe) is written through, without a sidecar.
 
     Returns
     -------
@@ -292,10 +313,16 @@ def write_texture(
     text = None
     if sidecar:
         text = sidecar_text(_describe(target, image, fmt, details, encoding, metadata, data))
-    atomic_write_bytes(target, data)
-    if text is not None:
-        atomic_write_text(sidecar_path(target), text)
+    _write_pair(target, data, text)
     return target
+
+
+def _write_pair(target: Path, data: bytes, text: str | None) -> None:
+    """Write a file and its sidecar as one unit (the sidecar first); a device or FIFO gets no sidecar."""
+    if text is None or destination(target)[1] == "stream":
+        atomic_write_bytes(target, data)
+    else:
+        atomic_write_group([(sidecar_path(target), text.encode("utf-8")), (target, data)])
 
 
 def _describe(target: Path, image, fmt: FileFormat, details: dict, encoding: str, metadata, data: bytes | None) -> dict:
@@ -369,8 +396,7 @@ def write_output(
     comment = f"Generated by dermis {dermis_version()}: {what}; linear values. Do not edit: re-run the bake."
     snippet = texture_constants(constant, image, fmt.name, comment=comment).encode("utf-8")
     text = sidecar_text(_describe(target, image, fmt, details, encoding, metadata, snippet))
-    atomic_write_bytes(target, snippet)
-    atomic_write_text(sidecar_path(target), text)
+    _write_pair(target, snippet, text)
     return target
 
 
@@ -412,24 +438,28 @@ def read_texture(path) -> np.ndarray:
     ------
     DermisError
         Missing or unreadable file, unknown suffix, or a sidecar that belongs to other contents
-        (its ``file_sha256`` differs) or contradicts the PNG's own colour tag.
+        (its ``file_size_bytes`` or ``file_sha256`` differs: a stale pair) or contradicts the
+        PNG's own colour tag.
+
+    Notes
+    -----
+    The texture and its sidecar are read under a shared lock on their folder, so a concurrent
+    :func:`write_texture` of the same path is seen as the whole old pair or the whole new one.
     """
-    path = Path(path)
+    path = as_path(path, "texture path")
     fmt = format_for_path(path)
     if fmt.kind == "shader":
         raise DermisError(f"{path}: read_texture reads textures and JSON tables, not shader source")
-    data = read_input_bytes(path, "texture file")
     if fmt.kind == "table":
-        try:
-            return decode_json_table(data.decode("utf-8"))[0]
-        except UnicodeDecodeError:
-            raise DermisError(f"{path} is not UTF-8 JSON") from None
-    sidecar = read_sidecar(path)
-    recorded = None if sidecar is None else sidecar.get("file_sha256")
-    if recorded is not None and recorded != hashlib.sha256(data).hexdigest():
+        return decode_json_table(read_input_text(path, "JSON table"), str(path))[0]
+    with shared_folder_locks([path, sidecar_path(path)]):
+        data = read_input_bytes(path, "texture file")
+        sidecar = read_sidecar(path)
+    reason = None if sidecar is None else stale_reason(sidecar, data)
+    if reason is not None:
         raise DermisError(
-            f"the sidecar {sidecar_path(path)} was written for other contents of {path.name}; "
-            "the sidecar is stale: delete it or write the texture again"
+            f"{path}: the sidecar is stale ({sidecar_path(path).name}: {reason}; left by an interrupted or "
+            "outside write); write the texture again or delete the sidecar"
         )
     if fmt.extension == ".exr":
         image, _ = decode_exr(data)

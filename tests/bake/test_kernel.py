@@ -152,14 +152,15 @@ def test_offsets_are_quadratically_spaced():
     np.testing.assert_allclose(offsets, np.sign(even) * even**2 / 2.0, atol=1e-15)
 
 
-@pytest.mark.parametrize("samples", [0, 1, -5, 2, 16, 257, 1001, 3.5, True, "17", None])
+@pytest.mark.parametrize("samples", [0, 1, -5, 2, 16, 257, 1001, 3.5, True, "17", None, 11.0, np.float64(17)])
 def test_bad_sample_counts_are_rejected(samples):
+    # Counts are integers only (dermis.validation's policy): 11.0 is refused like "11".
     with pytest.raises(DermisError):
         bake_kernel(samples)
 
 
-def test_whole_float_sample_count_is_accepted():
-    np.testing.assert_array_equal(bake_kernel(11.0), bake_kernel(11))
+def test_numpy_integer_sample_count_is_accepted():
+    np.testing.assert_array_equal(bake_kernel(np.int64(11)), bake_kernel(11))
 
 
 @pytest.mark.parametrize(

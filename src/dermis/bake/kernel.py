@@ -41,14 +41,12 @@ References
 
 from __future__ import annotations
 
-import numbers
-
 import numpy as np
 
 from dermis.errors import DermisError
 from dermis.profiles import Profile
 from dermis.profiles import profile as resolve_profile
-from dermis.validation import rgb
+from dermis.validation import Range, count, real, reals, rgb
 
 #: Default strength colour of the separable kernel (SeparableSSS demo and UE4 SubsurfaceColor) [1]_.
 CONSTANT_SEPARABLE_SSS_STRENGTH = (0.48, 0.41, 0.28)
@@ -87,15 +85,7 @@ _CELL_ORDER = 32
 
 # --------------------------------------------------------------------------------------- checks
 def _sample_count(samples, low: int, high: int, what: str) -> int:
-    if isinstance(samples, bool) or not isinstance(samples, numbers.Integral):
-        if isinstance(samples, numbers.Real) and float(samples).is_integer():
-            samples = int(samples)
-        else:
-            raise DermisError(f"{what} must be a whole number, got {samples!r}")
-    samples = int(samples)
-    if not low <= samples <= high:
-        raise DermisError(f"{what} must lie in {low}..{high}, got {samples}")
-    return samples
+    return count(samples, what, low, high)
 
 
 def _kernel_samples(samples) -> int:
@@ -108,18 +98,18 @@ def _kernel_samples(samples) -> int:
     return samples
 
 
+#: Accepted strength (share blurred) per channel, falloff (stretch) per channel and kernel radius.
+STRENGTH = Range(0.0, 1.0)
+FALLOFF = Range(0.0, 1000.0, low_open=True)
+KERNEL_RADIUS_MM = Range(1e-4, 1e4, "mm")
+
+
 def _strength(strength) -> np.ndarray:
-    strength = rgb(strength, "strength")
-    if np.any(strength < 0.0) or np.any(strength > 1.0):
-        raise DermisError(f"strength must lie in [0, 1] per channel, got {strength.tolist()}")
-    return strength
+    return rgb(strength, "strength", STRENGTH)
 
 
 def _falloff(falloff) -> np.ndarray:
-    falloff = rgb(falloff, "falloff")
-    if np.any(falloff <= 0.0):
-        raise DermisError(f"falloff must be > 0 per channel, got {falloff.tolist()}")
-    return falloff
+    return rgb(falloff, "falloff", FALLOFF)
 
 
 # --------------------------------------------------------------------------------------- layout
@@ -180,7 +170,7 @@ def separable_profile_Jimenez2015(x, falloff=CONSTANT_SEPARABLE_SSS_FALLOFF) -> 
     x : array_like, shape (...)
         Distance in kernel units (mm of skin when falloff is 1).
     falloff : array_like, shape (3,)
-        Per-channel stretch, > 0: a channel's profile is the red one narrowed by this factor.
+        Per-channel stretch, in (0, 1000]: a channel's profile is the red one narrowed by this factor.
 
     Notes
     -----
@@ -188,7 +178,7 @@ def separable_profile_Jimenez2015(x, falloff=CONSTANT_SEPARABLE_SSS_FALLOFF) -> 
     when the kernel is normalised, so the true pi is used here.
     """
     falloff = _falloff(falloff)
-    scaled = np.asarray(x, dtype=np.float64)[..., None] / (CONSTANT_FALLOFF_EPSILON + falloff)  # (..., 3)
+    scaled = reals(x, "x", min_size=0)[..., None] / (CONSTANT_FALLOFF_EPSILON + falloff)  # (..., 3)
     variances = DATA_JIMENEZ2015_VARIANCES
     lobes = np.exp(-(scaled[..., None] ** 2) / (2.0 * variances)) / (2.0 * np.pi * variances)  # (..., 3, k)
     return lobes @ DATA_JIMENEZ2015_WEIGHTS
@@ -205,7 +195,7 @@ def normalised_kernel(samples: int, falloff=CONSTANT_SEPARABLE_SSS_FALLOFF) -> n
     samples : int
         Number of taps: odd, 3 .. 255.
     falloff : array_like, shape (3,)
-        Per-channel stretch of the profile, > 0.
+        Per-channel stretch of the profile, in (0, 1000].
 
     Returns
     -------
@@ -238,7 +228,7 @@ def bake_kernel(
     strength : array_like, shape (3,)
         Share of each channel that is blurred, in [0, 1]; the rest stays at the centre tap.
     falloff : array_like, shape (3,)
-        Per-channel stretch of the profile, > 0 (1 = d'Eon's red channel).
+        Per-channel stretch of the profile, in (0, 1000] (1 = d'Eon's red channel).
 
     Returns
     -------
@@ -307,7 +297,7 @@ def kernel_from_profile(profile_, samples: int, radius_mm: float | None = None, 
     samples : int
         Number of taps: odd, 3 .. 255.
     radius_mm : float, optional
-        Offset of the outermost taps in mm (> 0); defaults to :func:`default_radius`.
+        Offset of the outermost taps in mm, in [1e-4, 1e4]; defaults to :func:`default_radius`.
     strength : array_like, shape (3,)
         Share of each channel that is blurred, in [0, 1], applied as in :func:`bake_kernel`.
         The default 1 blurs everything by the profile.
@@ -341,13 +331,8 @@ def kernel_from_profile(profile_, samples: int, radius_mm: float | None = None, 
     samples = _kernel_samples(samples)
     strength = _strength(strength)
     if radius_mm is None:
-        radius_mm = default_radius(profile_)
-    try:
-        radius_mm = float(radius_mm)
-    except (TypeError, ValueError):
-        raise DermisError(f"kernel radius must be a number of mm, got {radius_mm!r}") from None
-    if not np.isfinite(radius_mm) or radius_mm <= 0.0:
-        raise DermisError(f"kernel radius must be finite and > 0 mm, got {radius_mm}")
+        radius_mm = float(np.clip(default_radius(profile_), KERNEL_RADIUS_MM.low, KERNEL_RADIUS_MM.high))
+    radius_mm = real(radius_mm, "kernel radius_mm", KERNEL_RADIUS_MM)
 
     offsets = kernel_offsets(samples) * (radius_mm / kernel_range(samples))  # ascending, mm
     middle = samples // 2
@@ -367,9 +352,7 @@ def kernel_from_profile(profile_, samples: int, radius_mm: float | None = None, 
 def _sampled_channel(profile_: Profile, channel) -> int:
     if channel is None:
         return int(np.argmax(profile_.inverse_cdf(0.5)))
-    if isinstance(channel, bool) or not isinstance(channel, numbers.Integral) or not 0 <= channel <= 2:
-        raise DermisError(f"channel must be 0, 1 or 2 (R, G, B) or None, got {channel!r}")
-    return int(channel)
+    return count(channel, "channel (0, 1 or 2 for R, G, B, or None)", 0, 2)
 
 
 def burley_disk_samples(profile_, count: int, channel: int | None = None) -> np.ndarray:
@@ -430,9 +413,12 @@ def burley_disk_weights(profile_, samples) -> np.ndarray:
     ndarray, shape (count, 3), float32
     """
     profile_ = resolve_profile(profile_)
-    samples = np.asarray(samples, dtype=np.float64)
-    if samples.ndim != 2 or samples.shape[1] != 4 or samples.shape[0] == 0:
-        raise DermisError(f"disk samples must have shape (count, 4), got {samples.shape}")
+    samples = reals(samples, "disk samples", shape=(-1, 4))
+    if samples.shape[0] > CONSTANT_DISK_MAX_SAMPLES or np.any(samples[:, 2:] < 0.0):
+        raise DermisError(
+            f"disk samples must be at most {CONSTANT_DISK_MAX_SAMPLES} rows (x, y, radius >= 0, rcp_pdf >= 0), "
+            "as burley_disk_samples returns"
+        )
     weights = profile_.reflectance(samples[:, 2]) * samples[:, 3:4]
     total = weights.sum(axis=0)
     if not np.all(np.isfinite(weights)) or np.any(total <= 0.0):

@@ -46,7 +46,7 @@ import numpy as np
 from dermis.bake._quadrature import ChebyshevCumulative, graded_breaks
 from dermis.errors import DermisError
 from dermis.profiles import profile as _lookup_profile
-from dermis.validation import positive_number, texel_count
+from dermis.validation import Range, real, reals, texel_count
 
 #: FaceWorks' default penumbra sharpening (slope multiplier before the smoothstep).
 CONSTANT_FACEWORKS_SHARPENING = 10.0
@@ -68,21 +68,23 @@ _POINTS_PER_CHUNK = 1 << 16
 _SUPPORT_TOLERANCE = 1e-13
 
 
+#: Accepted sharpening (1 keeps the filter's ramp) and inverse penumbra widths (a penumbra at least
+#: 1 nm wide), 1/mm.
+SHARPENING = Range(1.0, MAXIMUM_SHARPENING)
+INVERSE_WIDTH = Range(0.0, MAXIMUM_INVERSE_WIDTH, "1/mm", low_open=True)
+
+#: Positions across the penumbra: the flat ends continue outside [0, 1], up to this far.
+POSITION = Range(-1e6, 1e6)
+
+
 def _check_sharpening(value) -> float:
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise DermisError(f"sharpening must be a number in [1, {MAXIMUM_SHARPENING:g}], got {value!r}") from None
-    if not np.isfinite(number) or not 1.0 <= number <= MAXIMUM_SHARPENING:
-        raise DermisError(
-            f"sharpening must lie in [1, {MAXIMUM_SHARPENING:g}] (1 keeps the filter's ramp), got {value!r}"
-        )
-    return number
+    return real(value, "sharpening", SHARPENING)
 
 
 def sharpened_penumbra(t, sharpening: float = CONSTANT_FACEWORKS_SHARPENING) -> np.ndarray:
     """P'(t) = smoothstep(0, 1, (t - 1/2) * sharpening + 1/2), elementwise, float64."""
-    x = np.clip((np.asarray(t, dtype=np.float64) - 0.5) * sharpening + 0.5, 0.0, 1.0)
+    sharpening = _check_sharpening(sharpening)
+    x = np.clip((reals(t, "t", min_size=0) - 0.5) * sharpening + 0.5, 0.0, 1.0)
     return x * x * (3.0 - 2.0 * x)
 
 
@@ -96,8 +98,8 @@ def evaluate_penumbra(
     profile : Profile or str
         Diffusion profile or a name for :func:`dermis.profile`.
     position : array_like, shape (...)
-        p, the position across the penumbra (0 shadowed, 1 lit); values outside [0, 1] continue
-        the sharpened penumbra's flat ends.
+        p, the position across the penumbra (0 shadowed, 1 lit); values outside [0, 1] (up to
+        +-1e6) continue the sharpened penumbra's flat ends.
     inverse_width : array_like, shape (...)
         1/w in 1/mm, in (0, 1e6]; broadcast against ``position``.
     sharpening : float
@@ -109,16 +111,12 @@ def evaluate_penumbra(
     """
     profile_ = _lookup_profile(profile)
     sharpening = _check_sharpening(sharpening)
+    position = reals(position, "position", POSITION, min_size=0)
+    inverse_width = reals(inverse_width, "inverse_width", INVERSE_WIDTH, min_size=0)
     try:
-        p, q = np.broadcast_arrays(np.asarray(position, dtype=np.float64), np.asarray(inverse_width, dtype=np.float64))
+        p, q = np.broadcast_arrays(position, inverse_width)
     except ValueError as error:
         raise DermisError(f"position and inverse_width must broadcast together: {error}") from None
-    if not np.all(np.isfinite(p)):
-        raise DermisError("position must be finite")
-    if not np.all(np.isfinite(q)) or np.any(q <= 0.0) or np.any(q > MAXIMUM_INVERSE_WIDTH):
-        raise DermisError(
-            f"inverse_width must be > 0 and <= {MAXIMUM_INVERSE_WIDTH:g} per mm (a penumbra at least 1 nm wide)"
-        )
     # Below 1e-200 per mm S equals P'(p) to the last bit; the floor keeps 1/q finite.
     q = np.maximum(q, 1e-200)
     moments = _kernel_moments(profile_)
@@ -193,12 +191,9 @@ def bake_penumbra(
     """
     width = texel_count(width, "width")
     height = texel_count(height, "height")
-    max_inverse_width = positive_number(max_inverse_width, "max_inverse_width", "1/mm")
-    if max_inverse_width > MAXIMUM_INVERSE_WIDTH:
-        raise DermisError(
-            f"max_inverse_width must be <= {MAXIMUM_INVERSE_WIDTH:g} per mm (a penumbra at least 1 nm wide), "
-            f"got {max_inverse_width!r}"
-        )
+    max_inverse_width = real(max_inverse_width, "max_inverse_width", INVERSE_WIDTH)
+    sharpening = _check_sharpening(sharpening)
+    profile = _lookup_profile(profile)
     p = (np.arange(width) + 0.5) / width
     q = max_inverse_width * (np.arange(height) + 0.5) / height
     grid_p, grid_q = np.meshgrid(p, q)

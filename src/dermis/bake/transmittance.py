@@ -27,12 +27,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from dermis.errors import DermisError
 from dermis.profiles import profile as _lookup_profile
-from dermis.validation import texel_count
+from dermis.validation import Range, real, texel_count
 
 #: Default thickness at the far edge of the LUT, mm (the top of Unity HDRP's skin thickness remap [3]_).
 DEFAULT_MAX_THICKNESS_MM = 8.15
+
+#: Accepted max_thickness_mm (a slab up to 1 m thick), mm.
+THICKNESS_MM = Range(0.0, 1000.0, "mm", low_open=True)
 
 
 def bake_transmittance(profile, size: int, max_thickness_mm: float = DEFAULT_MAX_THICKNESS_MM) -> np.ndarray:
@@ -45,7 +47,7 @@ def bake_transmittance(profile, size: int, max_thickness_mm: float = DEFAULT_MAX
     size : int
         Number of texels, 1..8192.
     max_thickness_mm : float
-        Thickness at the far edge of the last texel, mm (> 0): texel i holds
+        Thickness at the far edge of the last texel, mm, in (0, 1000]: texel i holds
         t = max_thickness_mm (i + 0.5) / size.
 
     Returns
@@ -59,12 +61,7 @@ def bake_transmittance(profile, size: int, max_thickness_mm: float = DEFAULT_MAX
     (4, 3)
     """
     size = texel_count(size, "size")
-    try:
-        max_thickness = float(max_thickness_mm)
-    except (TypeError, ValueError):
-        raise DermisError(f"max_thickness_mm must be a number of mm, got {max_thickness_mm!r}") from None
-    if not np.isfinite(max_thickness) or max_thickness <= 0.0:
-        raise DermisError(f"max_thickness_mm must be finite and > 0 mm, got {max_thickness_mm!r}")
+    max_thickness = real(max_thickness_mm, "max_thickness_mm", THICKNESS_MM)
     profile_ = _lookup_profile(profile)
     thickness = max_thickness * (np.arange(size) + 0.5) / size
     table = np.asarray(profile_.transmittance(thickness), dtype=np.float64)

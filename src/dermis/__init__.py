@@ -12,13 +12,15 @@ RGB channel last.
 from importlib import import_module
 
 from dermis.errors import DermisError
-from dermis.profiles import profile
 
-__version__ = "0.1.0"
+#: Subpackages reachable as attributes (``import dermis; dermis.bake``), each imported on first use:
+#: ``import dermis`` itself loads neither NumPy nor Numba, so the command line starts quickly.
+_SUBPACKAGES = frozenset({"bake", "io", "profiles", "reference", "render", "report", "sh", "validation"})
 
 # Public functions that live in submodules, imported on first use so that ``import dermis`` stays
 # fast and a missing optional GL stack never breaks the numerical core.
 _LAZY_ATTRIBUTES = {
+    "profile": "dermis.profiles",
     "bake_preintegrated": "dermis.bake.preintegrated",
     "evaluate_preintegrated": "dermis.bake.preintegrated",
     "evaluate_preintegrated_grid": "dermis.bake.preintegrated",
@@ -37,9 +39,22 @@ _LAZY_ATTRIBUTES = {
 
 
 def __getattr__(name):
-    if name in _LAZY_ATTRIBUTES:
-        return getattr(import_module(_LAZY_ATTRIBUTES[name]), name)
-    raise AttributeError(f"module 'dermis' has no attribute {name!r}")
+    if name == "__version__":
+        from dermis._version import dermis_version
+
+        value = dermis_version()
+    elif name in _SUBPACKAGES:
+        value = import_module(f"dermis.{name}")
+    elif name in _LAZY_ATTRIBUTES:
+        value = getattr(import_module(_LAZY_ATTRIBUTES[name]), name)
+    else:
+        raise AttributeError(f"module 'dermis' has no attribute {name!r}")
+    globals()[name] = value  # later look-ups skip this function
+    return value
 
 
-__all__ = ["DermisError", "profile", "__version__", *_LAZY_ATTRIBUTES]
+def __dir__():
+    return sorted({*globals(), *_SUBPACKAGES, *_LAZY_ATTRIBUTES, "__version__"})
+
+
+__all__ = ["DermisError", "__version__", *_LAZY_ATTRIBUTES]

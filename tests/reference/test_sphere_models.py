@@ -15,7 +15,6 @@ from dermis.reference.models import (
     SphereModels,
     model_image,
     sample_bilinear,
-    separable_blur,
 )
 from dermis.reference.tables import ROW_KEYS, error_table
 from dermis.reference.view import light_direction, sphere_view
@@ -60,25 +59,6 @@ def test_sphere_lut_model_matches_the_diffusion_answer():
         error = np.abs(models.image("preintegrated_sphere", radius, light, 48) - truth)
         assert error.max() < 5e-3
         assert np.sqrt(np.mean(error**2)) < 5e-4
-
-
-def test_separable_blur_keeps_a_constant_image_and_an_identity_kernel():
-    _, mask = sphere_view(40)
-    constant = np.full((40, 40, 3), 0.7) * mask[..., None]
-    kernel = np.array([[0.5, 0.6, 0.7, 0.0], [0.25, 0.2, 0.15, -1.3], [0.25, 0.2, 0.15, 1.3]])
-    blurred = separable_blur(constant, mask, kernel, pixels_per_mm=2.0)
-    assert np.allclose(blurred[mask], 0.7)  # taps off the sphere take the centre colour
-    image = np.random.default_rng(4).uniform(0, 1, (40, 40, 3))
-    identity = np.array([[1.0, 1.0, 1.0, 0.0], [0.0, 0.0, 0.0, 2.0]])
-    assert np.allclose(separable_blur(image, mask, identity, 3.0), image)
-
-
-def test_ssss_blurs_light_into_the_shadow():
-    light = light_direction(90.0)
-    lambert = model_image("lambert", "dEon2007", 5.0, light, 48)
-    ssss = model_image("ssss_17", "dEon2007", 5.0, light, 48)
-    shadow = (lambert[..., 0] == 0) & (sphere_view(48)[1])
-    assert ssss[shadow].max() > 0.01  # light wraps past the terminator
 
 
 def test_sh_models_against_the_exact_probe_answer():

@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 from dermis.cli.main import main
+from dermis.render import BUILTIN_SCENES, MODES
 from dermis.report import DemoSettings, run_demo
 
 CHROMIUM = "/usr/bin/chromium"
@@ -50,14 +51,15 @@ def test_report_covers_every_model_and_step(quick_report):
         "ue4_preintegrated",
         "preintegrated_ring",
         "preintegrated_sphere",
-        "ssss_11",
-        "ssss_17",
-        "ssss_25",
-        "ssss_profile_17",
         "sh_lambert",
         "sh_skin_zh",
+        *(f"frame:{mode}" for mode in MODES),
+        "frame:preintegrated:sphere",
+        "frame:probe:skin-zh",
     ):
         assert f">{model}<" in page, model
+    # The CPU emulation of screen-space SSS is gone: only the renderer's own frames measure it.
+    assert ">ssss_" not in page
     for title in (
         "Skin kit",
         "Diffusion profiles",
@@ -65,10 +67,12 @@ def test_report_covers_every_model_and_step(quick_report):
         "Skin under light probes",
         "Renders",
         "Accuracy against ground truth",
+        "Rendered frames against ground truth",
+        "Face",
         "Settings",
     ):
         assert f">{title}</h2>" in page
-    assert {"kit", "profiles", "renders", "accuracy against ground truth"} <= set(steps)
+    assert {"kit", "profiles", "renders", "accuracy against ground truth", "accuracy of rendered frames"} <= set(steps)
     assert (out / "kit" / "README.txt").is_file()
     with open(out / "errors.csv", newline="") as stream:
         table = list(csv.DictReader(stream))
@@ -77,6 +81,23 @@ def test_report_covers_every_model_and_step(quick_report):
     references = {row["reference"] for row in run.error_rows}
     radii = {row["radius_mm"] for row in run.error_rows}
     assert references == {"diffusion", "random_walk"} and radii == set(DemoSettings.quick().radii_mm)
+    csv_models = {row["model"] for row in table}
+    assert {f"frame:{mode}" for mode in MODES} <= csv_models
+    for mode in MODES:
+        frame_radii = {float(row["radius_mm"]) for row in table if row["model"] == f"frame:{mode}"}
+        assert frame_radii == set(DemoSettings.quick().radii_mm), mode
+
+
+def test_report_shows_rendered_frames_and_the_face(quick_report):
+    out, run, _ = quick_report
+    page = (out / "report.html").read_text(encoding="utf-8")
+    images = run.document.image_paths()
+    for radius in DemoSettings.quick().radii_mm:
+        assert f"images/frames_{radius:g}mm.png" in images
+    if "face" in BUILTIN_SCENES:
+        assert "images/render_face.png" in images
+    else:
+        assert "no built-in face scene" in page
 
 
 @pytest.mark.skipif(not Path(CHROMIUM).exists(), reason="Debian's chromium package is not installed")

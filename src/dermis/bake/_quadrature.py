@@ -26,8 +26,9 @@ from __future__ import annotations
 
 from functools import cache
 
-import numba
 import numpy as np
+
+from dermis._jit import jit
 
 
 @cache
@@ -169,7 +170,7 @@ class ChebyshevCumulative:
         return values.reshape(y.shape + (self.offsets.shape[-1],))
 
 
-@numba.njit(cache=True, nogil=True)
+@jit(nogil=True)
 def _read_chebyshev(coefficients, offsets, which, panel, t):
     """offsets[w, p] + sum_i coefficients[w, p, i] T_i(t) per query, by the three-term recurrence."""
     count, functions = t.size, offsets.shape[-1]

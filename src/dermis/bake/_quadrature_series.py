@@ -19,9 +19,10 @@ References
 
 from __future__ import annotations
 
-import numba
 import numpy as np
 from scipy.special import gammaln
+
+from dermis._jit import jit
 
 #: Extra backward-recurrence steps above the highest order wanted; enough for k <= 64.
 _RECURRENCE_HEADROOM = 96
@@ -49,7 +50,7 @@ def bessel_ratios(k: np.ndarray, count: int, order_offset: float) -> np.ndarray:
     return table.T.reshape(k.shape + (count + 1,))
 
 
-@numba.njit(cache=True, nogil=True)
+@jit(nogil=True)
 def _bessel_ratio_table(k, count, order_offset, headroom):
     """Backward recurrence rho_n = I_{n+nu} / I_{n-1+nu} = 1 / (2 (n + nu) / k + rho_{n+1}), then
     running products; shape (count + 1, size), the loops over k innermost so that they vectorise."""

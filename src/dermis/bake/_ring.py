@@ -48,10 +48,10 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 from scipy.special import i0e, i1e
 
+from dermis._jit import jit
 from dermis.bake._quadrature import (
     ChebyshevCumulative,
     chebyshev_matrices,
@@ -139,7 +139,7 @@ def ring_general(kernel, support_mm: float, radius_mm: np.ndarray, theta: np.nda
     return lit / (2.0 * total[:, None, 6:9]), total[:, 0:3] / total[:, 6:9]
 
 
-@numba.njit(cache=True, nogil=True)
+@jit(nogil=True)
 def _ring_moments(kernel_series, kernel_breaks, radius, x_max, pattern, points, matrix, ends):
     """Int_0^y (K cos x, K sin x, K) dx at the sorted ends y (q,) for every radius, and the totals.
 
@@ -335,7 +335,7 @@ def lobe_constants(lobe_k: np.ndarray) -> np.ndarray:
     return np.concatenate([np.stack(columns, axis=-1), beta], axis=-1)
 
 
-@numba.njit(cache=True, nogil=True)
+@jit(nogil=True)
 def accumulate_windows(out, mu, b_half_sine, lobe_row, lobe_lo, lobe_hi, constants, lobe_weight):
     """Add each lobe's terminator-window correction D_lobe - A1 saturate(mu), times its weight.
 

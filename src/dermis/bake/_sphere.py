@@ -44,10 +44,10 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 from scipy.special import i0e
 
+from dermis._jit import jit
 from dermis.bake._quadrature import (
     ChebyshevCumulative,
     gauss_legendre_unit,
@@ -136,7 +136,7 @@ def sphere_general(reflectance, support_mm: float, radius_mm: np.ndarray, theta:
     return (result + band) / total[:, None, 3:], total[:, :3] / total[:, 3:]
 
 
-@numba.njit(cache=True, nogil=True)
+@jit(nogil=True)
 def _azimuthal_mean(along, across):
     """:func:`azimuthal_mean` of one node from A = cos(theta) cos(a) and B = sin(theta) sin(a)."""
     if along >= across:
@@ -147,7 +147,7 @@ def _azimuthal_mean(along, across):
     return (along * cut + across * math.sin(cut)) / math.pi
 
 
-@numba.njit(cache=True, nogil=True)
+@jit(nogil=True)
 def _terminator_band(kernel_series, pattern, a_max, theta, lo, hi, unit_nodes, unit_weights):
     """Int_lo^hi f(a, theta) w(a) da for every row r and texel i, shape (R, m, 3).
 

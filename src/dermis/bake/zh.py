@@ -61,9 +61,9 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
+from dermis._jit import jit
 from dermis.errors import DermisError
 from dermis.profiles import Profile
 from dermis.profiles import profile as _lookup_profile
@@ -358,7 +358,7 @@ def zh_seed_mc(profile, curvature, samples: int = CONSTANT_SEED_MC_SAMPLES, seed
     return result
 
 
-@numba.njit(cache=True, nogil=True)
+@jit(nogil=True)
 def _sample_moments(table, theta, step):
     """sum_s f(theta_s) P_l(cos theta_s) sin(theta_s) per row, shape (3, r, 3).
 

@@ -1,21 +1,64 @@
-"""Parsers for option values that several command groups share (sizes, number triples).
+"""Parsers and option types that several command groups share (sizes, number triples, choices).
 
-Each turns the text a user typed into numbers or raises a :class:`DermisError` that names the
-option and shows the expected form.
+Each parser turns the text a user typed into numbers or raises a :class:`DermisError` that names
+the option and shows the expected form. Nothing here imports NumPy or a baker: option
+declarations are built when ``dermis --help`` lists the commands, so whatever they need from a
+heavy module is looked up only when the option is parsed or its command's help is shown.
 """
 
 from __future__ import annotations
 
 import re
+from importlib import import_module
+
+import click
 
 from dermis.errors import DermisError
-from dermis.validation import CONSTANT_MAXIMUM_TEXTURE_SIZE
+
+#: Largest texture side the bakers accept, texels (:data:`dermis.validation.CONSTANT_MAXIMUM_TEXTURE_SIZE`,
+#: written out here for the help texts; a test keeps the two equal).
+TEXTURE_SIZE_LIMIT = 8192
 
 _SIZE = re.compile(r"^\s*(\d+)\s*(?:[xX]\s*(\d+)\s*)?$")
 
 
-def parse_size(text: str, unit: str = "texels", maximum: int = CONSTANT_MAXIMUM_TEXTURE_SIZE) -> tuple[int, int]:
-    """``"WxH"`` (or ``"N"`` for N x N) as (width, height), each in 1..``maximum``."""
+class LazyChoice(click.Choice):
+    """A :class:`click.Choice` whose choices are a sequence in a module imported on first use.
+
+    Parameters
+    ----------
+    source : str
+        ``"module:attribute"`` of the sequence (e.g. ``"dermis.bake.preintegrated:GEOMETRIES"``).
+    convert : callable, optional
+        Applied to every element (e.g. ``str`` for numbers).
+    """
+
+    def __init__(self, source: str, convert=None, case_sensitive: bool = True):
+        self._source = source
+        self._convert = convert
+        self._choices: tuple | None = None
+        self.case_sensitive = case_sensitive
+
+    @property
+    def choices(self) -> tuple:
+        if self._choices is None:
+            module_name, _, attribute = self._source.partition(":")
+            values = getattr(import_module(module_name), attribute)
+            self._choices = tuple(values if self._convert is None else map(self._convert, values))
+        return self._choices
+
+    @choices.setter
+    def choices(self, values) -> None:
+        self._choices = tuple(values)
+
+
+def parse_size(text: str, unit: str = "texels", maximum: int | None = None) -> tuple[int, int]:
+    """``"WxH"`` (or ``"N"`` for N x N) as (width, height), each in 1..``maximum``.
+
+    ``maximum`` defaults to the bakers' limit, :data:`TEXTURE_SIZE_LIMIT`.
+    """
+    if maximum is None:
+        maximum = TEXTURE_SIZE_LIMIT
     match = _SIZE.match(text)
     if match is None:
         raise DermisError(f"--size must look like 256x256 or 256 (width x height in {unit}), got {text!r}")

@@ -22,31 +22,22 @@ Models (:data:`MODELS`)
     Penner's LUT of that geometry baked at ``lut_size`` x ``lut_size`` texels and read as a GPU
     does: bilinear filtering between texel centres, clamp to edge, at
     u = N . L * 0.5 + 0.5, v = kappa / kappa_max.
-``ssss_11``, ``ssss_17``, ``ssss_25``
-    A CPU emulation of Jimenez et al.'s screen-space separable SSS pass: the Lambert irradiance
-    image blurred horizontally then vertically with :func:`dermis.bake.kernel.bake_kernel`'s kernel
-    (the reference kernel with its default strength and falloff; offsets are mm of skin, i.e.
-    ``sssWidth`` = 1.5 mm in the reference shader's units) at image-space offsets, each tap read with
-    linear filtering. A tap that lands off the sphere takes the centre pixel's colour, which is what
-    the shader's follow-surface term does at a depth discontinuity; the depth-based blend inside the
-    disc is not emulated. Offsets are measured on the image plane, not on the surface, so the
-    blur narrows towards the silhouette exactly as a screen-space pass does. The GPU pass is in
-    :mod:`dermis.render`.
-``ssss_profile_11``, ``ssss_profile_17``, ``ssss_profile_25``
-    The same pass with :func:`dermis.bake.kernel.kernel_from_profile` (the profile's own separable
-    kernel, strength 1): isolates the screen-space error from the kernel's mismatch.
 ``sh_lambert``, ``sh_skin_zh``, ``sh_skin_zh_ring``
     Under the L2 SH probe of the directional light (light ``"sh"``): Lambert SH irradiance
     (:func:`dermis.sh.sh_irradiance`), and skin through the ZH LUT of
     :func:`dermis.bake.zh.bake_zh` (``method="sphere"`` or ``"ring"``, ``zh_width`` texels) read
     with linear filtering (:func:`dermis.bake.zh.zh_lookup`).
 
+Screen-space subsurface scattering has no model here: its error depends on how the renderer's
+pass treats depth, silhouettes and the screen-space footprint, which only the pass itself shows.
+The report measures it, and every other renderer mode, on frames the renderer draws of the same
+view (:mod:`dermis.report.frames`).
+
 References
 ----------
 .. [1] Penner, E., Borshukov, G. (2011). Pre-integrated skin shading. GPU Pro 2, 41-55.
-.. [2] Jimenez, J. et al. (2015). Separable subsurface scattering. Computer Graphics Forum 34(6).
-.. [3] Epic Games. Unreal Engine 4, ShadingModels.ush (PreintegratedSkinBxDF).
-.. [4] Neubelt, D., Pettineo, M. (2013). Crafting a next-gen material pipeline for The Order: 1886.
+.. [2] Epic Games. Unreal Engine 4, ShadingModels.ush (PreintegratedSkinBxDF).
+.. [3] Neubelt, D., Pettineo, M. (2013). Crafting a next-gen material pipeline for The Order: 1886.
 """
 
 from __future__ import annotations
@@ -57,7 +48,7 @@ import numpy as np
 
 from dermis.errors import DermisError
 from dermis.profiles import profile as _resolve_profile
-from dermis.reference.view import check_size, pixel_size_mm, sphere_view, unit_light
+from dermis.reference.view import check_size, sphere_view, unit_light
 
 
 @dataclass(frozen=True)
@@ -75,14 +66,6 @@ MODELS: dict[str, ModelInfo] = {
     "preintegrated_ring": ModelInfo("directional", "Penner LUT, ring geometry, bilinear"),
     "preintegrated_sphere": ModelInfo("directional", "Penner LUT, sphere geometry, bilinear"),
     "preintegrated_penner_book": ModelInfo("directional", "Penner LUT as printed in GPU Pro 2, bilinear"),
-    **{
-        f"ssss_{taps}": ModelInfo("directional", f"separable SSS, Jimenez kernel, {taps} taps (CPU)")
-        for taps in (11, 17, 25)
-    },
-    **{
-        f"ssss_profile_{taps}": ModelInfo("directional", f"separable SSS, profile kernel, {taps} taps (CPU)")
-        for taps in (11, 17, 25)
-    },
     "sh_lambert": ModelInfo("sh", "Lambert SH irradiance of the probe"),
     "sh_skin_zh": ModelInfo("sh", "skin ZH LUT (sphere band factors), linear filtering"),
     "sh_skin_zh_ring": ModelInfo("sh", "skin ZH LUT (ring transfer), linear filtering"),
@@ -94,9 +77,6 @@ DEFAULT_MODELS = (
     "ue4_preintegrated",
     "preintegrated_ring",
     "preintegrated_sphere",
-    "ssss_11",
-    "ssss_17",
-    "ssss_25",
     "sh_lambert",
     "sh_skin_zh",
 )
@@ -140,49 +120,6 @@ def sample_bilinear(texture: np.ndarray, u, v) -> np.ndarray:
     return top * (1.0 - ty) + bottom * ty
 
 
-def separable_blur(image: np.ndarray, mask: np.ndarray, kernel: np.ndarray, pixels_per_mm: float) -> np.ndarray:
-    """Horizontal then vertical pass of a separable SSS kernel over an image, as the shader does.
-
-    Parameters
-    ----------
-    image : ndarray, shape (height, width, 3)
-        Linear diffuse irradiance.
-    mask : ndarray, shape (height, width), bool
-        Pixels on the surface; taps elsewhere take the centre pixel's colour.
-    kernel : ndarray, shape (taps, 4)
-        Rows (r, g, b weight, offset in mm), as :func:`dermis.bake.kernel.bake_kernel` returns.
-    pixels_per_mm : float
-        Image-plane scale.
-
-    Returns
-    -------
-    ndarray, shape (height, width, 3), float64
-    """
-    kernel = np.asarray(kernel, dtype=np.float64)
-    horizontal = _blur_rows(np.asarray(image, dtype=np.float64), mask, kernel, pixels_per_mm)
-    vertical = _blur_rows(horizontal.transpose(1, 0, 2), mask.T, kernel, pixels_per_mm)
-    return vertical.transpose(1, 0, 2)
-
-
-def _blur_rows(image: np.ndarray, mask: np.ndarray, kernel: np.ndarray, pixels_per_mm: float) -> np.ndarray:
-    """One pass along axis 1 with linear filtering between the two pixels around each tap."""
-    width = image.shape[1]
-    column = np.arange(width, dtype=np.float64)
-    out = kernel[0, :3] * image
-    for weights, offset in zip(kernel[1:, :3], kernel[1:, 3]):
-        position = column + offset * pixels_per_mm
-        left = np.floor(position).astype(np.int64)
-        fraction = (position - left)[None, :, None]
-        sample = 0.0
-        for index, share in ((left, 1.0 - fraction), (left + 1, fraction)):
-            inside = (index >= 0) & (index < width)
-            safe = np.clip(index, 0, width - 1)
-            valid = inside[None, :] & mask[:, safe]
-            sample = sample + share * np.where(valid[..., None], image[:, safe], image)
-        out = out + weights * sample
-    return out
-
-
 class SphereModels:
     """Renders every model of :data:`MODELS` for one profile, baking each texture once.
 
@@ -221,7 +158,7 @@ class SphereModels:
         self._textures: dict = {}
 
     def texture(self, model: str) -> np.ndarray:
-        """The baked texture or kernel a model reads (cached)."""
+        """The baked texture a model reads (cached)."""
         if model not in self._textures:
             self._textures[model] = self._bake(model)
         return self._textures[model]
@@ -235,16 +172,9 @@ class SphereModels:
             )
             # UE stores its LUT in an unsigned texture: texels clamp at 0 before filtering.
             return np.maximum(lut, 0.0) if model == "ue4_preintegrated" else lut
-        if model in _ZH_METHOD:
-            from dermis.bake.zh import bake_zh
+        from dermis.bake.zh import bake_zh
 
-            return bake_zh(self.profile, self.zh_width, kappa_max=self.kappa_max, method=_ZH_METHOD[model])
-        from dermis.bake.kernel import bake_kernel, kernel_from_profile
-
-        taps = int(model.rsplit("_", 1)[1])
-        if model.startswith("ssss_profile_"):
-            return kernel_from_profile(self.profile, taps)
-        return bake_kernel(taps)
+        return bake_zh(self.profile, self.zh_width, kappa_max=self.kappa_max, method=_ZH_METHOD[model])
 
     def image(self, model: str, radius_mm, light_dir, size: int, sh=None) -> np.ndarray:
         """One model's picture of the sphere.
@@ -284,10 +214,6 @@ class SphereModels:
             values = lambert + wrap * self.subsurface_color
         elif model in _LUT_GEOMETRY:
             values = sample_bilinear(self.texture(model), 0.5 * n_dot_l + 0.5, v)
-        elif model.startswith("ssss_"):
-            values = separable_blur(
-                lambert * mask[..., None], mask, self.texture(model), 1.0 / pixel_size_mm(radius, size)
-            )
         else:
             values = self._sh_image(model, light, normals, mask, radius, sh)
         return np.where(mask[..., None], values, 0.0).astype(np.float32)

@@ -61,6 +61,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+from dermis._jit import jit
 from dermis.errors import DermisError
 from dermis.profiles.base import Profile
 from dermis.reference.chiang2016 import Medium, medium_from_profile
@@ -88,7 +89,7 @@ JUMP_TABLE_SEED = 20160724
 DEFAULT_BINS = 256
 
 
-@numba.njit(cache=True, fastmath=True, inline="always")
+@jit(fastmath=True, inline="always")
 def _fresnel_dielectric(cos_i, eta_i, eta_t):
     """Unpolarised Fresnel reflectance, 1 under total internal reflection [2]_ eq. 8.4-8.5."""
     sin_t = eta_i / eta_t * np.sqrt(max(0.0, 1.0 - cos_i * cos_i))
@@ -100,7 +101,7 @@ def _fresnel_dielectric(cos_i, eta_i, eta_t):
     return 0.5 * (r_s * r_s + r_p * r_p), cos_t
 
 
-@numba.njit(cache=True, fastmath=True, inline="always")
+@jit(fastmath=True, inline="always")
 def _isotropic():
     """Uniform unit vector by Marsaglia's disc rejection [3]_: no trigonometry."""
     while True:
@@ -113,7 +114,7 @@ def _isotropic():
     return u * root, v * root, 1.0 - 2.0 * q
 
 
-@numba.njit(cache=True, fastmath=True)
+@jit(fastmath=True)
 def _ball_exit_table(radius_mfp, samples, seed, collisions, cosines):
     """First exits of isotropic random flights (unit mean free path) from a ball's centre.
 
@@ -140,7 +141,7 @@ def _ball_exit_table(radius_mfp, samples, seed, collisions, cosines):
             dx, dy, dz = _isotropic()
 
 
-@numba.njit(cache=True, fastmath=True)
+@jit(fastmath=True)
 def _walk_batch(
     photons,
     seed,
@@ -264,7 +265,7 @@ def _walk_batch(
                 break
 
 
-@numba.njit(cache=True, parallel=True)
+@jit(parallel=True)
 def _walk_batches(
     sizes,
     seeds,

@@ -13,6 +13,14 @@ outside the disc x^2 + y^2 < rho^2 are masked out (value 0 in every image).
 Lights are directions *towards* the light. :func:`light_direction` turns the angle between the view
 direction and the light into L = (sin a, 0, cos a): 0 degrees lights the sphere from the camera,
 90 degrees from the right (terminator through the centre of the image), 180 from behind.
+
+A renderer with a perspective camera reproduces this view from far away:
+:func:`matching_camera` puts the camera on +z at ``distance`` sphere radii, looking at the centre
+with +y up, and narrows the field of view so that the plane z = 0 spans [-rho, rho]. Every
+pixel's ray then leaves the orthographic ray by at most an angle of about 1 / ``distance``
+radians, so the normal it sees, and N . L, differ from :func:`sphere_view`'s by at most about
+1 / ``distance`` (1e-3 at the default 1000), and the silhouette moves by about
+rho / (2 ``distance``^2).
 """
 
 from __future__ import annotations
@@ -88,6 +96,45 @@ def unit_light(light_dir) -> np.ndarray:
     if light.shape != (3,) or not np.all(np.isfinite(light)) or np.linalg.norm(light) == 0:
         raise DermisError(f"light direction must be a finite non-zero 3-vector, got {light_dir!r}")
     return light / np.linalg.norm(light)
+
+
+#: Default distance of :func:`matching_camera`, sphere radii.
+MATCHING_CAMERA_DISTANCE = 1000.0
+
+
+def matching_camera(radius_mm, distance: float = MATCHING_CAMERA_DISTANCE) -> dict:
+    """A perspective camera that sees the sphere as :func:`sphere_view` does (see the module notes).
+
+    Parameters
+    ----------
+    radius_mm : float
+        Sphere radius rho, mm, > 0.
+    distance : float
+        Camera distance from the centre in sphere radii, > 1; the normals it sees differ from the
+        orthographic view's by up to about 1 / distance.
+
+    Returns
+    -------
+    dict
+        ``position``, ``target``, ``up`` (mm, 3-tuples), ``fov_y`` (degrees, vertical, for a square
+        image), ``near`` and ``far`` (mm, 1.5 rho in front of and behind the centre): the fields of
+        :class:`dermis.render.scene.Camera`.
+    """
+    radius = float(radius_mm)
+    if not np.isfinite(radius) or radius <= 0:
+        raise DermisError(f"sphere radius must be a finite number of mm > 0, got {radius_mm!r}")
+    factor = float(distance)
+    if not np.isfinite(factor) or factor <= 1.5:
+        raise DermisError(f"camera distance must be a finite number of sphere radii > 1.5, got {distance!r}")
+    span = factor * radius
+    return {
+        "position": (0.0, 0.0, span),
+        "target": (0.0, 0.0, 0.0),
+        "up": (0.0, 1.0, 0.0),
+        "fov_y": float(np.degrees(2.0 * np.arctan(1.0 / factor))),
+        "near": span - 1.5 * radius,
+        "far": span + 1.5 * radius,
+    }
 
 
 def pixel_size_mm(radius_mm: float, size: int) -> float:

@@ -43,6 +43,7 @@ class DemoRun:
     summary: list[str] = field(default_factory=list)
     timings: dict[str, float] = field(default_factory=dict)
     error_rows: list[dict] = field(default_factory=list)
+    descriptions: dict[str, str] = field(default_factory=dict)
 
     @property
     def images(self) -> Path:
@@ -112,7 +113,8 @@ def _step_profiles(run: DemoRun, progress: Progress) -> None:
     )
     section.figure(
         relative,
-        "r R(r) per channel for d'Eon's six Gaussians, Burley's normalised diffusion (HDRP skin) and Jensen's dipole (skin1).",
+        "r R(r) per channel for d'Eon's six Gaussians, Burley's normalised diffusion (HDRP skin) and Jensen's "
+        "dipole (skin1).",
     )
     section.table(
         ["profile", "family", "A red", "A green", "A blue", "4-Gaussian fit error"],
@@ -197,7 +199,7 @@ def _step_zh(run: DemoRun, progress: Progress) -> None:
     lambert = (0.886227, 1.023327, 0.495416)
     path, relative = run.image("zh_bands.png")
     figures.plot_zh_bands(path, curvature, bands, lambert)
-    for row, method in zip(rows, methods):
+    for row, method in zip(rows, methods, strict=True):
         difference = np.abs(bands[method].astype(np.float64) - bands["ring"])
         row.append(float(difference.max()))
     section = run.document.section("Skin under light probes")
@@ -214,21 +216,22 @@ def _step_zh(run: DemoRun, progress: Progress) -> None:
 
 
 def _step_renders(run: DemoRun, progress: Progress) -> None:
-    from dermis.render import render_scene, write_sheet
+    from dermis.render import MODES, render_scene, write_sheet
     from dermis.render.compare import assemble_sheet
 
     settings = run.settings
-    sphere_frames = [(mode, dict(scene="sphere", mode=mode)) for mode in settings.compare_modes]
+    modes = MODES if settings.compare_modes is None else settings.compare_modes
+    sphere_frames = [(mode, dict(scene="sphere", mode=mode)) for mode in modes]
     sheets = (
-        ("sphere", sphere_frames, "Sphere under a directional light: " + ", ".join(settings.compare_modes) + "."),
+        ("sphere", sphere_frames, "Sphere under a directional light: " + ", ".join(modes) + "."),
         (
             "ear",
             [
                 ("translucency off", dict(scene="ear", mode="preintegrated", translucency=False)),
                 ("translucency on", dict(scene="ear", mode="preintegrated", translucency=True)),
             ],
-            "Ear-like slab lit from behind, Penner's LUT, without and with Jimenez's transmittance through the thickness "
-            "read from the shadow map.",
+            "Ear-like slab lit from behind, Penner's LUT, without and with Jimenez's transmittance through the "
+            "thickness read from the shadow map.",
         ),
         (
             "probe-sphere",
@@ -259,13 +262,44 @@ def _step_renders(run: DemoRun, progress: Progress) -> None:
         section.figure(relative, caption)
 
 
+def _step_face(run: DemoRun, progress: Progress) -> None:
+    from dermis.render import BUILTIN_SCENES, MODES, load_scene, render_scene, write_sheet
+    from dermis.render.compare import assemble_sheet
+
+    section = run.document.section("Face")
+    if "face" not in BUILTIN_SCENES:
+        section.paragraph(
+            "This version of dermis has no built-in face scene (dermis.render.BUILTIN_SCENES lists "
+            + ", ".join(BUILTIN_SCENES)
+            + "), so the report has no face sheet."
+        )
+        run.summary.append("face: no built-in face scene in this version; no face sheet")
+        return
+    scene = load_scene("face")
+    probe = "lambert" if scene.probe is not None else "none"
+    frames = []
+    for index, mode in enumerate(MODES):
+        progress("face", index, len(MODES))
+        frames.append(
+            render_scene(scene, mode=mode, probe=probe, size=run.settings.face_size, profile=run.settings.profile)
+        )
+    path, relative = run.image("render_face.png")
+    write_sheet(assemble_sheet([frame.display for frame in frames], list(MODES)), path)
+    fill = " The scene's light probe adds the same Lambert SH fill to every frame." if probe != "none" else ""
+    section.figure(
+        relative,
+        f"The built-in face scene in every renderer mode ({run.settings.face_size} px each, same lights and "
+        f"camera).{fill}",
+    )
+
+
 _REFERENCE_LABELS = {"diffusion": "diffusion (quadrature)", "random_walk": "random walk (volumetric Monte Carlo)"}
 _LIGHT_LABELS = {"directional": "directional light", "sh": "SH probe (the light's L2 projection)"}
 
 
 def _error_summary(run: DemoRun, section: Section, rows: list[dict], reference: str, light: str) -> None:
-    """One table and two plots: each model's errors against radius for one reference and light."""
-    from dermis.reference import MODELS
+    """One table and plots: each model's (and rendered frame's) errors against radius for one reference and light."""
+    from dermis.report.frames import FRAME_PREFIX
 
     chosen = [row for row in rows if row["reference"] == reference and row["light"] == light]
     if not chosen:
@@ -282,7 +316,7 @@ def _error_summary(run: DemoRun, section: Section, rows: list[dict], reference: 
         table.append(
             [
                 model,
-                MODELS[model].description,
+                run.descriptions[model],
                 *rmse[model],
                 float(np.max([r["max_abs"] for r in own])),
                 float(np.mean([r["mean_de2000"] for r in own])),
@@ -290,39 +324,70 @@ def _error_summary(run: DemoRun, section: Section, rows: list[dict], reference: 
         )
     best = {min(range(len(table)), key=lambda index: table[index][-1])}
     angles = ", ".join(f"{angle:g}" for angle in run.settings.light_angles_deg)
+    has_frames = any(model.startswith(FRAME_PREFIX) for model in models)
     section.table(
         ["model", "what it is", *[f"RMSE r={radius:g} mm" for radius in radii], "max |error|", "mean dE2000"],
         table,
         highlight=best,
         caption=f"{_LIGHT_LABELS[light]}, against {_REFERENCE_LABELS[reference]}; RMSE is the mean over light "
-        f"angles {angles} degrees. Highlighted: the lowest mean CIEDE2000.",
-    )
-    for metric, errors, tag in (("RMSE", rmse, "rmse"), ("mean CIEDE2000", de2000, "de2000")):
-        path, relative = run.image(f"error_{reference}_{light}_{tag}.png")
-        figures.plot_error_against_radius(path, radii, errors, f"{metric} (mean over light angles)")
-        section.figure(
-            relative,
-            f"{metric} against sphere radius: {_LIGHT_LABELS[light]}, {_REFERENCE_LABELS[reference]}.",
-            width=520,
+        f"angles {angles} degrees. "
+        + (
+            f"Rows named {FRAME_PREFIX}... are frames drawn by the renderer, the others CPU evaluations of the "
+            "model's formula on the ideal view. "
+            if has_frames
+            else ""
         )
+        + "Highlighted: the lowest mean CIEDE2000.",
+    )
+    groups = (
+        ("", "models", [model for model in models if not model.startswith(FRAME_PREFIX)]),
+        ("frames_", "rendered frames", [model for model in models if model.startswith(FRAME_PREFIX)]),
+    )
+    for prefix, what, names in groups:
+        if not names:
+            continue
+        for metric, errors, tag in (("RMSE", rmse, "rmse"), ("mean CIEDE2000", de2000, "de2000")):
+            path, relative = run.image(f"error_{prefix}{reference}_{light}_{tag}.png")
+            figures.plot_error_against_radius(
+                path, radii, {name: errors[name] for name in names}, f"{metric} (mean over light angles)"
+            )
+            section.figure(
+                relative,
+                f"{metric} of the {what} against sphere radius: {_LIGHT_LABELS[light]}, "
+                f"{_REFERENCE_LABELS[reference]}.",
+                width=520,
+            )
     if reference == "random_walk":
         noise = float(np.max([row["reference_noise"] for row in chosen]))
         section.paragraph(
             f"The random walk's own noise (RMS standard error over the sphere) is at most {noise:.4f}; differences "
             "below that are not significant. It is a different physical model from the diffusion profile: a medium "
-            "with Chiang et al.'s coefficients for the Burley profile (for other families, the Burley profile of the same total reflectance and mean exit "
-            "distance), Fresnel transmission at entry and exit, and exits binned by position (assumed diffuse). Even "
-            "flat skin therefore does not reach Lambert against it; read these rows for how the models rank, not "
-            "for their absolute error."
+            "with Chiang et al.'s coefficients for the Burley profile (for other families, the Burley profile of the "
+            "same total reflectance and mean exit distance), Fresnel transmission at entry and exit, and exits "
+            "binned by position (assumed diffuse). Even flat skin therefore does not reach Lambert against it; read "
+            "these rows for how the models rank, not for their absolute error."
         )
-    means = {model: float(np.mean(values)) for model, values in de2000.items()}
-    winner = min(means, key=means.get)
-    baseline = "lambert" if light == "directional" else "sh_lambert"
-    compared = f", {baseline} {means[baseline]:.3f}" if baseline in means and baseline != winner else ""
-    run.summary.append(
-        f"{_LIGHT_LABELS[light]} vs {_REFERENCE_LABELS[reference]}: best {winner} "
-        f"(mean dE2000 {means[winner]:.3f}{compared})"
-    )
+    for label, names, baseline in (
+        (
+            "",
+            [m for m in models if not m.startswith(FRAME_PREFIX)],
+            "lambert" if light == "directional" else "sh_lambert",
+        ),
+        (
+            "rendered frames, ",
+            [m for m in models if m.startswith(FRAME_PREFIX)],
+            f"{FRAME_PREFIX}lambert" if light == "directional" else f"{FRAME_PREFIX}probe:lambert",
+        ),
+    ):
+        if not names:
+            continue
+        means = {model: float(np.mean(de2000[model])) for model in names}
+        winner = min(means, key=means.get)
+        compared = f", {baseline} {means[baseline]:.3f}" if baseline in means and baseline != winner else ""
+        run.summary.append(
+            f"{label}{_LIGHT_LABELS[light]} vs {_REFERENCE_LABELS[reference]}: best {winner} "
+            f"(mean dE2000 {means[winner]:.3f}{compared})"
+        )
 
 
 def _write_error_csv(path: Path, rows: list[dict]) -> Path:
@@ -343,7 +408,8 @@ def _write_error_csv(path: Path, rows: list[dict]) -> Path:
 
 
 def _step_errors(run: DemoRun, progress: Progress) -> None:
-    from dermis.reference import error_table
+    """The CPU models' rows (the table is written with the rendered frames' rows, next step)."""
+    from dermis.reference import MODELS, error_table
 
     settings = run.settings
     rows = error_table(
@@ -360,7 +426,34 @@ def _step_errors(run: DemoRun, progress: Progress) -> None:
         progress=lambda done, total: progress("accuracy against ground truth", done, total),
     )
     run.error_rows = rows
+    run.descriptions.update({model: MODELS[model].description + " (CPU)" for model in settings.error_models})
     _write_error_csv(run.out_dir / "errors.csv", rows)
+
+
+def _step_frame_errors(run: DemoRun, progress: Progress) -> None:
+    from dermis.io.atomic import atomic_write_bytes
+    from dermis.render.context import renderer_name
+    from dermis.render.output import png_bytes
+    from dermis.report.frames import FRAME_PREFIX, frame_error_table, frame_sheet, frame_variants
+
+    settings = run.settings
+    variants = frame_variants()
+    angle = PLOTTED_LIGHT_ANGLE_DEG if PLOTTED_LIGHT_ANGLE_DEG in settings.light_angles_deg else None
+    angle = settings.light_angles_deg[0] if angle is None else angle
+    frames = frame_error_table(
+        settings.profile,
+        settings.radii_mm,
+        settings.light_angles_deg,
+        settings.frame_size,
+        variants,
+        keep_angle_deg=angle,
+        progress=lambda done, total: progress("accuracy of rendered frames", done, total),
+    )
+    run.error_rows = run.error_rows + frames.rows
+    run.descriptions.update({variant.name: variant.description for variant in variants})
+    _write_error_csv(run.out_dir / "errors.csv", run.error_rows)
+    renderer = renderer_name()
+
     section = run.document.section("Accuracy against ground truth")
     section.paragraph(
         "Each model shades spheres of several radii. The diffusion ground truth is the exact surface integral of the "
@@ -369,8 +462,21 @@ def _step_errors(run: DemoRun, progress: Progress) -> None:
         "irradiance; CIEDE2000 is taken after the same exposure and tone map. Probe models (sh_*) are compared with "
         "the diffusion answer under the same SH probe."
     )
+    section.paragraph(
+        f"Two kinds of rows. CPU rows evaluate a model's formula on the ideal orthographic view "
+        f"({settings.reference_size} px). Rows named {FRAME_PREFIX}<mode> are frames the renderer drew "
+        f"({settings.frame_size} px, OpenGL renderer: {renderer}) of the same sphere: albedo 1, one white "
+        "directional light of unit irradiance, specular off, no shadow map, every other setting at the scene "
+        "defaults, and a camera 1000 radii away whose field of view fits the sphere, so that each pixel sees "
+        "the normal of the reference image's pixel to within 1e-3. Every mode of dermis.render is rendered, the "
+        "pre-integrated mode also with each other LUT geometry, and the probe modes without direct light. "
+        "Screen-space SSS has no CPU row: its result depends on the pass's own handling of depth and silhouettes, "
+        "which only its frames show. The frames are compared with the diffusion ground truth only. The probe "
+        "frames clamp negative SH irradiance at 0 where the exact L2 answer dips below it on the far side, "
+        "which sets their error floor near 0.01."
+    )
     for reference, light in (("diffusion", "directional"), ("diffusion", "sh"), ("random_walk", "directional")):
-        _error_summary(run, section, rows, reference, light)
+        _error_summary(run, section, run.error_rows, reference, light)
     section.table(
         ["model", "radius (mm)", "light angle (deg)", "light", "reference", "RMSE", "max |error|", "mean dE2000"],
         [
@@ -384,49 +490,29 @@ def _step_errors(run: DemoRun, progress: Progress) -> None:
                 row["max_abs"],
                 row["mean_de2000"],
             ]
-            for row in rows
+            for row in run.error_rows
         ],
         caption="Every configuration (also in errors.csv next to this page).",
     )
 
-
-def _step_sphere_images(run: DemoRun, progress: Progress) -> None:
-    from dermis.io.atomic import atomic_write_bytes
-    from dermis.reference import light_direction, model_image, reference_image, tone_map
-    from dermis.render.output import png_bytes
-
-    settings = run.settings
-    radius = 5.0
-    light = light_direction(PLOTTED_LIGHT_ANGLE_DEG)
-    size = settings.reference_size * 2
-    progress("sphere images", 0, 1)
-    panels = [("diffusion truth", reference_image(settings.profile, radius, light, size))]
-    for model in ("lambert", "preintegrated_ring", "preintegrated_sphere", "ssss_17"):
-        panels.append(
-            (
-                model,
-                model_image(
-                    model,
-                    settings.profile,
-                    radius,
-                    light,
-                    size,
-                    lut_size=settings.lut_size,
-                    kappa_max=settings.kappa_max,
-                ),
-            )
-        )
-    strip = np.concatenate([tone_map(image) for _, image in panels], axis=1)
-    strip = np.clip(np.round(strip * 255.0), 0, 255).astype(np.uint8)
-    path, relative = run.image("spheres_5mm.png")
-    atomic_write_bytes(path, png_bytes(strip))
-    section = run.document.section("Ground truth and models side by side")
-    section.figure(
-        relative,
-        f"A {radius:g} mm sphere lit at {PLOTTED_LIGHT_ANGLE_DEG:g} degrees from the view, left to right: "
-        + ", ".join(name for name, _ in panels)
-        + ".",
+    section = run.document.section("Rendered frames against ground truth")
+    section.paragraph(
+        f"Per sphere radius, lit at {angle:g} degrees from the view: the diffusion ground truth and every "
+        "directional-light frame of the accuracy table on top (exposure 1, clipped, sRGB), and under each frame "
+        "its per-channel absolute difference from the truth, times 4, sRGB-encoded (black: no error, a full "
+        "channel: an error of 0.25 or more)."
     )
+    for radius, kept in frames.kept.items():
+        truth = kept.pop("truth")
+        sheet = frame_sheet(truth, {name.removeprefix(FRAME_PREFIX): image for name, image in kept.items()})
+        path, relative = run.image(f"frames_{radius:g}mm.png")
+        atomic_write_bytes(path, png_bytes(sheet))
+        section.figure(relative, f"A {radius:g} mm sphere: ground truth, rendered frames, differences.")
+    if frames.uncovered:
+        section.paragraph(
+            f"{frames.uncovered} pixels of the reference discs were not covered by a frame (counted as errors)."
+        )
+    run.summary.append(f"rendered frames: {len(variants)} variants on {renderer}")
 
 
 STEPS: tuple[tuple[str, Callable[[DemoRun, Progress], None]], ...] = (
@@ -436,8 +522,9 @@ STEPS: tuple[tuple[str, Callable[[DemoRun, Progress], None]], ...] = (
     ("separable kernels", _step_kernels),
     ("skin ZH", _step_zh),
     ("renders", _step_renders),
+    ("face", _step_face),
     ("accuracy against ground truth", _step_errors),
-    ("sphere images", _step_sphere_images),
+    ("accuracy of rendered frames", _step_frame_errors),
 )
 
 
@@ -496,7 +583,8 @@ def run_demo(out_dir="out", settings: DemoSettings | None = None, progress: Prog
     out_dir = prepare_output(out_dir, settings)
     document = Document(
         f"dermis {__version__}: skin shading report",
-        subtitle=f"Profile {settings.profile}. Every approximation against a ground truth; distances in mm, values linear.",
+        subtitle=f"Profile {settings.profile}. Every approximation against a ground truth; distances in mm, "
+        "values linear.",
     )
     run = DemoRun(out_dir, settings, document)
     for name, step in STEPS:

@@ -26,15 +26,22 @@ class DemoSettings:
     render_size : int
         Width and height of each rendered frame (pixels).
     reference_size : int
-        Width and height of the ground-truth sphere images (pixels).
+        Width and height of the ground-truth sphere images of the CPU model rows (pixels).
+    frame_size : int
+        Width and height of the rendered sphere frames of the accuracy tables and their ground
+        truth (pixels).
+    face_size : int
+        Width and height of each frame of the face sheet (pixels).
     radii_mm : tuple of float
         Sphere radii of the error tables, mm.
     light_angles_deg : tuple of float
         Angles between the view direction and the light, degrees.
     random_walk_photons : int
         Photons of the volumetric Monte Carlo reference per configuration.
-    compare_modes : tuple of str
-        Renderer modes of the sphere comparison sheet (:data:`dermis.render.MODES`).
+    compare_modes : tuple of str or None
+        Renderer modes of the sphere comparison sheet; None: every mode of
+        :data:`dermis.render.MODES` (the rendered accuracy rows and the face sheet always show
+        every mode).
     error_models : tuple of str
         Models of the error tables (:data:`dermis.reference.MODELS`).
     """
@@ -44,23 +51,19 @@ class DemoSettings:
     kappa_max: float = 0.5
     zh_width: int = 256
     render_size: int = 256
-    reference_size: int = 96
+    reference_size: int = 128
+    frame_size: int = 128
+    face_size: int = 256
     radii_mm: tuple[float, ...] = (2.0, 5.0, 10.0, 25.0, 80.0)
     light_angles_deg: tuple[float, ...] = (0.0, 45.0, 90.0, 135.0)
     random_walk_photons: int = 400_000
-    compare_modes: tuple[str, ...] = field(
-        default=("lambert", "ue4_preintegrated", "preintegrated", "preintegrated_normal_blur", "ssss")
-    )
+    compare_modes: tuple[str, ...] | None = None
     error_models: tuple[str, ...] = field(
         default=(
             "lambert",
             "ue4_preintegrated",
             "preintegrated_ring",
             "preintegrated_sphere",
-            "ssss_11",
-            "ssss_17",
-            "ssss_25",
-            "ssss_profile_17",
             "sh_lambert",
             "sh_skin_zh",
         )
@@ -80,6 +83,8 @@ class DemoSettings:
             zh_width=32,
             render_size=64,
             reference_size=24,
+            frame_size=24,
+            face_size=64,
             radii_mm=(2.0, 10.0, 80.0),
             light_angles_deg=(0.0, 90.0),
             random_walk_photons=20_000,
@@ -87,7 +92,11 @@ class DemoSettings:
 
     def as_rows(self) -> list[list]:
         """(name, value) rows for the report's settings table."""
-        return [
-            [name, ", ".join(map(str, value)) if isinstance(value, tuple) else value]
-            for name, value in asdict(self).items()
-        ]
+        rows = []
+        for name, value in asdict(self).items():
+            if value is None:
+                value = "every mode of dermis.render.MODES"
+            elif isinstance(value, tuple):
+                value = ", ".join(map(str, value))
+            rows.append([name, value])
+        return rows

@@ -117,8 +117,8 @@ def ring_quad(profile, n_dot_l, curvature, half_range=np.pi, chord_scale=1.0):
     kinks = sorted(v for v in (abs(np.pi / 2 - theta), np.pi / 2 + theta, 1.5 * np.pi - theta) if 0 < v < x_max)
     out = np.empty(3)
     for c in range(3):
-        numerator = quad(lambda x: lit(x) * kernel(x)[c], 0.0, x_max, points=kinks or None, **OPTIONS)[0]
-        out[c] = numerator / (2.0 * quad(lambda x: kernel(x)[c], 0.0, x_max, **OPTIONS)[0])
+        numerator = quad(lambda x, c=c: lit(x) * kernel(x)[c], 0.0, x_max, points=kinks or None, **OPTIONS)[0]
+        out[c] = numerator / (2.0 * quad(lambda x, c=c: kernel(x)[c], 0.0, x_max, **OPTIONS)[0])
     return out
 
 
@@ -133,9 +133,9 @@ def sphere_quad(profile, n_dot_l, curvature):
     out = np.empty(3)
     for c in range(3):
         numerator = quad(
-            lambda a: float(azimuthal(a, theta)) * kernel(a)[c], 0.0, a_max, points=kinks or None, **OPTIONS
+            lambda a, c=c: float(azimuthal(a, theta)) * kernel(a)[c], 0.0, a_max, points=kinks or None, **OPTIONS
         )[0]
-        out[c] = numerator / quad(lambda a: kernel(a)[c], 0.0, a_max, **OPTIONS)[0]
+        out[c] = numerator / quad(lambda a, c=c: kernel(a)[c], 0.0, a_max, **OPTIONS)[0]
     return out
 
 
@@ -147,9 +147,14 @@ def penumbra_quad(profile, position, inverse_width, sharpening=10.0):
     )
     out = np.empty(3)
     for c in range(3):
-        kernel = lambda a: profile.line_integrated(abs(a))[c]
-        ramp = lambda a: float(sharpened_penumbra(position + a * inverse_width, sharpening)) * kernel(a)
-        lit = sum(quad(ramp, lo, hi, **OPTIONS)[0] for lo, hi in zip(edges[:-1], edges[1:]))
+
+        def kernel(a, c=c):
+            return profile.line_integrated(abs(a))[c]
+
+        def ramp(a, kernel=kernel):
+            return float(sharpened_penumbra(position + a * inverse_width, sharpening)) * kernel(a)
+
+        lit = sum(quad(ramp, lo, hi, **OPTIONS)[0] for lo, hi in zip(edges[:-1], edges[1:], strict=True))
         out[c] = lit / (2.0 * quad(kernel, 0.0, extent, **OPTIONS)[0])
     return out
 
@@ -171,7 +176,8 @@ def row(label, size, fast, base, errors, first):
     base_text = f"{base * 1e3:10.2f}" if base else "       n/a"
     base_error = f"{errors[1]:10.1e}" if len(errors) > 1 else "       n/a"
     print(
-        f"| {label:<26} | {size:>9} | {fast * 1e3:9.2f} | {first * 1e3:9.1f} | {base_text} | {speed} | {errors[0]:9.1e} | {base_error} |"
+        f"| {label:<26} | {size:>9} | {fast * 1e3:9.2f} | {first * 1e3:9.1f} | {base_text} | {speed} "
+        f"| {errors[0]:9.1e} | {base_error} |"
     )
 
 
@@ -184,14 +190,17 @@ def main():
 
     print(f"Median of {repeats} runs after one warm-up call ('first' includes loading/compiling the Numba")
     print(
-        f"kernel on a cold cache); errors are max |LUT - quad| over {texels} random texels (fewer for Burley and the dipole)."
+        f"kernel on a cold cache); errors are max |LUT - quad| over {texels} random texels "
+        "(fewer for Burley and the dipole)."
     )
     print()
     print(
-        "| baker                      |      size | median ms |  first ms | base ms    |  speed-up | max error | base error |"
+        "| baker                      |      size | median ms |  first ms | base ms    |  speed-up "
+        "| max error | base error |"
     )
     print(
-        "|----------------------------|-----------|-----------|-----------|------------|-----------|-----------|------------|"
+        "|----------------------------|-----------|-----------|-----------|------------|-----------"
+        "|-----------|------------|"
     )
 
     def lut_case(label, profile, geometry, size, baseline, reference, count, kappa_max=0.5):
@@ -205,8 +214,13 @@ def main():
     lut_case("ring dEon2007", deon, "ring", 512, ring_baseline, lambda m, k: ring_quad(deon, m, k), texels)
     lut_case("sphere dEon2007", deon, "sphere", 256, sphere_baseline, lambda m, k: sphere_quad(deon, m, k), texels)
     lut_case("sphere dEon2007", deon, "sphere", 512, sphere_baseline, lambda m, k: sphere_quad(deon, m, k), texels)
-    book_base = lambda p, w, h: ring_baseline(p, w, h, half_range=np.pi / 2, chord_scale=BOOK_SCALE)
-    book_ref = lambda m, k: ring_quad(deon, m, k, half_range=np.pi / 2, chord_scale=BOOK_SCALE)
+
+    def book_base(p, w, h):
+        return ring_baseline(p, w, h, half_range=np.pi / 2, chord_scale=BOOK_SCALE)
+
+    def book_ref(m, k):
+        return ring_quad(deon, m, k, half_range=np.pi / 2, chord_scale=BOOK_SCALE)
+
     lut_case("penner-book dEon2007", deon, "penner-book", 256, book_base, book_ref, texels // 2)
     lut_case(
         "ue4 dEon2007",

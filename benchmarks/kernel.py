@@ -53,7 +53,9 @@ def scalar_kernel(samples, strength=(0.48, 0.41, 0.28), falloff=(1.0, 0.37, 0.3)
         row = []
         for c in range(3):
             r = x / (0.001 + falloff[c])
-            value = sum(w * math.exp(-r * r / (2 * v)) / (2 * math.pi * v) for v, w in zip(VARIANCES, WEIGHTS))
+            value = sum(
+                w * math.exp(-r * r / (2 * v)) / (2 * math.pi * v) for v, w in zip(VARIANCES, WEIGHTS, strict=True)
+            )
             row.append(area * value)
         rows.append(row + [x])
     middle = samples // 2
@@ -116,8 +118,8 @@ def main() -> None:
     print("Jimenez separable kernel (median of runs)")
     print(f"{'taps':>5} {'dermis ms':>10} {'scalar ms':>10} {'speed-up':>9} {'max rel diff':>13}")
     for samples in (11, 17, 25, 63):
-        fast = median_seconds(lambda: bake_kernel(samples))
-        slow = median_seconds(lambda: scalar_kernel(samples))
+        fast = median_seconds(lambda samples=samples: bake_kernel(samples))
+        slow = median_seconds(lambda samples=samples: scalar_kernel(samples))
         diff = np.max(
             np.abs(bake_kernel(samples) - scalar_kernel(samples)) / np.abs(scalar_kernel(samples)).clip(1e-30)
         )
@@ -131,7 +133,7 @@ def main() -> None:
     ):
         profile = dermis.profile(name)
         for samples in (11, 17, 25):
-            seconds = median_seconds(lambda: kernel_from_profile(profile, samples))
+            seconds = median_seconds(lambda profile=profile, samples=samples: kernel_from_profile(profile, samples))
             kernel = kernel_from_profile(profile, samples)
             error = max_relative(kernel, reference(profile, kernel))
             print(f"{name:>12} {samples:5d} {seconds * 1e3:8.3f} {error:14.2e}  {label}")
@@ -140,7 +142,7 @@ def main() -> None:
     print(f"{'count':>6} {'ms':>8}")
     profile = dermis.profile("burley-hdrp")
     for count in (20, 40, 80, 1024):
-        seconds = median_seconds(lambda: burley_disk_weights(profile, burley_disk_samples(profile, count)))
+        seconds = median_seconds(lambda count=count: burley_disk_weights(profile, burley_disk_samples(profile, count)))
         print(f"{count:6d} {seconds * 1e3:8.3f}")
 
     print("\nWhole kit, dEon2007, 256 x 256 LUTs")

@@ -33,10 +33,14 @@ def main() -> None:
     print("|----------------------------------------------|------------|------------|---------|-----------|")
     for name in ("dEon2007", "burley-hdrp", "jensen-skin1"):
         item = dermis.profile(name)
-        compare(f"line_integrated {name}", lambda: item.line_integrated(c), lambda: Profile.line_integrated(item, c))
+        compare(
+            f"line_integrated {name}",
+            lambda item=item: item.line_integrated(c),
+            lambda item=item: Profile.line_integrated(item, c),
+        )
     for name in ("dEon2007", "jensen-skin1"):
         item = dermis.profile(name)
-        compare(f"cdf {name}", lambda: item.cdf(c), lambda: Profile.cdf(item, c))
+        compare(f"cdf {name}", lambda item=item: item.cdf(c), lambda item=item: Profile.cdf(item, c))
     item = dermis.profile("burley-hdrp")
     compare("inverse_cdf burley-hdrp", lambda: item.inverse_cdf(u), lambda: Profile.inverse_cdf(item, u))
 
@@ -51,7 +55,7 @@ def main() -> None:
         ("burley-hdrp, n = 10, [0, 3 d_max]", burley, 10, 3 * float(np.max(burley.shape_distance))),
     ]
     for label, item, n, r_max in cases:
-        seconds = median_seconds(lambda: fit_gaussians(item, n, r_max=r_max), repeats=3)
+        seconds = median_seconds(lambda item=item, n=n, r_max=r_max: fit_gaussians(item, n, r_max=r_max), repeats=3)
         report = fit_gaussians(item, n, r_max=r_max)[1]
         errors = "  ".join(f"{e:.2e}" for e in report.relative_l1)
         print(f"| {label:<34} | {seconds:8.3f} | {errors:<26} |")

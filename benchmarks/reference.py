@@ -35,7 +35,7 @@ def quad_sphere(profile, radius: float, theta: float) -> np.ndarray:
     out = np.empty(3)
     for channel in range(3):
 
-        def mass(a, lit):
+        def mass(a, lit, channel=channel):
             chord = 2.0 * radius * np.sin(0.5 * a)
             weight = profile.radial_density(chord)[channel] * radius * np.cos(0.5 * a)
             return weight * (
@@ -54,9 +54,12 @@ def main() -> None:
     theta = np.linspace(0.0, np.pi, 16)
     for name, radius in (("dEon2007", 2.0), ("dEon2007", 25.0), ("burley-ue4", 5.0)):
         profile = dermis.profile(name)
-        baseline = median_seconds(lambda: [quad_sphere(profile, radius, t) for t in theta], 1) / theta.size
+        baseline = (
+            median_seconds(lambda profile=profile, radius=radius: [quad_sphere(profile, radius, t) for t in theta], 1)
+            / theta.size
+        )
         table = sphere_table(profile, radius)
-        ours = median_seconds(lambda: sphere_table(profile, radius)) / table.theta.size
+        ours = median_seconds(lambda profile=profile, radius=radius: sphere_table(profile, radius)) / table.theta.size
         diff = np.max(
             np.abs(
                 np.array([quad_sphere(profile, radius, t) for t in theta])
@@ -74,8 +77,10 @@ def main() -> None:
     medium = medium_from_profile("dEon2007")
     photons = 200_000
     for radius in (2.0, 10.0, 80.0):
-        plain_time = median_seconds(lambda: random_walk_sphere(medium, radius, photons, seed=1, accelerate=False), 1)
-        fast_time = median_seconds(lambda: random_walk_sphere(medium, radius, photons, seed=1), 1)
+        plain_time = median_seconds(
+            lambda radius=radius: random_walk_sphere(medium, radius, photons, seed=1, accelerate=False), 1
+        )
+        fast_time = median_seconds(lambda radius=radius: random_walk_sphere(medium, radius, photons, seed=1), 1)
         plain = random_walk_sphere(medium, radius, photons, seed=1, bins=32, accelerate=False)
         fast = random_walk_sphere(medium, radius, photons, seed=2, bins=32)
         lit = plain.counts > 100
@@ -90,7 +95,7 @@ def main() -> None:
     print("|--------------------------------------------------|------|----------|")
     for size in (64, 96):
         rows = error_table("dEon2007", size=size)
-        seconds = median_seconds(lambda: error_table("dEon2007", size=size), 1)
+        seconds = median_seconds(lambda size=size: error_table("dEon2007", size=size), 1)
         print(f"| default models, {size} px, diffusion only            | {len(rows):4d} | {seconds:8.2f} |")
     rows = error_table("dEon2007", size=64, references=("diffusion", "random_walk"), photons=100_000)
     seconds = median_seconds(

@@ -58,13 +58,15 @@ def sphere_reference(profile, curvature: np.ndarray) -> np.ndarray:
         points = [p for p in (0.02, 0.08, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0) if p < edge]
         for c in range(3):
 
-            def density(s):
+            def density(s, c=c):
                 return 2.0 * np.pi * s * profile.reflectance(s)[c]
 
             total = integrate.quad(density, 0.0, edge, points=points, limit=400, epsabs=1e-14, epsrel=1e-12)[0]
             for band in range(3):
                 moment = integrate.quad(
-                    lambda s: density(s) * LEGENDRE[band](1.0 - 0.5 * (s / radius) ** 2),
+                    lambda s, band=band, density=density, radius=radius: (
+                        density(s) * LEGENDRE[band](1.0 - 0.5 * (s / radius) ** 2)
+                    ),
                     0.0,
                     edge,
                     points=points,
@@ -101,14 +103,19 @@ def ring_reference(profile, curvature: np.ndarray) -> np.ndarray:
 
         for c in range(3):
 
-            def kernel(x):
+            def kernel(x, c=c, radius=radius):
                 return profile.line_integrated(2.0 * radius * abs(np.sin(0.5 * x)))[c]
 
             norm = integrate.quad(kernel, -np.pi, np.pi, points=points, limit=400, epsabs=1e-14)[0]
             for band in range(3):
                 out[band, i, c] = (
                     integrate.quad(
-                        lambda x: kernel(x) * g(x, band), -np.pi, np.pi, points=points, limit=400, epsabs=1e-13
+                        lambda x, band=band, kernel=kernel: kernel(x) * g(x, band),
+                        -np.pi,
+                        np.pi,
+                        points=points,
+                        limit=400,
+                        epsabs=1e-13,
                     )[0]
                     / norm
                 )
@@ -202,7 +209,8 @@ def main() -> None:
         f"  noise, RMS of seed-mc minus the upper-hemisphere ring over {SEEDS} seeds x {WIDTH} texels x 9: {noise:.2e}"
     )
     print(
-        f"  mean of the {SEEDS} seeds minus the upper-hemisphere ring, max over {WIDTH * 9} entries: {mc_mean_offset:.1e} "
+        f"  mean of the {SEEDS} seeds minus the upper-hemisphere ring, max over {WIDTH * 9} entries: "
+        f"{mc_mean_offset:.1e} "
         f"(pure noise gives about 3.5 x {noise:.1e} / sqrt({SEEDS}) = {3.5 * noise / np.sqrt(SEEDS):.1e})"
     )
     print(f"  sphere minus ring (geometry, not error): max {np.abs(sphere_ref - ring).max():.4f}")

@@ -27,10 +27,13 @@ def penumbra_quad(profile, position, inverse_width, channel, sharpening=10.0):
 
     options = dict(epsabs=1e-13, epsrel=1e-11, limit=500)
     total = 2.0 * quad(kernel, 0.0, extent, **options)[0]
-    ramp = lambda a: smoothstep_penumbra(position + a * inverse_width, sharpening) * kernel(a)
+
+    def ramp(a):
+        return smoothstep_penumbra(position + a * inverse_width, sharpening) * kernel(a)
+
     parts = [x for x in (0.0, start, end) if -extent < x < extent]
     edges = sorted({-extent, extent, *parts})
-    lit = sum(quad(ramp, lo, hi, **options)[0] for lo, hi in zip(edges[:-1], edges[1:]))
+    lit = sum(quad(ramp, lo, hi, **options)[0] for lo, hi in zip(edges[:-1], edges[1:], strict=True))
     return lit / total
 
 

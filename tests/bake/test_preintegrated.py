@@ -39,8 +39,8 @@ def ring_quad(profile, n_dot_l, curvature, half_range=np.pi, chord_scale=1.0):
     options = dict(epsabs=1e-12, epsrel=1e-11, limit=500)
     result = np.empty(3)
     for c in range(3):
-        numerator = quad(lambda x: lit(x) * kernel(x)[c], 0.0, x_max, points=kinks or None, **options)[0]
-        denominator = quad(lambda x: kernel(x)[c], 0.0, x_max, **options)[0]
+        numerator = quad(lambda x, c=c: lit(x) * kernel(x)[c], 0.0, x_max, points=kinks or None, **options)[0]
+        denominator = quad(lambda x, c=c: kernel(x)[c], 0.0, x_max, **options)[0]
         result[c] = numerator / (2.0 * denominator)
     return result
 

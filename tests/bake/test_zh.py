@@ -74,7 +74,10 @@ def test_band_factors_agree_with_adaptive_quadrature(name, curvature):
 def _vmf_moments_exact(kappa, terms=90):
     """Int_{-1}^{1} e^{kappa mu} P_l(mu) dmu, l = 0..2, by the exponential series in exact rationals."""
     k = Fraction(kappa)
-    even = lambda n: Fraction(2, n + 1) if n % 2 == 0 else Fraction(0)  # Int mu^n dmu
+
+    def even(n):  # Int mu^n dmu
+        return Fraction(2, n + 1) if n % 2 == 0 else Fraction(0)
+
     totals = [Fraction(0)] * 3
     term = Fraction(1)
     for n in range(terms):
@@ -98,13 +101,18 @@ def test_generic_quadrature_path_matches_the_gaussian_closed_form():
 def test_vmf_ratios_closed_form_series_and_limits():
     kappa = np.array([1e-6, 0.3, 0.999999, 1.000001, 3.0, 50.0])
     ratios = vmf_band_ratios(kappa)
-    for k, (k0, k1, k2) in zip(kappa, ratios):
+    for k, (k0, k1, k2) in zip(kappa, ratios, strict=True):
         if k < 5:
             z = _vmf_moments_exact(k)
         else:
             z = [
                 integrate.quad(
-                    lambda m: np.exp(k * (m - 1)) * LEGENDRE[l](m), -1, 1, points=[1 - 10 / k], epsabs=0, epsrel=1e-13
+                    lambda m, k=k, l=l: np.exp(k * (m - 1)) * LEGENDRE[l](m),
+                    -1,
+                    1,
+                    points=[1 - 10 / k],
+                    epsabs=0,
+                    epsrel=1e-13,
                 )[0]
                 for l in range(3)
             ]
@@ -175,7 +183,12 @@ def _ring_zh_by_swapped_integrals(profile, curvature, theta_max=np.pi):
         for band in range(3):
             out[band, channel] = (
                 integrate.quad(
-                    lambda x: kernel(x, channel) * g(x, band), -np.pi, np.pi, points=points, limit=400, epsabs=1e-12
+                    lambda x, channel=channel, band=band: kernel(x, channel) * g(x, band),
+                    -np.pi,
+                    np.pi,
+                    points=points,
+                    limit=400,
+                    epsabs=1e-12,
                 )[0]
                 / norm
             )
@@ -211,7 +224,7 @@ def test_seed_mc_reduces_to_lambert_plus_noise_for_flat_skin():
     # per-sample standard deviation of the estimator of z_l for f = cos on [0, pi/2] (by quadrature)
     for band in range(3):
 
-        def g(t):
+        def g(t, band=band):
             return 2 * np.pi * ZH_NORM[band] * np.cos(t) * LEGENDRE[band](np.cos(t)) * np.sin(t) * 0.5 * np.pi
 
         mean = integrate.quad(g, 0, 0.5 * np.pi)[0] / (0.5 * np.pi)

@@ -66,11 +66,11 @@ def test_reflectance_matches_paper_formula(name, r):
 @pytest.mark.parametrize("eta", [1.0, 1.3, 1.4, 2.0])
 def test_total_reflectance_closed_form_and_numeric_integral(eta):
     item = Dipole([0.01, 0.1, 1.0], [2.0, 1.0, 0.5], eta)
-    closed = [paper_total(a, s, eta) for a, s in zip(item.sigma_a, item.sigma_s_prime)]
+    closed = [paper_total(a, s, eta) for a, s in zip(item.sigma_a, item.sigma_s_prime, strict=True)]
     np.testing.assert_allclose(item.total_reflectance(), closed, rtol=1e-13)
     for ch in range(3):
         numeric = quad(
-            lambda r: 2 * math.pi * r * paper_dipole(r, item.sigma_a[ch], item.sigma_s_prime[ch], eta),
+            lambda r, ch=ch: 2 * math.pi * r * paper_dipole(r, item.sigma_a[ch], item.sigma_s_prime[ch], eta),
             0.0,
             np.inf,
             epsabs=0.0,

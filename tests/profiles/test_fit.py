@@ -38,15 +38,18 @@ def test_fits_burley_skin_within_one_percent():
     for ch in range(3):
         v, w = fitted.variances, fitted.weights[:, ch]
 
-        def target(r):
+        def target(r, ch=ch):
             return (np.exp(-r / d[ch]) + np.exp(-r / (3 * d[ch]))) / (8 * np.pi * d[ch])
 
-        def model(r):
+        def model(r, v=v, w=w):
             return float(np.sum(w * r * np.exp(-r * r / (2 * v)) / (2 * np.pi * v)))
 
         cuts = np.concatenate([[0.0], np.geomspace(1e-5, r_max, 40)])
-        error = sum(quad(lambda r: abs(model(r) - target(r)), a, b, limit=200)[0] for a, b in zip(cuts[:-1], cuts[1:]))
-        mass = sum(quad(target, a, b)[0] for a, b in zip(cuts[:-1], cuts[1:]))
+        error = sum(
+            quad(lambda r: abs(model(r) - target(r)), a, b, limit=200)[0]
+            for a, b in zip(cuts[:-1], cuts[1:], strict=True)
+        )
+        mass = sum(quad(target, a, b)[0] for a, b in zip(cuts[:-1], cuts[1:], strict=True))
         assert error / mass == pytest.approx(report.relative_l1[ch], rel=1e-3)
 
 

@@ -27,7 +27,7 @@ def _radial_quad(item: Profile, channel: int, lo: float, hi: float) -> float:
     cuts = cuts[(cuts >= lo) & (cuts <= hi)]
     return sum(
         quad(lambda r: 2.0 * np.pi * r * item.reflectance(r)[channel], a, b, epsabs=0.0, epsrel=1e-12, limit=400)[0]
-        for a, b in zip(cuts[:-1], cuts[1:])
+        for a, b in zip(cuts[:-1], cuts[1:], strict=True)
     )
 
 
@@ -39,7 +39,7 @@ def _line_quad(item: Profile, channel: int, c: float) -> float:
     cuts = np.unique(np.concatenate([[0.0], np.sqrt(radii**2 - c * c), [np.sqrt(reach**2 - c * c)]]))
     return 2.0 * sum(
         quad(lambda y: item.reflectance(np.hypot(c, y))[channel], a, b, epsabs=0.0, epsrel=1e-12, limit=400)[0]
-        for a, b in zip(cuts[:-1], cuts[1:])
+        for a, b in zip(cuts[:-1], cuts[1:], strict=True)
     )
 
 

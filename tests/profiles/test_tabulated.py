@@ -70,12 +70,12 @@ def test_integrals_are_exact(tmp_path):
     item = Tabulated.from_csv(_write(tmp_path, GOOD))
     for ch in range(3):
         pieces = [
-            quad(lambda r: 2 * np.pi * r * item.reflectance(r)[ch], a, b, epsabs=0, epsrel=1e-13)[0]
+            quad(lambda r, ch=ch: 2 * np.pi * r * item.reflectance(r)[ch], a, b, epsabs=0, epsrel=1e-13)[0]
             for a, b in zip(item.radius[:-1], item.radius[1:], strict=True)
         ]
         assert item.total_reflectance()[ch] == pytest.approx(sum(pieces), rel=1e-12)
         inside = quad(
-            lambda r: 2 * np.pi * r * item.reflectance(r)[ch], 0.0, 0.7, epsabs=0, epsrel=1e-13, points=[0.5]
+            lambda r, ch=ch: 2 * np.pi * r * item.reflectance(r)[ch], 0.0, 0.7, epsabs=0, epsrel=1e-13, points=[0.5]
         )[0]
         assert item.cdf(0.7)[ch] == pytest.approx(inside / sum(pieces), rel=1e-12)
     np.testing.assert_allclose(item.cdf(50.0), 1.0, rtol=1e-15)

@@ -168,11 +168,14 @@ def test_purely_absorbing_index_matched_sphere_is_analytic():
     assert np.all(result.stats["reflected"] == 0)
     edges = result.theta_edges
     for channel, absorption in enumerate(sigma_a):
-        density = lambda mu: 2.0 * mu * np.exp(-2.0 * absorption * radius * mu)
+
+        def density(mu, absorption=absorption):
+            return 2.0 * mu * np.exp(-2.0 * absorption * radius * mu)
+
         expected = np.array(
             [
                 integrate.quad(density, max(0.0, -np.cos(lo)), max(0.0, -np.cos(hi)))[0]
-                for lo, hi in zip(edges[:-1], edges[1:])
+                for lo, hi in zip(edges[:-1], edges[1:], strict=True)
             ]
         )
         counts = result.counts[:, channel]

@@ -35,7 +35,7 @@ def _zero_crossing(a_coef, b_coef):
 def test_azimuthal_integral_matches_quad():
     for a_coef, b_coef in [(0.3, 0.5), (-0.2, 0.7), (0.6, 0.4), (-0.6, 0.4), (0.0, 1.0)]:
         half, _ = integrate.quad(
-            lambda b: max(0.0, a_coef + b_coef * np.cos(b)),
+            lambda b, a_coef=a_coef, b_coef=b_coef: max(0.0, a_coef + b_coef * np.cos(b)),
             0.0,
             np.pi,
             points=_zero_crossing(a_coef, b_coef),
@@ -55,7 +55,10 @@ def _double_quad_sphere(variance, radius, theta):
 
     def lit(a):
         a_coef, b_coef = np.cos(theta) * np.cos(a), np.sin(theta) * np.sin(a)
-        inner = lambda b: max(0.0, a_coef + b_coef * np.cos(b))
+
+        def inner(b):
+            return max(0.0, a_coef + b_coef * np.cos(b))
+
         value, _ = integrate.quad(
             inner, 0.0, np.pi, points=_zero_crossing(a_coef, b_coef), limit=100, epsabs=1e-13, epsrel=1e-11
         )

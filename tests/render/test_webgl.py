@@ -53,7 +53,9 @@ _SCRIPT = """(items) => {
         gl.attachShader(program, compile(gl.VERTEX_SHADER, item.vertex, item.name + ' (vertex)'));
         gl.attachShader(program, compile(gl.FRAGMENT_SHADER, item.fragment, item.name + ' (fragment)'));
         gl.linkProgram(program);
-        if (!gl.getProgramParameter(program, gl.LINK_STATUS)) failures.push({name: item.name, log: gl.getProgramInfoLog(program)});
+        if (!gl.getProgramParameter(program, gl.LINK_STATUS)) {
+            failures.push({name: item.name, log: gl.getProgramInfoLog(program)});
+        }
     }
     return failures;
 }"""

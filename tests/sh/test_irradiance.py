@@ -29,7 +29,7 @@ def _sphere_rule(n_theta=64, n_phi=128):
 def test_lambert_zh_is_the_clamped_cosine_projection():
     c = np.sqrt((2 * np.arange(3) + 1) / (4 * np.pi))
     legendre = (lambda m: 1.0, lambda m: m, lambda m: 0.5 * (3 * m * m - 1))
-    expected = [2 * np.pi * c[l] * integrate.quad(lambda m: m * legendre[l](m), 0, 1)[0] for l in range(3)]
+    expected = [2 * np.pi * c[l] * integrate.quad(lambda m, l=l: m * legendre[l](m), 0, 1)[0] for l in range(3)]
     np.testing.assert_allclose(DATA_LAMBERT_ZH, expected, rtol=1e-14)
     np.testing.assert_allclose(DATA_LAMBERT_ZH, [0.886227, 1.023327, 0.495416], atol=5e-7)
 

@@ -108,7 +108,11 @@ def _render(sh, normals, curvature, lut_image, kappa_max, mode):
     from dermis.render.context import gl_context
 
     ctx = gl_context()
-    vertex = "#version 330 core\nvoid main() { vec2 p = vec2((gl_VertexID & 1) * 4 - 1, (gl_VertexID & 2) * 2 - 1); gl_Position = vec4(p, 0.0, 1.0); }"
+    vertex = (
+        "#version 330 core\n"
+        "void main() { vec2 p = vec2((gl_VertexID & 1) * 4 - 1, (gl_VertexID & 2) * 2 - 1); "
+        "gl_Position = vec4(p, 0.0, 1.0); }"
+    )
     program = ctx.program(vertex_shader=vertex, fragment_shader="#version 330 core\n" + GLSL + FRAGMENT_MAIN)
     count = len(normals)
     data = np.concatenate([normals, curvature[:, None]], axis=1).astype("f4")

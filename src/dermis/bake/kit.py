@@ -420,9 +420,9 @@ def _readme_penumbra(kit: Kit) -> str:
     return f"""\
 PENUMBRA LUT (Penner & Borshukov 2011, sharpened as in NVIDIA FaceWorks)
   penumbra.{{exr,png}}  {kit.width} x {kit.height}, RGB, linear: the shadow edge after scattering.
-  Texel [j, i] holds S at p = (i + 0.5) / {kit.width} and 1/w = {DEFAULT_MAX_INVERSE_WIDTH:g} (j + 0.5) / {kit.height} 1/mm,
-  p the filtered shadow value (0 shadowed, 1 lit), w the penumbra's width on the skin in mm;
-  sharpening {CONSTANT_FACEWORKS_SHARPENING:g}.
+  Texel [j, i] holds S at p = (i + 0.5) / {kit.width} and
+  1/w = {DEFAULT_MAX_INVERSE_WIDTH:g} (j + 0.5) / {kit.height} 1/mm, p the filtered shadow value (0 shadowed, 1 lit),
+  w the penumbra's width on the skin in mm; sharpening {CONSTANT_FACEWORKS_SHARPENING:g}.
     GLSL: vec3 shadow = texture(penumbraLut, vec2(p, (1.0 / widthMm) / {float32_text(DEFAULT_MAX_INVERSE_WIDTH)})).rgb;
   shadow replaces the scalar shadow factor of the diffuse term (keep p for specular).
 """

@@ -81,7 +81,7 @@ def show(source: str) -> None:
     for label in ("r (mm)", "R", "G", "B"):
         values.add_column(label, justify="right")
     radii = np.array(SHOW_RADII_MM)
-    for r, row in zip(radii, item.reflectance(radii)):
+    for r, row in zip(radii, item.reflectance(radii), strict=True):
         values.add_row(f"{r:g}", *(f"{v:.6g}" for v in row))
     console.print(values)
 
@@ -118,7 +118,7 @@ def fit(source: str, count: int, r_max: float | None, output: str) -> None:
     table = Table(title=f"{fitted.name}: {fitted.variances.size} Gaussians over [0, {report.r_max:.4g}] mm")
     for label in ("variance (mm^2)", "w R", "w G", "w B"):
         table.add_column(label, justify="right")
-    for variance, weights in zip(fitted.variances, fitted.weights):
+    for variance, weights in zip(fitted.variances, fitted.weights, strict=True):
         table.add_row(f"{variance:.6g}", *(f"{w:.6g}" for w in weights))
     console.print(table)
     errors = Table(title="fit error per channel (relative, see dermis.profiles.fit)")

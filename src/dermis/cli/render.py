@@ -126,7 +126,10 @@ def _scene_options(function):
             "material",
             multiple=True,
             metavar="NAME=VALUE",
-            help="Skin material parameter (roughness, specular, subsurface_color, normal_blur, bump_amplitude, bump_frequency).",
+            help=(
+                "Skin material parameter (roughness, specular, subsurface_color, normal_blur, bump_amplitude, "
+                "bump_frequency)."
+            ),
         ),
     ]
     for option in reversed(options):

@@ -56,7 +56,7 @@ def project(envmap: Path, output: Path | None, quadrature: str) -> None:
     table = Table(title=f"radiance SH of {envmap.name} (linear RGB)")
     for label in ("coefficient", "basis function", "R", "G", "B"):
         table.add_column(label, justify="right" if label in "RGB" else "left")
-    for name, basis, row in zip(COEFFICIENT_NAMES, BASIS_FUNCTIONS, sh):
+    for name, basis, row in zip(COEFFICIENT_NAMES, BASIS_FUNCTIONS, sh, strict=True):
         table.add_row(name, basis, *(f"{v:.6g}" for v in row))
     Console(highlight=False, soft_wrap=True).print(table)
     if output is not None:

@@ -78,7 +78,7 @@ def assemble_sheet(frames: list[np.ndarray], labels: list[str]) -> np.ndarray:
     """Frames (each (H, W, 3) uint8, same size) side by side with a caption under each."""
     height, width, _ = frames[0].shape
     columns = []
-    for frame, label in zip(frames, labels):
+    for frame, label in zip(frames, labels, strict=True):
         columns.append(np.concatenate([frame, label_strip(label, width)], axis=0))
     gap = np.full((height + CONSTANT_CAPTION_HEIGHT, CONSTANT_GAP, 3), CONSTANT_SHEET_GREY, np.uint8)
     pieces = []

@@ -2,8 +2,9 @@
 
 The probe's order-2 radiance SH is the sum of :func:`dermis.sh.sh_sphere_light` over the scene's
 emissive spheres, seen from the probe's position (the 2017 blog post's "emissive sphere and one
-light probe"), plus an optional environment map and optional explicit coefficients. The skin transfer (:func:`dermis.bake.zh.bake_zh`, exact sphere band factors) is
-uploaded as a width x 3 texture of z_l / z_l(Lambert), the layout ``common_sh.glsl`` reads.
+light probe"), plus an optional environment map and optional explicit coefficients. The skin
+transfer (:func:`dermis.bake.zh.bake_zh`, exact sphere band factors) is uploaded as a width x 3
+texture of z_l / z_l(Lambert), the layout ``common_sh.glsl`` reads.
 """
 
 from __future__ import annotations

@@ -415,7 +415,8 @@ def load_scene(scene) -> Scene:
         return _framing_scene(path)
     if suffix != ".toml":
         raise DermisError(
-            f"unknown scene {key!r}: use one of {', '.join(BUILTIN_SCENES)}, a .toml scene file or a .gltf/.glb/.obj mesh"
+            f"unknown scene {key!r}: use one of {', '.join(BUILTIN_SCENES)}, "
+            "a .toml scene file or a .gltf/.glb/.obj mesh"
         )
     from dermis.io.reading import read_input_text
 

@@ -7,6 +7,7 @@ inputs give byte-identical files (no timestamps or software tags in the PNG meta
 from __future__ import annotations
 
 import io
+import itertools
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -45,7 +46,7 @@ def plot_profiles(path, radii: np.ndarray, curves: dict[str, np.ndarray]) -> Pat
     """
     count = len(curves)
     figure, axes = plt.subplots(1, count, figsize=(4.2 * count, 3.4), squeeze=False)
-    for axis, (name, values) in zip(axes[0], curves.items()):
+    for axis, (name, values) in zip(axes[0], curves.items(), strict=True):
         for channel in range(3):
             axis.plot(radii, values[:, channel], color=CHANNEL_COLOURS[channel], label=CHANNEL_NAMES[channel])
         axis.set_title(name)
@@ -90,9 +91,9 @@ def plot_lut_slices(path, n_dot_l: np.ndarray, slices: dict[str, np.ndarray], cu
     """
     figure, axes = plt.subplots(1, len(curvatures), figsize=(4.0 * len(curvatures), 3.4), squeeze=False)
     styles = ("-", "--", ":", "-.")
-    for index, (axis, kappa) in enumerate(zip(axes[0], curvatures)):
+    for index, (axis, kappa) in enumerate(zip(axes[0], curvatures, strict=True)):
         axis.plot(n_dot_l, np.clip(n_dot_l, 0, 1), color="#777", lw=1, label="Lambert")
-        for style, (name, values) in zip(styles, slices.items()):
+        for style, (name, values) in zip(itertools.cycle(styles), slices.items()):
             for channel in (0, 2):
                 axis.plot(
                     n_dot_l,
@@ -119,7 +120,7 @@ def plot_kernels(path, kernels: dict[str, np.ndarray]) -> Path:
         (r, g, b weight, offset) with the centre tap first, as ``bake_kernel`` returns.
     """
     figure, axes = plt.subplots(1, len(kernels), figsize=(4.0 * len(kernels), 3.2), squeeze=False)
-    for axis, (name, kernel) in zip(axes[0], kernels.items()):
+    for axis, (name, kernel) in zip(axes[0], kernels.items(), strict=True):
         order = np.argsort(kernel[:, 3], kind="stable")
         for channel in range(3):
             axis.plot(kernel[order, 3], kernel[order, channel], "o-", ms=3, color=CHANNEL_COLOURS[channel])
@@ -148,7 +149,7 @@ def plot_zh_bands(path, curvature: np.ndarray, bands: dict[str, np.ndarray], lam
     styles = ("-", "--", ":", "-.")
     for band, axis in enumerate(axes):
         axis.axhline(lambert[band], color="#777", lw=1, label="Lambert")
-        for style, (name, values) in zip(styles, bands.items()):
+        for style, (name, values) in zip(itertools.cycle(styles), bands.items()):
             for channel in range(3):
                 axis.plot(
                     curvature,

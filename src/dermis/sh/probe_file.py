@@ -44,7 +44,9 @@ BASIS_DESCRIPTION = (
 
 QUADRATURE_DESCRIPTIONS = {
     "solid-angle": "solid-angle: sum of texel radiance x basis at the texel centre x exact solid angle",
-    "band-limited": "band-limited: exact solid angles corrected by O(1/H^2) so that band-limited light projects exactly",
+    "band-limited": (
+        "band-limited: exact solid angles corrected by O(1/H^2) so that band-limited light projects exactly"
+    ),
 }
 
 AXES_DESCRIPTION = (
@@ -64,7 +66,7 @@ def probe_document(sh, source: str, shape, quadrature: str = "solid-angle") -> d
         "source_shape": list(shape),
         "quantity": "radiance SH coefficients, linear RGB, in the units of the source texels",
         "basis": BASIS_DESCRIPTION,
-        "basis_functions": dict(zip(COEFFICIENT_NAMES, BASIS_FUNCTIONS)),
+        "basis_functions": dict(zip(COEFFICIENT_NAMES, BASIS_FUNCTIONS, strict=True)),
         "axes": AXES_DESCRIPTION,
         "solid_angles": "exact per texel: equirect (2 pi / W)(cos theta0 - cos theta1), cube atan2 corner formula",
         "quadrature": QUADRATURE_DESCRIPTIONS[quadrature],

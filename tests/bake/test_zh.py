@@ -117,8 +117,10 @@ def test_vmf_ratios_closed_form_series_and_limits():
                 for l in range(3)
             ]
         assert k0 == 1.0
-        assert k1 == pytest.approx(z[1] / z[0], rel=1e-12)
-        assert k2 == pytest.approx(z[2] / z[0], rel=1e-11)
+        # relative, also for the tiny ratios at kappa = 1e-6 (the series branch): measured <= 4e-15
+        # (k_2 = 1 - 3 k_1 / kappa loses a factor 15 near kappa = 1); the kappa = 50 quad is good to 1e-13
+        assert k1 == pytest.approx(z[1] / z[0], rel=1e-13, abs=0)
+        assert k2 == pytest.approx(z[2] / z[0], rel=1e-13, abs=0)
     # very concentrated lobes: coth = 1 in double precision, k_1 = 1 - 1/kappa, k_2 = 1 - 3/kappa + 3/kappa^2
     np.testing.assert_allclose(vmf_band_ratios(1e9), [1.0, 1 - 1e-9, 1 - 3e-9 + 3e-18], rtol=1e-15)
     np.testing.assert_array_equal(vmf_band_ratios(np.inf), [1.0, 1.0, 1.0])

@@ -73,11 +73,12 @@ def test_integrals_are_exact(tmp_path):
             quad(lambda r, ch=ch: 2 * np.pi * r * item.reflectance(r)[ch], a, b, epsabs=0, epsrel=1e-13)[0]
             for a, b in zip(item.radius[:-1], item.radius[1:], strict=True)
         ]
-        assert item.total_reflectance()[ch] == pytest.approx(sum(pieces), rel=1e-12)
+        # quad converges to epsrel 1e-13 on each linear piece: relative 1e-12 at any magnitude
+        assert item.total_reflectance()[ch] == pytest.approx(sum(pieces), rel=1e-12, abs=0)
         inside = quad(
             lambda r, ch=ch: 2 * np.pi * r * item.reflectance(r)[ch], 0.0, 0.7, epsabs=0, epsrel=1e-13, points=[0.5]
         )[0]
-        assert item.cdf(0.7)[ch] == pytest.approx(inside / sum(pieces), rel=1e-12)
+        assert item.cdf(0.7)[ch] == pytest.approx(inside / sum(pieces), rel=1e-12, abs=0)
     np.testing.assert_allclose(item.cdf(50.0), 1.0, rtol=1e-15)
     np.testing.assert_allclose(item.transmittance(50.0), 0.0, atol=1e-17)
 

@@ -5,6 +5,7 @@ import pytest
 from scipy import integrate
 
 import dermis
+from _tolerance import assert_sum_close
 from dermis.errors import DermisError
 from dermis.reference.chiang2016 import (
     Medium,
@@ -62,8 +63,11 @@ def test_no_absorption_everything_that_enters_exits():
     assert np.array_equal(result.counts.sum(axis=0), stats["exited"])
     # Energy: the binned exitance integrates to the power that entered.
     areas = 2.0 * np.pi * 4.0 * -np.diff(np.cos(result.theta_edges))
-    assert areas @ result.exitance == pytest.approx(np.pi * 4.0 * stats["entered"] / photons, rel=1e-12)
-    assert areas @ result.normalised == pytest.approx([np.pi * 4.0] * 3, rel=1e-12)
+    # the binning is exact, so the two agree to the rounding of the sum over bins
+    terms = areas[:, None] * result.exitance
+    assert_sum_close(terms.sum(axis=0), np.pi * 4.0 * stats["entered"] / photons, terms, axis=0)
+    terms = areas[:, None] * result.normalised
+    assert_sum_close(terms.sum(axis=0), np.pi * 4.0, terms, axis=0)
     # Specular share at entry: 2 Int_0^1 F(mu) mu dmu for light spread uniformly over the disc.
     expected, _ = integrate.quad(lambda mu: 2.0 * mu * _fresnel(mu, 1.4), 0.0, 1.0)
     share = stats["reflected"] / photons

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from _tolerance import assert_sum_close
 from dermis import DermisError
 from dermis.sh import (
     cubemap_directions,
@@ -14,16 +15,26 @@ from dermis.sh import (
     sh_render_cubemap,
     sh_render_equirect,
 )
+from dermis.sh.basis import sh_basis
+from dermis.sh.projection import cubemap_band_limited_weights, equirect_band_limited_weights
 
 RANDOM_SH = np.random.default_rng(42).normal(size=(9, 3))
+
+
+def _projection_terms(env, weights, directions):
+    """The texel terms L * weight * Y_lm whose sum over texels (axis 0) sh_project returns, (texels, 9, 3)."""
+    basis = sh_basis(np.asarray(directions).reshape(-1, 3))
+    return basis[:, :, None] * (np.asarray(env).reshape(-1, 3) * np.asarray(weights).reshape(-1, 1))[:, None, :]
 
 
 def test_equirect_solid_angles_are_exact_bands():
     h, w = 9, 20
     omega = equirect_solid_angles(h, w)
-    assert omega.sum() == pytest.approx(4 * np.pi, rel=1e-14)
+    assert_sum_close(omega.sum(), 4 * np.pi, omega)
     theta = np.pi * np.arange(h + 1) / h
-    np.testing.assert_allclose(omega[:, 0], (2 * np.pi / w) * (np.cos(theta[:-1]) - np.cos(theta[1:])), rtol=1e-13)
+    # the expected value is itself a two-term cancellation, cos(theta_0) - cos(theta_1)
+    edges = (2 * np.pi / w) * np.stack([np.cos(theta[:-1]), -np.cos(theta[1:])])
+    assert_sum_close(omega[:, 0], edges.sum(axis=0), edges, axis=0)
 
 
 def test_equirect_axes_are_y_up_and_centre_minus_z():
@@ -36,7 +47,7 @@ def test_equirect_axes_are_y_up_and_centre_minus_z():
 
 def test_cubemap_solid_angles_sum_to_4pi_and_match_subdivision():
     omega = cubemap_solid_angles(8)
-    assert omega.sum() == pytest.approx(4 * np.pi, rel=1e-14)
+    assert_sum_close(omega.sum(), 4 * np.pi, omega)
     # brute force for the corner texel: integrate dA / (x^2 + y^2 + 1)^(3/2) over it
     n = 400
     t = -1 + (np.arange(n) + 0.5) / n * (2 / 8)
@@ -80,8 +91,10 @@ def test_constant_environment_gives_irradiance_pi():
     normals = np.random.default_rng(1).normal(size=(50, 3))
     for env in (np.ones((256, 512, 3)), np.ones((6, 64, 64, 3))):
         np.testing.assert_allclose(sh_irradiance(sh_project(env), normals), np.pi, rtol=1e-4)
-    sh = sh_project(np.ones((256, 512, 3)))
-    assert sh[0, 0] == pytest.approx(2 * np.sqrt(np.pi), rel=1e-13)  # exact solid angles sum to 4 pi
+    env = np.ones((256, 512, 3))
+    terms = _projection_terms(env, equirect_solid_angles(256, 512), equirect_directions(256, 512))
+    # exact solid angles sum to 4 pi, so L_00 = 4 pi Y_00 = 2 sqrt(pi) to rounding
+    assert_sum_close(sh_project(env)[0], 2 * np.sqrt(np.pi), terms[:, 0], axis=0)
 
 
 def test_channels_and_alpha():
@@ -103,18 +116,22 @@ def test_bad_environments_are_rejected():
 @pytest.mark.parametrize("height", [5, 12, 100])
 def test_band_limited_quadrature_recovers_coefficients_to_rounding(height):
     env = sh_render_equirect(RANDOM_SH, height, 2 * height + 1)
-    np.testing.assert_allclose(sh_project(env, quadrature="band-limited"), RANDOM_SH, atol=1e-12)
+    weights = equirect_band_limited_weights(height, 2 * height + 1)
+    terms = _projection_terms(env, weights, equirect_directions(height, 2 * height + 1))
+    assert_sum_close(sh_project(env, quadrature="band-limited"), RANDOM_SH, terms, axis=0)
 
 
 def test_band_limited_weights_stay_close_to_solid_angles():
-    from dermis.sh.projection import equirect_band_limited_weights
-
     weights = equirect_band_limited_weights(256, 512)
     omega = equirect_solid_angles(256, 512)
-    assert weights.sum() == pytest.approx(4 * np.pi, rel=1e-14)
+    assert_sum_close(weights.sum(), 4 * np.pi, weights)
     assert np.abs(weights / omega - 1).max() < 2e-4
-    constant = sh_project(np.ones((64, 128, 3)), quadrature="band-limited")
-    np.testing.assert_allclose(constant[1:], 0.0, atol=1e-14)
+    # a constant has no band >= 1 content: those coefficients are cancellation sums over 8192 texels,
+    # zero to rounding (8 sqrt(n) eps64 sum|terms| ~ 5e-13; a wrong row weight gives 1e-6 or more)
+    env = np.ones((64, 128, 3))
+    constant = sh_project(env, quadrature="band-limited")
+    terms = _projection_terms(env, equirect_band_limited_weights(64, 128), equirect_directions(64, 128))
+    assert_sum_close(constant[1:], 0.0, terms[:, 1:], axis=0)
     with pytest.raises(DermisError, match="3 x 3"):
         sh_project(np.ones((6, 2, 2, 3)), quadrature="band-limited")
     with pytest.raises(DermisError, match="5 rows"):
@@ -144,6 +161,9 @@ def test_bright_regions_land_on_the_documented_axes():
 @pytest.mark.parametrize("size", [3, 8, 33])
 def test_band_limited_cube_quadrature_recovers_coefficients_to_rounding(size):
     env = sh_render_cubemap(RANDOM_SH, size)
-    np.testing.assert_allclose(sh_project(env, quadrature="band-limited"), RANDOM_SH, atol=1e-12)
-    constant = sh_project(np.ones((6, size, size, 3)), quadrature="band-limited")
-    np.testing.assert_allclose(constant[1:], 0.0, atol=1e-14)
+    weights = cubemap_band_limited_weights(size)
+    terms = _projection_terms(env, weights, cubemap_directions(size))
+    assert_sum_close(sh_project(env, quadrature="band-limited"), RANDOM_SH, terms, axis=0)
+    ones = np.ones((6, size, size, 3))
+    constant = sh_project(ones, quadrature="band-limited")
+    assert_sum_close(constant[1:], 0.0, _projection_terms(ones, weights, cubemap_directions(size))[:, 1:], axis=0)

@@ -507,9 +507,9 @@ KIT_SHADER_FUNCTIONS = (
     "common_sh",
 )
 
-#: Options the kit's copies are assembled with, so that they read the kit's own files: the
-#: translucency functions sample transmittance.* (texel centres, u = thickness / max).
-KIT_SHADER_DEFINES = {"common_translucency": {"TRANSMITTANCE_QUADRATIC": 0}}
+#: Options the kit's copies are assembled with (none: every shader reads the kit's own layouts,
+#: e.g. transmittance.* at texel centres, u = thickness / max).
+KIT_SHADER_DEFINES: dict[str, dict] = {}
 
 
 def _bake_shaders(kit: Kit):

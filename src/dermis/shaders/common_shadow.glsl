@@ -16,9 +16,8 @@
 #ifndef DERMIS_COMMON_SHADOW
 #define DERMIS_COMMON_SHADOW
 
-#define LIGHT_DIRECTIONAL 0
-#define LIGHT_SPOT 1
-#define LIGHT_POINT 2
+// LIGHT_DIRECTIONAL, LIGHT_SPOT, LIGHT_POINT: u_light_type codes, generated from dermis.render.codes.
+#include RENDER_CODES
 
 uniform int u_light_type;
 uniform vec3 u_light_position;     // mm (spot, point); a point on the map's near plane (directional)

@@ -38,7 +38,7 @@ layout(location = 1) out vec4 o_specular;
 void main() {
     vec4 albedo = texture(u_gbuffer_albedo, v_uv);
     int material_class = int(albedo.a + 0.5);
-    if (material_class != 1 && material_class != 3) {
+    if (material_class != CLASS_SKIN && material_class != CLASS_OPAQUE) {
         o_diffuse = vec4(0.0);
         o_specular = vec4(0.0);
         return;
@@ -72,13 +72,13 @@ void main() {
     l.radiance = radiance;
     l.shadow = u_casts_shadow != 0 ? shadow_visibility(s.position, s.normal_blurred, l.direction, u_shadow_bias) : 1.0;
 
-    bool skin = material_class == 1;
+    bool skin = material_class == CLASS_SKIN;
     vec3 diffuse = skin ? skin_diffuse(s, l) : saturate(dot(s.normal, l.direction)) * l.radiance * l.shadow;
 #if TRANSLUCENCY
     if (skin && u_casts_shadow != 0) {
         diffuse += skin_translucency(s, l);
     }
 #endif
-    o_diffuse = vec4(s.albedo * diffuse, material_class == 1 ? 1.0 : 0.0);
+    o_diffuse = vec4(s.albedo * diffuse, skin ? 1.0 : 0.0);
     o_specular = vec4(skin_specular(s, l), 0.0);
 }

@@ -38,6 +38,7 @@ _PROGRAM_VARIANTS = {
         ({"PROBE_MODE": 2}, {"PROBE_SH": "common_sh.glsl"}),
     ],
     "gbuffer.frag": [({"CURVATURE_FROM_DERIVATIVES": c}, {}) for c in (0, 1)],
+    "post_sss_separable.frag": [({"SSSS_SURFACE_WEIGHTS": w}, {}) for w in (0, 1)],
 }
 
 

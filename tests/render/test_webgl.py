@@ -31,7 +31,9 @@ _PROGRAMS = (
     + [("gbuffer.vert", "gbuffer.frag", {"CURVATURE_FROM_DERIVATIVES": c}, {}) for c in (0, 1)]
     + [
         ("shadow.vert", "shadow.frag", {}, {}),
-        ("fullscreen.vert", "post_sss_separable.frag", {}, {}),
+        ("fullscreen.vert", "post_sss_separable.frag", {"SSSS_SURFACE_WEIGHTS": 0}, {}),
+        ("fullscreen.vert", "post_sss_separable.frag", {"SSSS_SURFACE_WEIGHTS": 1}, {}),
+        ("fullscreen.vert", "post_sss_disk.frag", {}, {}),
         ("fullscreen.vert", "post_composite.frag", {}, {}),
     ]
 )

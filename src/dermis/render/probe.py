@@ -14,6 +14,8 @@ from functools import lru_cache
 import numpy as np
 
 from dermis.errors import DermisError
+from dermis.render.codes import TEXTURE_UNITS
+from dermis.render.frame import profile_key
 
 #: Curvature texels of the skin ZH table.
 CONSTANT_ZH_TEXELS = 256
@@ -55,16 +57,15 @@ def skin_zh_texture(profile_, kappa_max: float) -> np.ndarray:
 
 
 def probe_uniforms(renderer, program, scene, probe: str, profile_, kappa_max: float) -> None:
-    """Set ``u_probe_sh`` (and for ``"skin-zh"`` the ZH table on unit 7) on ``program``."""
-    from dermis.render.pipeline import _profile_key
-
+    """Set ``u_probe_sh`` (and for ``"skin-zh"`` the ZH table) on ``program`` (a :class:`dermis.render.gpu.Program`)."""
     sh = probe_sh(scene).astype(np.float32)
-    renderer.set_uniform(program, "u_probe_sh", sh.tobytes())
+    program.set("u_probe_sh", sh.tobytes())
     if probe == "skin-zh":
         texture = renderer.cached(
-            ("zh", _profile_key(profile_), kappa_max),
+            ("zh", profile_key(profile_), kappa_max),
             lambda: renderer.float_texture(skin_zh_texture(profile_, kappa_max)),
         )
-        texture.use(location=7)
-        renderer.set_uniform(program, "u_skin_zh_lut", 7)
-        renderer.set_uniform(program, "u_curvature_max", kappa_max)
+        unit = TEXTURE_UNITS["skin_zh_lut"]
+        texture.use(location=unit)
+        program.set("u_skin_zh_lut", unit)
+        program.set("u_curvature_max", kappa_max)

@@ -10,22 +10,15 @@
 //   2. thickness d = u_translucency_scale * max(|P' - light| - shadow_map_distance(P'), 0), mm
 //      (linear distances, see common_shadow.glsl; scale 1 = physical thickness);
 //   3. T(d) from the profile's transmittance, baked by Python into u_transmittance_lut
-//      (RGB, linear). Option TRANSMITTANCE_QUADRATIC (default 1): texel i at
-//      d = u_transmittance_max * (i / (width - 1))^2, the renderer's table
-//      (dermis.render.pipeline.transmittance_table; quadratic spacing puts texels where the narrow
-//      Gaussians make T steep, near d = 0). 0: texel i at d = u_transmittance_max (i + 0.5) / width,
-//      read at u = d / u_transmittance_max, the layout of dermis.bake.transmittance and of the
-//      kit's transmittance.* files (the kit's copy of this file is assembled with 0);
+//      (RGB, linear): texel i at d = u_transmittance_max (i + 0.5) / width, read at
+//      u = d / u_transmittance_max, the layout of dermis.bake.transmittance, of the kit's
+//      transmittance.* files and of the renderer's table (dermis.render.tables);
 //   4. result = T(d) * saturate(0.3 + dot(L, -N)) * radiance; added to the diffuse light and not
 //      multiplied by the shadow term (the light arrives from behind, through the occluder).
 // The caller multiplies by albedo, like every other diffuse term.
 
 #ifndef DERMIS_COMMON_TRANSLUCENCY
 #define DERMIS_COMMON_TRANSLUCENCY
-
-#ifndef TRANSMITTANCE_QUADRATIC
-#define TRANSMITTANCE_QUADRATIC 1
-#endif
 
 #include "common_surface.glsl"
 #include "common_shadow.glsl"
@@ -36,13 +29,7 @@ uniform float u_translucency_scale;      // dimensionless, 1 = physical thicknes
 uniform float u_translucency_shrink;     // mm
 
 vec3 skin_transmittance(float thickness_mm) {
-#if TRANSMITTANCE_QUADRATIC
-    float width = float(textureSize(u_transmittance_lut, 0).x);
-    float x = sqrt(clamp(thickness_mm / u_transmittance_max, 0.0, 1.0));
-    return texture(u_transmittance_lut, vec2((x * (width - 1.0) + 0.5) / width, 0.5)).rgb;
-#else
     return texture(u_transmittance_lut, vec2(clamp(thickness_mm / u_transmittance_max, 0.0, 1.0), 0.5)).rgb;
-#endif
 }
 
 vec3 skin_translucency(SkinSurface s, SkinLight l) {

@@ -4,6 +4,7 @@
 // EXR holds); 1 display = srgb_encode(tonemap_aces_fitted(linear * u_exposure)) for 8-bit PNG.
 
 #include "common_tonemap.glsl"
+#include RENDER_CODES
 
 uniform sampler2D u_diffuse;
 uniform sampler2D u_specular;
@@ -18,7 +19,7 @@ layout(location = 1) out vec4 o_display;
 void main() {
     float material_class = texture(u_gbuffer_albedo, v_uv).a;
     vec3 radiance = texture(u_diffuse, v_uv).rgb + texture(u_specular, v_uv).rgb;
-    if (material_class < 0.5) {
+    if (material_class < float(CLASS_BACKGROUND) + 0.5) {
         radiance = u_background;
     }
     o_linear = vec4(radiance, 1.0);

@@ -1,37 +1,96 @@
 // post_sss_separable.frag: one direction of the separable subsurface-scattering blur.
 //
 // Run twice (u_direction = (1, 0), then (0, 1)) on the linear HDR diffuse light only, before
-// tone mapping; specular stays in its own target. Kernel: u_kernel[i] = (r, g, b weight,
-// offset in mm), centre tap first, baked on the CPU by dermis.bake.kernel.bake_kernel (Jimenez's
-// calculateKernel layout, 11, 17 or 25 taps). Each offset becomes a texture-space step through the
-// projection: step = offset * u_sss_width / (2 * depth * tan(fovy / 2)) * (1 / aspect, 1), so the
-// blur keeps a constant width in mm on the surface at every distance.
-// Follow surface: a tap whose linear depth differs from the centre's is pulled back to the centre
-// colour, s = saturate(u_follow_surface * |depth_c - depth_i|) (u_follow_surface in 1/mm; Jimenez
-// et al. write it 300 * dpw * sssWidth, constants folded here into one per-mm parameter); taps
-// that land off skin are treated the same way, which avoids grey outlines.
-// Source: Jimenez, Zsolnai, Jarabo, Freude, Auzinger, Wu, von der Pahlen, Wimmer & Gutierrez
+// tone mapping; specular stays in its own target. Only skin pixels (material class CLASS_SKIN)
+// are blurred, and only skin is gathered.
+//
+// Tap positions: u_kernel[i].a = offset in mm (Jimenez's calculateKernel layout, centre tap
+// first, 3 .. 25 taps, dermis.bake.kernel), scaled by u_sss_width and turned into texture units
+// in the plane of the centre pixel: step = offset * u_sss_width * uv_per_mm(depth_centre), so
+// the taps keep a constant spacing in mm at every distance (common_screen_space.glsl).
+//
+// SSSS_SURFACE_WEIGHTS 1 (dermis's ssss mode): weights from the surface itself.
+//   Every tap's view-space position is rebuilt from linear depth. The taps of each side are a
+//   walk along the surface, and tap k stands for the piece of that path between the midpoints
+//   M_{k-1/2} and M_{k+1/2} of its neighbours (the outermost tap's piece ends at the tap, the
+//   centre's two halves start at the centre). Its weight is the piece's 3-D length times the mean
+//   of the profile's 1-D marginal K over the 3-D distances d_a = |M_{k-1/2} - P_c|,
+//   d_b = |M_{k+1/2} - P_c| from the centre it spans:
+//       w_k = length_k (C(d_b) - C(d_a)) / (d_b - d_a),   C(x) = Int_0^x K / Int_0^r_max K,
+//   read from u_line_cdf (dermis.render.tables.sss_tables; texel centres at
+//   x = r_max ((i + 0.5) / n)^2, read at u = sqrt(x / r_max)). The result is
+//   sum_k w_k C_k / sum_k w_k per channel. On a flat surface facing the camera these weights are
+//   exactly dermis.bake.kernel.kernel_from_profile's cell integrals; on a slope or a curve the
+//   path is longer than its screen projection (the 1 / cos of the view angle) and the distances
+//   are the true 3-D ones, so light keeps scattering where the surface turns away from the
+//   camera. The step is divided by the surface's stretch at the centre (3-D length per mm of
+//   screen, from the neighbouring pixels, clamped to [1, SSSS_MAX_STRETCH]) so that taps land
+//   about their offset apart on the surface.
+//   Silhouette guard: the walk stops at the first tap off skin, off screen, or more than r_max
+//   from the previous tap in 3-D (a depth jump no continuous surface inside the profile's reach
+//   makes); nothing beyond r_max of the centre contributes (C is constant there).
+//   Defaults, the same for every scene: r_max = the radius holding 99 % of the widest channel's
+//   reflectance (5.5 mm for d'Eon 2007), 17 taps, u_sss_width = 1 (the profile's own mm).
+//
+// SSSS_SURFACE_WEIGHTS 0 (sss_kernel = "jimenez2015", and the default of this file): the
+//   reference pass, SSSSBlurPS of Jimenez et al. (2012, SeparableSSS.h): weights u_kernel[i].rgb
+//   (e.g. SeparableSSS.h's 11, 17 and 25 tap kernels, dermis.bake.kernel.bake_kernel), and
+//   follow surface: a tap whose linear depth differs from the centre's is pulled back to the
+//   centre colour, s = saturate(u_follow_surface * |depth_c - depth_i|), u_follow_surface in
+//   1/mm (the reference's 300 dpw sssWidth, see dermis.render.passes.sss); taps that land off
+//   skin are treated the same way, which avoids grey outlines.
+//
+// Sources: Jimenez, Zsolnai, Jarabo, Freude, Auzinger, Wu, von der Pahlen, Wimmer & Gutierrez
 // (2015), "Separable Subsurface Scattering", Computer Graphics Forum 34(6); Jimenez et al.
-// (2012) SeparableSSS.h, SSSSBlurPS.
+// (2012) SeparableSSS.h, SSSSBlurPS; d'Eon & Luebke (2007), GPU Gems 3 ch. 14 (the profile as a
+// function of the 3-D distance between surface points).
+
+#ifndef SSSS_SURFACE_WEIGHTS
+#define SSSS_SURFACE_WEIGHTS 0
+#endif
 
 #define SSSS_MAX_TAPS 25
+// Largest surface stretch the tap step is divided by (a view angle of about 84 degrees).
+#define SSSS_MAX_STRETCH 10.0
+
+#include "common_screen_space.glsl"
 
 uniform sampler2D u_color;            // linear diffuse light
-uniform sampler2D u_gbuffer_albedo;   // a = material class, 1 = skin (the only class blurred)
-uniform sampler2D u_gbuffer_position; // w = linear depth, mm
-uniform vec4 u_kernel[SSSS_MAX_TAPS];
+uniform vec4 u_kernel[SSSS_MAX_TAPS]; // (r, g, b weight, offset mm), centre first
 uniform int u_kernel_taps;
 uniform vec2 u_direction;
-uniform float u_tan_half_fovy;
-uniform float u_aspect;            // width / height
-uniform float u_sss_width;         // scale of the kernel offsets, 1 = the profile's own mm
-uniform float u_follow_surface;    // 1/mm
+uniform float u_sss_width;            // scale of the kernel offsets, 1 = the profile's own mm
+#if SSSS_SURFACE_WEIGHTS
+uniform sampler2D u_line_cdf;         // C(x) per channel, see the header
+uniform float u_radius_max;           // r_max, mm (times u_sss_width)
+#else
+uniform float u_follow_surface;       // 1/mm
+#endif
 
 in vec2 v_uv;
 layout(location = 0) out vec4 o_color;
 
-bool is_skin(vec2 uv) {
-    return abs(texture(u_gbuffer_albedo, uv).a - 1.0) < 0.5;
+#if SSSS_SURFACE_WEIGHTS
+vec3 line_cdf(float x) {
+    float u = sqrt(clamp(x / u_radius_max, 0.0, 1.0));
+    float first = 0.5 / float(textureSize(u_line_cdf, 0).x);
+    // Below the first texel centre C goes linearly (in u) to C(0) = 0.
+    return u < first ? texture(u_line_cdf, vec2(first, 0.5)).rgb * (u / first) : texture(u_line_cdf, vec2(u, 0.5)).rgb;
+}
+
+vec3 cell_weight(float d_a, float d_b, float len) {
+    float lo = min(d_a, d_b);
+    float hi = max(d_a, d_b);
+    float h = 1e-3 * u_radius_max;
+    if (hi - lo < h) {
+        lo = max(0.5 * (lo + hi) - 0.5 * h, 0.0);
+        hi = lo + h;
+    }
+    return len * (line_cdf(hi) - line_cdf(lo)) / (hi - lo);
+}
+
+bool on_screen(vec2 uv) {
+    return all(greaterThanEqual(uv, vec2(0.0))) && all(lessThanEqual(uv, vec2(1.0)));
 }
 
 void main() {
@@ -40,15 +99,68 @@ void main() {
         o_color = centre;
         return;
     }
-    float depth = texture(u_gbuffer_position, v_uv).w;
-    vec2 step_uv = u_direction * u_sss_width / (2.0 * depth * u_tan_half_fovy) * vec2(1.0 / u_aspect, 1.0);
+    float depth = linear_depth(v_uv);
+    vec3 pc = view_position(v_uv, depth);
+    vec2 pixel = u_direction / vec2(textureSize(u_color, 0));
+    float stretch = 1e30;
+    for (int s = -1; s <= 1; s += 2) {
+        vec2 uv = v_uv + float(s) * pixel;
+        if (on_screen(uv) && is_skin(uv)) {
+            stretch = min(stretch, length(view_position(uv, linear_depth(uv)) - pc) / mm_per_pixel(depth));
+        }
+    }
+    stretch = stretch > 1e29 ? 1.0 : clamp(stretch, 1.0, SSSS_MAX_STRETCH);
+    vec2 step_uv = u_direction * uv_per_mm(depth) * (u_sss_width / stretch);
+
+    int half_taps = u_kernel_taps / 2;
+    vec3 sum = vec3(0.0);
+    vec3 total = vec3(0.0);
+    for (int side = -1; side <= 1; side += 2) {
+        vec3 previous = pc;          // tap k - 1 (the centre first)
+        vec3 previous_color = centre.rgb;
+        float open_distance = 0.0;   // d_a of tap k - 1's piece
+        float open_length = 0.0;     // its length up to tap k - 1
+        for (int k = 1; k <= half_taps; ++k) {
+            vec2 uv = v_uv + float(side) * u_kernel[half_taps + k].a * step_uv;
+            if (!on_screen(uv) || !is_skin(uv)) {
+                break;
+            }
+            vec3 p = view_position(uv, linear_depth(uv));
+            float segment = length(p - previous);
+            if (segment > u_radius_max) {
+                break;
+            }
+            float middle = length(0.5 * (p + previous) - pc);
+            vec3 w = cell_weight(open_distance, middle, open_length + 0.5 * segment);
+            sum += w * previous_color;
+            total += w;
+            open_distance = middle;
+            open_length = 0.5 * segment;
+            previous = p;
+            previous_color = texture(u_color, uv).rgb;
+        }
+        vec3 w = cell_weight(open_distance, length(previous - pc), open_length);
+        sum += w * previous_color;
+        total += w;
+    }
+    o_color = vec4(all(greaterThan(total, vec3(0.0))) ? sum / total : centre.rgb, centre.a);
+}
+#else
+void main() {
+    vec4 centre = texture(u_color, v_uv);
+    if (!is_skin(v_uv)) {
+        o_color = centre;
+        return;
+    }
+    float depth = linear_depth(v_uv);
+    vec2 step_uv = u_direction * uv_per_mm(depth) * u_sss_width;
     vec3 sum = centre.rgb * u_kernel[0].rgb;
     for (int i = 1; i < u_kernel_taps; ++i) {
         vec2 uv = v_uv + u_kernel[i].a * step_uv;
         vec4 tap = texture(u_color, uv);
-        float tap_depth = texture(u_gbuffer_position, uv).w;
-        float s = !is_skin(uv) ? 1.0 : clamp(u_follow_surface * abs(depth - tap_depth), 0.0, 1.0);
+        float s = !is_skin(uv) ? 1.0 : clamp(u_follow_surface * abs(depth - linear_depth(uv)), 0.0, 1.0);
         sum += u_kernel[i].rgb * mix(tap.rgb, centre.rgb, s);
     }
     o_color = vec4(sum, centre.a);
 }
+#endif

@@ -3,15 +3,9 @@
 // light travels inside the object, |P' - light| - shadow-map distance at P' (P' shrunk by
 // u_translucency_shrink mm along the normal), in mm, from a shadow map that stores linear
 // distance. T(d) comes from u_transmittance_lut (width x 1, RGB), baked from the profile by
-// dermis. Option TRANSMITTANCE_QUADRATIC (default 1): texel i at
-// d = u_transmittance_max * (i / (width - 1))^2 (dermis.render.pipeline.transmittance_table);
-// 0: texel i at d = u_transmittance_max (i + 0.5) / width, read at u = d / u_transmittance_max
-// (dermis.bake.transmittance and the kit's transmittance.* files; the kit's copy uses 0).
+// dermis: texel i at d = u_transmittance_max (i + 0.5) / width, read at u = d / u_transmittance_max
+// (dermis.bake.transmittance, the kit's transmittance.* files and the renderer's table).
 // result = T(d) * saturate(0.3 + dot(L, -N)) * radiance, added to diffuse, not shadowed.
-
-#ifndef TRANSMITTANCE_QUADRATIC
-#define TRANSMITTANCE_QUADRATIC 1
-#endif
 
 #include "common_surface.hlsl"
 
@@ -21,14 +15,7 @@ float u_translucency_scale;     // 1 = physical thickness
 float u_translucency_shrink;    // mm
 
 float3 skin_transmittance(float thickness_mm) {
-#if TRANSMITTANCE_QUADRATIC
-    uint width, height;
-    u_transmittance_lut.GetDimensions(width, height);
-    float x = sqrt(saturate(thickness_mm / u_transmittance_max));
-    float u = (x * (float(width) - 1.0) + 0.5) / float(width);
-#else
     float u = saturate(thickness_mm / u_transmittance_max);
-#endif
     return u_transmittance_lut.SampleLevel(DermisLinearClamp, float2(u, 0.5), 0.0).rgb;
 }
 

@@ -1,0 +1,163 @@
+"""Textures the passes sample, baked from the profile in the layouts the kit exports.
+
+* The pre-integrated LUTs are :func:`dermis.bake.preintegrated.bake_preintegrated`'s; UE4's grey
+  LUT is clamped with the kit's own :func:`dermis.bake.kit.unsigned_ue4_lut` (what an unsigned
+  texture stores).
+* The transmittance table is :func:`dermis.bake.transmittance.bake_transmittance`'s layout, the
+  kit's ``transmittance.*``: texel i at d = d_max (i + 0.5) / texels, read at u = d / d_max.
+* The screen-space SSS tables (:func:`sss_tables`): the normalised profile R_c(r) / A_c and the
+  normalised cumulative line integral C_c(x) = Int_0^x K_c / Int_0^inf K_c (K the profile's 1-D
+  marginal, :meth:`dermis.profiles.Profile.line_integrated`) on texel centres at
+  r = r_max ((i + 0.5) / texels)^2 (read at u = sqrt(r / r_max)), and the inverse CDF of the
+  disk's sampling density on texel centres u = (j + 0.5) / texels.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from dermis.profiles import Profile
+from dermis.render.frame import profile_key
+
+#: Pre-integrated LUT size (width = N.L samples, height = curvature samples).
+CONSTANT_LUT_WIDTH = 256
+CONSTANT_LUT_HEIGHT = 128
+#: Largest curvature of the LUT, 1/mm (a 2 mm radius; Penner's common mapping r = 2 mm / v).
+CONSTANT_CURVATURE_MAX = 0.5
+#: Texels of the transmittance table T(d) (at most WebGL 2's guaranteed texture width; fine enough for
+#: linear interpolation between texel centres to follow d'Eon's narrowest Gaussians).
+CONSTANT_TRANSMITTANCE_TEXELS = 2048
+#: Texels of each screen-space SSS table.
+CONSTANT_SSS_TABLE_TEXELS = 512
+
+
+def transmittance_table(profile_: Profile, texels: int = CONSTANT_TRANSMITTANCE_TEXELS) -> tuple[np.ndarray, float]:
+    """T(d) for the translucency lookup, in the kit's layout.
+
+    Returns
+    -------
+    table : ndarray, shape (texels, 3), float32
+        :func:`dermis.bake.transmittance.bake_transmittance` with ``max_thickness_mm = d_max``:
+        texel i at d = d_max (i + 0.5) / texels.
+    d_max : float
+        mm; the smallest of 1, 2, 4, ... 64 mm at which every channel is below 1e-5 of its T(0).
+    """
+    from dermis.bake.transmittance import bake_transmittance
+
+    start = np.asarray(profile_.transmittance(np.array([0.0])))[0]
+    d_max = 64.0
+    for candidate in 2.0 ** np.arange(0, 7):
+        if np.all(np.asarray(profile_.transmittance(np.array([candidate])))[0] <= 1e-5 * np.maximum(start, 1e-30)):
+            d_max = float(candidate)
+            break
+    return bake_transmittance(profile_, texels, d_max), d_max
+
+
+def lut_texture(renderer, profile_: Profile, mode: str, geometry: str):
+    """The mode's pre-integrated LUT as a texture (``ue4`` geometry for ``ue4_preintegrated``)."""
+    from dermis.bake.preintegrated import bake_preintegrated
+
+    lut_geometry = "ue4" if mode == "ue4_preintegrated" else geometry
+
+    def build():
+        lut = bake_preintegrated(
+            profile_, CONSTANT_LUT_WIDTH, CONSTANT_LUT_HEIGHT, geometry=lut_geometry, kappa_max=CONSTANT_CURVATURE_MAX
+        )
+        if lut_geometry == "ue4":
+            from dermis.bake.kit import unsigned_ue4_lut
+
+            lut, _ = unsigned_ue4_lut(lut, {})
+        return renderer.float_texture(lut)
+
+    return renderer.cached(("lut", profile_key(profile_), lut_geometry), build)
+
+
+def transmittance_texture(renderer, profile_: Profile):
+    """(texture, d_max in mm) of the profile's T(d) table."""
+
+    def build():
+        table, d_max = transmittance_table(profile_)
+        return renderer.float_texture(table[None]), d_max
+
+    return renderer.cached(("transmittance", profile_key(profile_)), build)
+
+
+@dataclass(frozen=True)
+class SSSTables:
+    """The screen-space SSS tables of one profile (see the module notes).
+
+    Attributes
+    ----------
+    radius_max : float
+        r_max, mm: the radius inside which 99 % of the widest channel's reflectance exits
+        (:func:`dermis.bake.kernel.default_radius`); the blur ignores light from further away.
+    profile : ndarray, shape (texels, 3)
+        R_c(r) / A_c at r_i = r_max ((i + 0.5) / texels)^2, 1/mm^2.
+    line_cdf : ndarray, shape (texels, 3)
+        C_c(x_i) at the same x_i = r_i, in [0, 1].
+    inverse_cdf : ndarray, shape (texels,)
+        Radius (mm) at which the disk density's CDF reaches (j + 0.5) / texels.
+    median_radius : float
+        The disk density's median radius, mm.
+    """
+
+    radius_max: float
+    profile: np.ndarray
+    line_cdf: np.ndarray
+    inverse_cdf: np.ndarray
+    median_radius: float
+
+
+def sss_tables(profile_: Profile, texels: int = CONSTANT_SSS_TABLE_TEXELS) -> SSSTables:
+    """Bake :class:`SSSTables` for any profile.
+
+    The disk density is the mixture of the three channels' normalised area densities,
+    p(r) = (1/3) sum_c R_c(r) / A_c, restricted to r <= r_max: drawing radii from it keeps every
+    channel's weight R_c / (A_c p) <= 3, so no channel's estimate has unbounded variance (a
+    defensive mixture; Hesterberg 1995, "Weighted average importance sampling and defensive
+    mixture distributions"), whereas radii drawn for the widest channel alone (Golubev 2018 uses
+    one) leave the narrow blue profile to a few central samples.
+    """
+    from dermis.bake.kernel import _cell_integrals, default_radius
+
+    radius_max = default_radius(profile_)
+    u = (np.arange(texels) + 0.5) / texels
+    r = radius_max * u * u
+    total = profile_.total_reflectance()
+    profile_table = profile_.reflectance(r) / total
+
+    # C(x): K integrated panel by panel between the table's abscissae (accurate in the tails and
+    # at Burley's logarithmic core), then normalised by the integral up to r_max.
+    edges = np.concatenate([r, [radius_max]])
+    line_cdf = np.cumsum(_cell_integrals(profile_, edges), axis=0)
+    line_cdf = line_cdf[:-1] / line_cdf[-1]
+
+    dense = radius_max * np.linspace(0.0, 1.0, 8193) ** 2
+    mixture = profile_.cdf(dense).mean(axis=1)
+    mixture = mixture / mixture[-1]
+    inverse = np.interp(u, mixture, dense)
+    median = float(np.interp(0.5, mixture, dense))
+    return SSSTables(
+        radius_max=float(radius_max),
+        profile=profile_table.astype(np.float32),
+        line_cdf=line_cdf.astype(np.float32),
+        inverse_cdf=inverse.astype(np.float32),
+        median_radius=median,
+    )
+
+
+def sss_textures(renderer, profile_: Profile):
+    """(tables, profile texture, line-CDF texture, inverse-CDF texture), cached per profile."""
+
+    def build():
+        tables = sss_tables(profile_)
+        return (
+            tables,
+            renderer.float_texture(tables.profile[None]),
+            renderer.float_texture(tables.line_cdf[None]),
+            renderer.float_texture(tables.inverse_cdf[None, :, None]),
+        )
+
+    return renderer.cached(("sss", profile_key(profile_)), build)

@@ -2,8 +2,9 @@
 
 The skin models (pre-integrated LUT wrap, transmitted light through the shadow-map thickness, the
 skin ZH under a probe) describe light scattering inside skin; an opaque object (an eye, a prop, a
-floor) must not take them. So, on opaque pixels, every skin mode gives exactly the lambert mode's
-diffuse, translucency adds nothing, and the skin-zh probe gives the Lambert probe. A skin object
+floor) must not take them. So, on opaque pixels, every skin mode gives the lambert mode's diffuse
+(to float32 rounding: the modes are separate shader programs, see tests/_tolerance.py), translucency
+adds nothing, and the skin-zh probe gives the Lambert probe. A skin object
 in the same scene does change with the mode (the check is not vacuous).
 """
 
@@ -12,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from _tolerance import assert_float32_close
 from dermis.profiles import profile
 from dermis.render.pipeline import render
 from dermis.render.scene import scene_from_dict
@@ -56,7 +58,9 @@ def test_opaque_objects_ignore_the_skin_model(renderer, mode):
     lambert = render(renderer, scene, "lambert", False, "none", SIZE, deon, aovs=True)
     shaded = render(renderer, scene, mode, False, "none", SIZE, deon, aovs=True)
     opaque, skin = _masks(shaded)
-    np.testing.assert_array_equal(shaded.aovs["diffuse"][opaque], lambert.aovs["diffuse"][opaque])
+    # 16 float32 roundings of the brightest opaque pixel (~2e-6 relative): a skin term is >= 1e-3
+    diffuse = lambert.aovs["diffuse"][opaque]
+    assert_float32_close(shaded.aovs["diffuse"][opaque], diffuse, ulps=16, scale=np.max(np.abs(diffuse)))
     assert np.max(np.abs(shaded.aovs["diffuse"][skin] - lambert.aovs["diffuse"][skin])) > 1e-3
 
 
@@ -66,7 +70,8 @@ def test_opaque_objects_transmit_no_light(renderer):
     without = render(renderer, scene, "preintegrated", False, "none", SIZE, deon, aovs=True)
     with_ = render(renderer, scene, "preintegrated", True, "none", SIZE, deon, aovs=True)
     opaque, skin = _masks(with_)
-    np.testing.assert_array_equal(with_.aovs["diffuse"][opaque], without.aovs["diffuse"][opaque])
+    diffuse = without.aovs["diffuse"][opaque]
+    assert_float32_close(with_.aovs["diffuse"][opaque], diffuse, ulps=16, scale=np.max(np.abs(diffuse)))
     assert np.max(with_.aovs["diffuse"][skin] - without.aovs["diffuse"][skin]) > 1e-3
 
 

@@ -1,6 +1,7 @@
 """Shadow maps: a sphere over a plane, for each light type.
 
-Plane pixels far from the shadow must equal the unshadowed Lambert value exactly (no acne), the
+Plane pixels far from the shadow must equal the unshadowed Lambert value (no acne; to float32
+rounding, as the frames come from two shader programs: tests/_tolerance.py), the
 plane right below the sphere (on the light's axis) must be black, and the lit side of the sphere
 must not shadow itself.
 """
@@ -10,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from _tolerance import assert_float32_close
 from dermis.profiles import profile
 from dermis.render.pipeline import render
 from dermis.render.scene import scene_from_dict
@@ -70,8 +72,10 @@ def test_sphere_shadows_the_plane_without_acne(renderer, light_type):
     assert below.sum() > 3 and far.sum() > 1000
     assert np.all(lit.aovs["diffuse"][below] == 0.0), "the plane under the sphere is in shadow"
     assert np.all(free.aovs["diffuse"][below] > 0.0)
-    np.testing.assert_array_equal(lit.aovs["diffuse"][far], free.aovs["diffuse"][far])
+    # 16 float32 roundings of the brightest pixel (~2e-6 relative); acne darkens a texel by >= 1/9
+    scale = np.max(np.abs(free.aovs["diffuse"]))
+    assert_float32_close(lit.aovs["diffuse"][far], free.aovs["diffuse"][far], ulps=16, scale=scale)
     on_sphere = drawn & (np.abs(np.linalg.norm(position - [0.0, 0.0, 15.0], axis=-1) - 6.0) < 0.05)
     facing = on_sphere & (lit.aovs["blurred"][..., 2] > 0.3)
     assert facing.sum() > 20
-    np.testing.assert_array_equal(lit.aovs["diffuse"][facing], free.aovs["diffuse"][facing])
+    assert_float32_close(lit.aovs["diffuse"][facing], free.aovs["diffuse"][facing], ulps=16, scale=scale)

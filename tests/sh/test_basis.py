@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from _tolerance import assert_sum_close
 from dermis import DermisError
 from dermis.sh import sh_basis, sh_evaluate, zonal_to_sh
 
@@ -40,7 +41,9 @@ def test_constants_are_the_published_values():
 def test_basis_is_orthonormal():
     d, w = _sphere_rule()
     y = sh_basis(d)
-    np.testing.assert_allclose(y.T @ (y * w[:, None]), np.eye(9), atol=1e-13)
+    # the rule is exact for these degree-4 products: the Gram matrix is I to the rounding of its 576-term sums
+    terms = y[:, :, None] * (y * w[:, None])[:, None, :]
+    assert_sum_close(y.T @ (y * w[:, None]), np.eye(9), terms, axis=0)
 
 
 def test_directions_are_normalised_and_any_shape_works():
@@ -62,8 +65,9 @@ def test_zonal_rotation_matches_direct_projection():
     d, w = _sphere_rule()
     mu = d @ axis
     f = 0.7 + 0.2 * mu + 0.4 * (3 * mu**2 - 1) / 2  # zonal about axis, band-limited
-    direct = sh_basis(d).T @ (f * w)
+    terms = sh_basis(d) * (f * w)[:, None]
+    direct = terms.sum(axis=0)
     # its zonal coefficients about +Z: z_l = 2 pi Int f Y_l0 sin dtheta
     c = np.sqrt((2 * np.arange(3) + 1) / (4 * np.pi))
     zonal = 2 * np.pi * c * np.array([2 * 0.7, 2 * 0.2 / 3, 2 * 0.4 / 5])
-    np.testing.assert_allclose(zonal_to_sh(zonal, axis)[:, 0], direct, atol=1e-13)
+    assert_sum_close(zonal_to_sh(zonal, axis)[:, 0], direct, terms, axis=0)

@@ -4,9 +4,11 @@ import numpy as np
 import pytest
 from scipy import integrate
 
+from _tolerance import assert_sum_close
 from dermis import DermisError
 from dermis.sh import (
     DATA_LAMBERT_ZH,
+    sh_basis,
     sh_convolve_zonal,
     sh_directional_light,
     sh_evaluate,
@@ -81,8 +83,11 @@ def test_windows_remove_the_ripple(window, factors, peak, terminator, lowest):
 def test_zonal_irradiance_with_lambert_zh_is_lambert():
     sh = np.random.default_rng(2).normal(size=(9, 3))
     n = np.random.default_rng(3).normal(size=(7, 3))
-    np.testing.assert_allclose(
-        sh_irradiance_zonal(sh, n, np.repeat(DATA_LAMBERT_ZH[:, None], 3, 1)), sh_irradiance(sh, n), rtol=1e-13
+    # two orders of the same 9-term sums (E may come close to 0: judged against the terms, not E)
+    lambert = DATA_LAMBERT_ZH * np.sqrt(4 * np.pi / np.array([1, 3, 5]))  # A_l = pi, 2 pi / 3, pi / 4
+    terms = sh_basis(n)[:, :, None] * (sh * lambert[[0, 1, 1, 1, 2, 2, 2, 2, 2], None])
+    assert_sum_close(
+        sh_irradiance_zonal(sh, n, np.repeat(DATA_LAMBERT_ZH[:, None], 3, 1)), sh_irradiance(sh, n), terms, axis=1
     )
 
 

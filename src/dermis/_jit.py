@@ -96,21 +96,23 @@ def _private_cache_folder() -> str | None:
 
 def _njit(function, options: dict):
     """``numba.njit`` with the best cache available (see the module notes)."""
+    import numba  # already imported by _materialise: a dictionary look-up
+
     try:
-        return _numba.njit(cache=True, **options)(function)
+        return numba.njit(cache=True, **options)(function)
     except RuntimeError as error:
         if "no locator available" not in str(error):
             raise
-    if not _numba.config.CACHE_DIR:
+    if not numba.config.CACHE_DIR:
         folder = _private_cache_folder()
         if folder is not None:
-            _numba.config.CACHE_DIR = folder  # read by Numba's user-provided cache locator
+            numba.config.CACHE_DIR = folder  # read by Numba's user-provided cache locator
             try:
-                return _numba.njit(cache=True, **options)(function)
+                return numba.njit(cache=True, **options)(function)
             except RuntimeError as error:
                 if "no locator available" not in str(error):
                     raise
-    return _numba.njit(cache=False, **options)(function)
+    return numba.njit(cache=False, **options)(function)
 
 
 def _compile(placeholder: _Kernel, options: dict) -> None:

@@ -116,7 +116,7 @@ class ChebyshevCumulative:
         self.coefficients = np.ascontiguousarray(coefficients.reshape((-1,) + coefficients.shape[-3:]))
         self.offsets = np.ascontiguousarray(offsets.reshape((-1,) + offsets.shape[-2:]))
         self._samples = (to_coefficients, flat, stacked.shape)
-        self._interpolant = None
+        self._interpolant: np.ndarray | None = None
         self.order = order
 
     @property

@@ -326,8 +326,9 @@ def _general_grid(profile_: Profile, geometry: str, width: int, curvature: np.nd
         _finish_rows(np.ascontiguousarray(values.transpose(0, 2, 1)), first_moment, mu, out[start:stop])
 
 
-def _has_fast_path(profile_: Profile, geometry: str) -> bool:
-    return geometry in ("ring", "sphere") and profile_.gaussians is not None
+def _fast_path(profile_: Profile, geometry: str) -> tuple[np.ndarray, np.ndarray] | None:
+    """The profile's Gaussians (variances, weights) when ``geometry`` has their closed form, else None."""
+    return profile_.gaussians if geometry in ("ring", "sphere") else None
 
 
 def _to_ue4(rgb: np.ndarray, mu: np.ndarray) -> np.ndarray:
@@ -374,8 +375,9 @@ def evaluate_preintegrated_grid(profile, n_dot_l, curvature, geometry: str = "ri
         raise DermisError(f"n_dot_l and curvature must be 1-D, got shapes {mu.shape} and {kappa.shape}")
     _check_points(mu, kappa)
     base = "ring" if geometry == "ue4" else geometry
-    if _has_fast_path(profile_, base):
-        variances, weights = profile_.gaussians
+    gaussians = _fast_path(profile_, base)
+    if gaussians is not None:
+        variances, weights = gaussians
         result = np.empty((kappa.size, mu.size, 3))
         curved = kappa > 0.0
         result[curved] = _gaussian_rows(base, variances, weights, mu, 1.0 / kappa[curved])
@@ -417,8 +419,9 @@ def evaluate_preintegrated(profile, n_dot_l, curvature, geometry: str = "ring") 
     flat_mu, flat_kappa = mu.reshape(-1), kappa.reshape(-1)
     base = "ring" if geometry == "ue4" else geometry
     result = np.empty((flat_mu.size, 3))
-    if _has_fast_path(profile_, base):
-        variances, weights = profile_.gaussians
+    gaussians = _fast_path(profile_, base)
+    if gaussians is not None:
+        variances, weights = gaussians
         curved = np.flatnonzero(flat_kappa > 0.0)
         for start in range(0, curved.size, _QUERIES_PER_CHUNK):
             members = curved[start : start + _QUERIES_PER_CHUNK]
@@ -472,8 +475,9 @@ def bake_preintegrated(profile, width: int, height: int, geometry: str = "ring",
     base = "ring" if geometry == "ue4" else geometry
     # Integrals run in float64 and land in float32 texels, except for ue4's luminance difference.
     table = np.empty((height, width, 3), dtype=np.float64 if geometry == "ue4" else np.float32)
-    if _has_fast_path(profile_, base):
-        variances, weights = profile_.gaussians
+    gaussians = _fast_path(profile_, base)
+    if gaussians is not None:
+        variances, weights = gaussians
         _gaussian_grid(base, variances, weights, width, 1.0 / curvature, table)
     else:
         _general_grid(profile_, base, width, curvature, table)

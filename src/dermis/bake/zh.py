@@ -60,6 +60,7 @@ References
 from __future__ import annotations
 
 import math
+from functools import partial
 
 import numpy as np
 
@@ -283,10 +284,10 @@ def _terminator_rule(theta_max: float) -> tuple[np.ndarray, np.ndarray]:
     The ring D of flat-ish skin bends sharply at the terminator (over about sqrt(v) / r radians),
     so the panels shrink geometrically towards pi/2 from both sides.
     """
-    grading = dict(smallest=_TERMINATOR_SMALLEST, panels=_TERMINATOR_PANELS)
-    edges = 0.5 * np.pi - _graded_edges(np.array(0.5 * np.pi), **grading)[::-1]
+    graded = partial(_graded_edges, smallest=_TERMINATOR_SMALLEST, panels=_TERMINATOR_PANELS)
+    edges = 0.5 * np.pi - graded(np.array(0.5 * np.pi))[::-1]
     if theta_max > 0.5 * np.pi:
-        above = 0.5 * np.pi + _graded_edges(np.array(theta_max - 0.5 * np.pi), **grading)
+        above = 0.5 * np.pi + graded(np.array(theta_max - 0.5 * np.pi))
         edges = np.concatenate([edges, above[1:]])
     return _gauss_legendre_panels(edges, _TERMINATOR_NODES)
 

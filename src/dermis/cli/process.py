@@ -22,7 +22,7 @@ import unicodedata
 from contextlib import contextmanager
 
 #: Signals handled like Ctrl-C, with the word the one-line message uses.
-HANDLED_SIGNALS = {signal.SIGINT: "interrupted", signal.SIGTERM: "terminated"}
+HANDLED_SIGNALS: dict[int, str] = {signal.SIGINT: "interrupted", signal.SIGTERM: "terminated"}
 
 
 #: Unicode categories escaped in messages: controls, format characters, surrogates (undecodable

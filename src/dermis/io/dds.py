@@ -52,7 +52,7 @@ DXGI_FORMAT_NAMES = {
 }
 
 #: DXGI format by pixel type, with the component dtype.
-PIXEL_TYPES = {
+PIXEL_TYPES: dict[str, tuple[int, np.dtype]] = {
     "half": (DXGI_FORMAT_R16G16B16A16_FLOAT, np.dtype("<f2")),
     "float": (DXGI_FORMAT_R32G32B32A32_FLOAT, np.dtype("<f4")),
 }

@@ -56,7 +56,7 @@ VK_FORMAT_NAMES = {
 }
 
 #: vkFormat by pixel type, with the component dtype (typeSize is its itemsize).
-PIXEL_TYPES = {
+PIXEL_TYPES: dict[str, tuple[int, np.dtype]] = {
     "half": (VK_FORMAT_R16G16B16A16_SFLOAT, np.dtype("<f2")),
     "float": (VK_FORMAT_R32G32B32A32_SFLOAT, np.dtype("<f4")),
 }

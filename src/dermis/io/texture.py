@@ -23,6 +23,7 @@ depend only on the data and the zlib/libdeflate version).
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -181,6 +182,7 @@ def encode_texture(image: np.ndarray, fmt: FileFormat, encoding: str) -> tuple[b
     details : dict
     """
     channels = image.shape[2]
+    details: dict[str, Any]  # what the sidecar records about the file
     if fmt.name in ("exr-half", "exr-float"):
         _require_linear(fmt, encoding)
         pixel_type = fmt.name.removeprefix("exr-")

@@ -48,7 +48,7 @@ REGISTRY: dict[str, Callable[[], Profile]] = {
 }
 
 #: Families by the ``"kind"`` written in profile files.
-FAMILIES: dict[str, type[Profile]] = {
+FAMILIES: dict[str, type[GaussianSum] | type[Burley] | type[Dipole] | type[Tabulated]] = {
     GaussianSum.kind: GaussianSum,
     Burley.kind: Burley,
     Dipole.kind: Dipole,

@@ -41,7 +41,7 @@ References
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.interpolate import CubicSpline
@@ -267,6 +267,7 @@ class SphereTable:
     radius_mm: float
     theta: np.ndarray
     values: np.ndarray
+    _spline: CubicSpline = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         object.__setattr__(self, "_spline", CubicSpline(self.theta, self.values, axis=0))

@@ -161,7 +161,9 @@ def error_table(
             )
         for angle in angles:
             light = light_direction(angle)
-            truth = {("diffusion", "directional"): diffusion_image(profile, radius, light, size, table=table)}
+            truth: dict[tuple[str, str], np.ndarray | tuple[np.ndarray, np.ndarray]] = {
+                ("diffusion", "directional"): diffusion_image(profile, radius, light, size, table=table)
+            }
             if needs_sh:
                 truth["diffusion", "sh"] = diffusion_sh_image(profile, radius, light, size, band_factors)
             if walk:

@@ -10,8 +10,9 @@ All positions are in millimetres. Built-in shapes:
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 
@@ -38,7 +39,7 @@ class Mesh:
     normals: np.ndarray
     uvs: np.ndarray
     indices: np.ndarray
-    curvature: np.ndarray = field(default=None)
+    curvature: np.ndarray | None = None
     albedo_map: np.ndarray | None = None
     normal_map: np.ndarray | None = None
 
@@ -52,6 +53,7 @@ class Mesh:
 
     def interleaved(self) -> np.ndarray:
         """Vertex buffer rows (position 3, normal 3, uv 2, curvature 1), float32, shape (n, 9)."""
+        assert self.curvature is not None  # filled in by __post_init__
         return np.hstack([self.positions, self.normals, self.uvs, self.curvature[:, None]]).astype(np.float32)
 
     @property
@@ -148,7 +150,7 @@ def slab_mesh(
     The faces are separate vertex sets (sharp edges); the front and back sit at z = +t/2 and -t/2
     before bending, so a ray along z through the flat slab crosses exactly the thickness t.
     """
-    t0, t1 = (float(thickness), float(thickness)) if np.isscalar(thickness) else map(float, thickness)
+    t0, t1 = (float(t) for t in np.broadcast_to(np.asarray(thickness, dtype=np.float64), (2,)))
     if not (width > 0 and height > 0 and t0 > 0 and t1 > 0):
         raise DermisError(f"slab sizes must be > 0 mm, got {width} x {height} x ({t0}, {t1})")
     n = divisions
@@ -218,7 +220,7 @@ def load_mesh_file(path, scale: float | None = None) -> list[Mesh]:
     if scale is None:
         scale = 1000.0 if suffix in (".gltf", ".glb") else 1.0
     try:
-        loaded = trimesh.load(str(path), force="scene", process=False)
+        loaded = cast(trimesh.Scene, trimesh.load(str(path), force="scene", process=False))
         geometries = loaded.dump()
     except Exception as error:  # trimesh raises many exception types for malformed files
         raise DermisError(f"cannot read mesh file {path}: {error}") from None

@@ -382,7 +382,7 @@ def _error_summary(run: DemoRun, section: Section, rows: list[dict], reference: 
         if not names:
             continue
         means = {model: float(np.mean(de2000[model])) for model in names}
-        winner = min(means, key=means.get)
+        winner = min(means, key=means.__getitem__)
         compared = f", {baseline} {means[baseline]:.3f}" if baseline in means and baseline != winner else ""
         run.summary.append(
             f"{label}{_LIGHT_LABELS[light]} vs {_REFERENCE_LABELS[reference]}: best {winner} "

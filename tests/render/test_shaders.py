@@ -30,7 +30,10 @@ VALIDATOR = shutil.which("glslangValidator") or "glslangValidator"
 #: Slot fillings each program is compiled with (every value each slot takes in the pipeline).
 _PROGRAM_VARIANTS = {
     "lighting.frag": [
-        ({"TRANSLUCENCY": t}, {"SKIN_SURFACE": s}) for s in sorted(set(MODE_SURFACES.values())) for t in (0, 1)
+        ({"TRANSLUCENCY": t, "PENUMBRA": p}, {"SKIN_SURFACE": s})
+        for s in sorted(set(MODE_SURFACES.values()))
+        for t in (0, 1)
+        for p in (0, 1)
     ],
     "lighting_indirect.frag": [
         ({"PROBE_MODE": 0}, {"PROBE_SH": ""}),

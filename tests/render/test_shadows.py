@@ -68,7 +68,9 @@ def test_sphere_shadows_the_plane_without_acne(renderer, light_type):
     on_plane = drawn & (np.abs(position[..., 2]) < 1e-3)
     radial = np.linalg.norm(position[..., :2], axis=-1)
     below = on_plane & (radial < 3.0)
-    far = on_plane & (radial > 12.0)
+    # The default 10 mm light's penumbra ends 11.9 mm from the axis (the sphere's outer tangents
+    # from the light's rim); percentage-closer soft shadows widen it a little.
+    far = on_plane & (radial > 16.0)
     assert below.sum() > 3 and far.sum() > 1000
     assert np.all(lit.aovs["diffuse"][below] == 0.0), "the plane under the sphere is in shadow"
     assert np.all(free.aovs["diffuse"][below] > 0.0)

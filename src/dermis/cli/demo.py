@@ -6,7 +6,7 @@ import time
 
 import click
 from rich.console import Console
-from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.progress import BarColumn, Progress, TaskID, TextColumn, TimeElapsedColumn
 
 
 @click.command("demo")
@@ -38,7 +38,7 @@ def command(out_dir: str, profile: str, quick: bool) -> None:
         console=console,
         transient=False,
     ) as bars:
-        tasks: dict[str, int] = {}
+        tasks: dict[str, TaskID] = {}
 
         def progress(step: str, done: float, total: float) -> None:
             name = step.split(":")[0]

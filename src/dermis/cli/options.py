@@ -82,4 +82,4 @@ def parse_triple(text: str, what: str, broadcast: bool = False) -> tuple[float, 
     if len(values) != 3:
         expected = "one number or three (R,G,B)" if broadcast else "three numbers separated by commas"
         raise DermisError(f"{what} must be {expected}, got {text!r}")
-    return tuple(values)
+    return values[0], values[1], values[2]

@@ -22,6 +22,7 @@ import hashlib
 import json
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -198,7 +199,7 @@ def build_sidecar(
     if not (isinstance(meaning, list) and len(meaning) == count and all(isinstance(m, str) for m in meaning)):
         raise DermisError(f"metadata 'channels' must be a list of {count} strings, one per channel")
     flat = image.reshape(-1, count)
-    sidecar = {
+    sidecar: dict[str, Any] = {
         "dermis_version": dermis_version(),
         "file": file_name,
         "format": format_details,

@@ -35,6 +35,7 @@ TEXTURE_UNITS = {
     "specular": 11,
     "albedo_map": 12,
     "normal_map": 13,
+    "penumbra_lut": 14,
 }
 
 

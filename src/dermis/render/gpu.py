@@ -87,6 +87,10 @@ def build_meshes(item, folder) -> list[Mesh]:
         return [sphere_mesh(**shape)]
     if item.mesh == "plane":
         return [plane_mesh(shape.pop("width", 50.0), shape.pop("height", 50.0), **shape)]
+    if item.mesh == "face":
+        from dermis.render.face import face_mesh
+
+        return [face_mesh()]
     if item.mesh == "slab":
         thickness = shape.pop("thickness", 2.0)
         thickness = tuple(thickness) if isinstance(thickness, list) else thickness

@@ -21,9 +21,11 @@ with :mod:`tomllib`) looks like::
     intensity = 1.0                 # directional: scale; spot/point: at 1 mm, falls off as 1/d^2
     shadows = false
     cone = [20.0, 30.0]             # spot inner and outer half-angles, degrees
+    radius = 10.0                   # mm (spot, point): the emitting disc's or sphere's radius
+    angular_diameter = 0.53         # degrees (directional): the source's size seen from the scene
 
     [[objects]]
-    mesh = "sphere"                 # built-in "sphere", "slab", "plane", or a .gltf/.glb/.obj path
+    mesh = "sphere"                 # built-in "sphere", "slab", "plane", "face", or a .gltf/.glb/.obj path
     radius = 5.0                    # shape parameters (see dermis.render.meshes)
     position = [0.0, 0.0, 0.0]      # mm, translation
     albedo = [0.8, 0.52, 0.42]      # linear; an emitter's radiance
@@ -47,6 +49,17 @@ with :mod:`tomllib`) looks like::
     follow_surface = 1.0            # 1/mm
     translucency_scale = 1.0
     shadow_map_size = 1024
+    penumbra = true                 # Penner's penumbra scattering of shadow edges on skin
+
+Light sizes make shadows soft (percentage-closer soft shadows, Fernando 2005): the penumbra's
+width on a receiver d_r from the light behind an occluder d_b from it is 2 radius (d_r - d_b) / d_b
+for spot and point lights and 2 tan(angular_diameter / 2) (d_r - d_b) for directional lights.
+The defaults are physical: a 10 mm radius (a small lamp's bulb or LED array) and 0.53 degrees
+(the sun seen from the Earth). ``radius = 0`` or ``angular_diameter = 0`` gives the hardest
+shadow the map resolves. ``penumbra`` applies in the pre-integrated modes ``preintegrated`` and
+``preintegrated_normal_blur`` (Penner & Borshukov 2011), where it scatters the soft shadow's edge
+with the profile (dermis.bake.penumbra); the screen-space SSS modes scatter shadow edges with the
+rest of the light, and ``lambert`` and ``ue4_preintegrated`` keep the unscattered soft shadow.
 
 Built-in scenes (:data:`BUILTIN_SCENES`) ship as ``dermis/render/scenes/<name>.toml``.
 """
@@ -64,7 +77,7 @@ import numpy as np
 from dermis.errors import DermisError
 
 #: Scenes shipped with dermis (``dermis render sphere``).
-BUILTIN_SCENES = ("sphere", "ear", "probe-sphere")
+BUILTIN_SCENES = ("sphere", "ear", "probe-sphere", "face")
 
 LIGHT_TYPES = ("directional", "spot", "point")
 OBJECT_KINDS = ("skin", "emitter", "opaque")
@@ -94,6 +107,16 @@ class Light:
     intensity: float = 1.0
     shadows: bool = False
     cone: tuple = (20.0, 30.0)
+    radius: float = 10.0
+    angular_diameter: float = 0.53
+
+    @property
+    def size(self) -> float:
+        """The shader's ``u_light_size``: diameter in mm (spot, point), or 2 tan(angular radius)
+        (directional: mm of penumbra per mm between occluder and receiver)."""
+        if self.type == "directional":
+            return 2.0 * math.tan(math.radians(0.5 * self.angular_diameter))
+        return 2.0 * self.radius
 
 
 @dataclass(frozen=True)
@@ -135,6 +158,7 @@ class RenderSettings:
     follow_surface: float = 1.0
     translucency_scale: float = 1.0
     shadow_map_size: int = 1024
+    penumbra: bool = True
 
 
 @dataclass(frozen=True)
@@ -238,6 +262,18 @@ def _light(data: dict, where: str) -> Light:
     shadows = data.get("shadows", False)
     if not isinstance(shadows, bool):
         raise DermisError(f"{where}: light.shadows must be true or false")
+    if kind == "directional" and "radius" in data:
+        raise DermisError(f"{where}: a directional light's size is angular_diameter (degrees), not radius")
+    if kind != "directional" and "angular_diameter" in data:
+        raise DermisError(f"{where}: a {kind} light's size is radius (mm), not angular_diameter")
+    radius = _number(data.get("radius", Light.radius), f"{where} light.radius", 0.0)
+    angular_diameter = _number(
+        data.get("angular_diameter", Light.angular_diameter), f"{where} light.angular_diameter", 0.0
+    )
+    if angular_diameter >= 90.0:
+        raise DermisError(f"{where}: light.angular_diameter must be below 90 degrees, got {angular_diameter}")
+    if radius > 1e4:
+        raise DermisError(f"{where}: light.radius must be at most 10000 mm, got {radius}")
     return Light(
         type=kind,
         direction=tuple(np.asarray(direction) / np.linalg.norm(direction)),
@@ -246,6 +282,8 @@ def _light(data: dict, where: str) -> Light:
         intensity=_number(data.get("intensity", Light.intensity), f"{where} light.intensity", 0.0),
         shadows=shadows,
         cone=cone,
+        radius=radius,
+        angular_diameter=angular_diameter,
     )
 
 
@@ -262,6 +300,7 @@ def _object(data: dict, where: str) -> SceneObject:
         "sphere": {"radius", "segments", "rings"},
         "plane": {"width", "height", "divisions"},
         "slab": {"width", "height", "thickness", "bend_radius", "divisions"},
+        "face": set(),
     }.get(mesh, {"scale"})
     _check_keys(shape, allowed_shape, f"{where} object {mesh!r}")
     for key, value in shape.items():
@@ -295,6 +334,9 @@ def _settings(data: dict, where: str) -> RenderSettings:
     kernel = data.get("sss_kernel", defaults.sss_kernel)
     if kernel not in SSS_KERNELS:
         raise DermisError(f"{where}: render.sss_kernel must be one of {', '.join(SSS_KERNELS)}")
+    penumbra = data.get("penumbra", defaults.penumbra)
+    if not isinstance(penumbra, bool):
+        raise DermisError(f"{where}: render.penumbra must be true or false")
     shadow_size = data.get("shadow_map_size", defaults.shadow_map_size)
     if not isinstance(shadow_size, int) or not 16 <= shadow_size <= 8192:
         raise DermisError(f"{where}: render.shadow_map_size must be an integer in 16..8192")
@@ -312,6 +354,7 @@ def _settings(data: dict, where: str) -> RenderSettings:
             data.get("translucency_scale", defaults.translucency_scale), f"{where} render.translucency_scale", 0.0
         ),
         shadow_map_size=shadow_size,
+        penumbra=penumbra,
     )
 
 

@@ -40,6 +40,7 @@ import inspect
 import math
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -220,7 +221,7 @@ def render_frame(variant: FrameVariant, radius_mm, light_dir, size: int, profile
         scene = sphere_scene(radius_mm, sh=sh_directional_light(light_dir))
     else:
         scene = sphere_scene(radius_mm, light_dir=light_dir)
-    options = {} if variant.lut_geometry is None else {"lut_geometry": variant.lut_geometry}
+    options: dict[str, Any] = {} if variant.lut_geometry is None else {"lut_geometry": variant.lut_geometry}
     result = render_scene(
         scene, mode=variant.mode, probe=variant.probe, size=size, profile=profile, aovs=True, **options
     )

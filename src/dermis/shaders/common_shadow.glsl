@@ -1,7 +1,10 @@
 // common_shadow.glsl: shadow maps that store linear light distance, for visibility and thickness.
 //
 // Provides: float light_distance(vec3 p), float shadow_map_distance(vec3 p),
-//           float shadow_visibility(vec3 p, vec3 n, vec3 l, float bias).
+//           vec2 shadow_soft(vec3 p, vec3 n, vec3 l, float bias, float curvature),
+//           float shadow_visibility(vec3 p, vec3 n, vec3 l, float bias),
+//           vec3 shadow_penumbra_scattered(vec3 p, vec3 n, vec3 l, float bias, float curvature,
+//                                          vec2 soft)  (with PENUMBRA 1).
 // The shadow pass (shadow.frag) writes, per texel, the linear distance from the light to the
 // nearest surface, in mm: the distance along the light's axis for a directional light
 // (orthographic map), the Euclidean distance |P - light| for spot lights (perspective map) and
@@ -9,9 +12,38 @@
 // (+X, -X, +Y, -Y, +Z, -Z, OpenGL cube-map order) in one 2-D texture, which keeps one sampler type
 // for every light and works the same in WebGL 2. Linear distances make the translucency
 // thickness |d_receiver - d_map| a length in mm for every light type (Jimenez et al. 2010).
-// Visibility: 3x3 percentage-closer filtering (Reeves et al. 1987), kept inside a cube face, with
-// a normal offset of one texel and a slope-scaled bias (1.5 texels x tan of the light's incidence
-// angle: the PCF taps reach one texel out, quantisation half a texel) against self-shadowing.
+//
+// Soft shadows: percentage-closer soft shadows (Fernando 2005) from a light of physical size
+// (u_light_size: a disc or sphere of that diameter in mm for spot and point lights; for a
+// directional light 2 tan(angular radius), mm of penumbra per mm between occluder and receiver).
+//   1. Blocker search: 16 taps (the receiver's own texel, then a golden-angle spiral whose radii
+//      grow linearly, denser near the receiver) over the disc that the cone from the receiver to
+//      the light's disc cuts at u_shadow_near (the nearest an occluder can be), seen at the
+//      receiver's distance (for spot and point lights no nearer than a quarter of the receiver's
+//      distance); a tap is a blocker when its texel is nearer to the light than the receiver.
+//   2. Penumbra width across the light direction, mm, from the mean blocker distance d_b:
+//      w = size (d_r - d_b) / d_b (spot, point) or size (d_r - d_b) (directional).
+//   3. Visibility: 24-tap percentage-closer filter (Reeves et al. 1987) over a disc of diameter w
+//      (at least two texels; 1 where the search found no blocker), taps uniform in the disc (Vogel's golden-angle spiral), so that a
+//      straight occluder edge gives the visible fraction of the light's disc; each tap compares
+//      four texels and interpolates bilinearly.
+// Taps are points of the receiver's tangent plane, so a flat receiver never shadows itself under
+// a wide filter; curved receivers get the plane's distance to the surface, curvature r^2 / 2 at a
+// tap r mm away, as extra bias, plus a normal offset of one texel and a slope-scaled bias of 1.5
+// texels x tan of the light's incidence angle.
+//
+// Penner's penumbra (PENUMBRA 1; Penner & Borshukov 2011, as NVIDIA FaceWorks applies it, Reed
+// 2014): the scattered shadow S(p, 1/w) of dermis.bake.penumbra.bake_penumbra (u_penumbra_lut,
+// u = p, v = (1/w) / u_penumbra_max_inverse_width), baked with sharpening s: S models a smoothstep
+// penumbra of width W = max(w on the skin, u_penumbra_min_width) (w on the skin = w / cos of the
+// incidence angle) at the middle of a filter s W wide, convolved with the profile's line
+// integral. The position x across the edge comes from the visibility V inside the physical
+// penumbra (the inverse smoothstep of V: the LUT's penumbra then matches V exactly) and, beyond
+// it, from a second filter s W wide whose taps project uniformly onto every line through the
+// centre (Archimedes' hat-box theorem: taps uniform on a hemisphere, seen from above), so that its
+// filtered value is linear in x. The result is V plus the LUT's scattering, S(p) - P'(p) at
+// p = 1/2 + x / (s W), less the straight line through its values at p = 0 and 1, which the LUT
+// takes for edges at the filter's border: where the wide filter sees no edge, the shadow is V.
 
 #ifndef DERMIS_COMMON_SHADOW
 #define DERMIS_COMMON_SHADOW
@@ -98,26 +130,193 @@ float shadow_footprint(vec3 p) {
     return u_light_type == LIGHT_DIRECTIONAL ? u_shadow_texel_size : light_distance(p) * u_shadow_texel_size;
 }
 
-// n: geometric normal, l: unit vector towards the light, bias: constant bias in mm.
-float shadow_visibility(vec3 p, vec3 n, vec3 l, float bias) {
-    float footprint = shadow_footprint(p);
-    float cos_incidence = clamp(dot(n, l), 0.05, 1.0);
-    float tan_incidence = sqrt(1.0 - cos_incidence * cos_incidence) / cos_incidence;
-    vec3 q = p + n * footprint;
-    vec4 c = shadow_coordinates(q);
+#define SHADOW_BLOCKER_TAPS 16
+#define SHADOW_PCF_TAPS 24
+#define SHADOW_PENUMBRA_TAPS 16
+// Golden angle, radians: successive taps turn by it (Vogel 1979).
+#define SHADOW_GOLDEN_ANGLE 2.39996323
+
+uniform float u_light_size;        // see the header: mm (spot, point) or 2 tan(angular radius)
+uniform float u_shadow_near;       // mm: no occluder is nearer to the light than this
+
+// The receiver's frame for tangent-plane taps.
+struct ShadowReceiver {
+    vec3 p;            // position after the normal offset, mm
+    vec3 n;            // geometric normal
+    vec3 l;            // towards the light
+    vec3 t1;           // unit vectors across the light direction
+    vec3 t2;
+    float n_dot_l;
+    float distance;    // light distance of p minus the biases, mm
+    float footprint;   // mm per texel at p
+    float curvature;   // 1/mm
+};
+
+ShadowReceiver shadow_receiver(vec3 p, vec3 n, vec3 l, float bias, float curvature) {
+    ShadowReceiver r;
+    r.footprint = shadow_footprint(p);
+    r.n_dot_l = clamp(dot(n, l), 0.05, 1.0);
+    float tan_incidence = sqrt(1.0 - r.n_dot_l * r.n_dot_l) / r.n_dot_l;
+    r.p = p + n * r.footprint;
+    r.n = n;
+    r.l = l;
+    vec3 helper = abs(l.y) < 0.9 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
+    r.t1 = normalize(cross(helper, l));
+    r.t2 = cross(l, r.t1);
+    r.distance = light_distance(r.p) - bias - 1.5 * r.footprint * tan_incidence;
+    r.curvature = curvature;
+    return r;
+}
+
+// The point of the receiver's tangent plane seen from the light at a lateral offset, and the
+// distance it must not exceed to be lit: xyz = point, w = light distance minus the curvature bias.
+vec4 shadow_tap_point(ShadowReceiver r, vec2 offset) {
+    vec3 o = offset.x * r.t1 + offset.y * r.t2;
+    vec3 q = r.p + o - r.l * (dot(r.n, o) / r.n_dot_l);
+    float reach = dot(q - r.p, q - r.p);
+    return vec4(q, r.distance + (light_distance(q) - light_distance(r.p)) - 0.5 * r.curvature * reach);
+}
+
+vec2 shadow_face_texel() {
+    return u_light_type == LIGHT_POINT ? u_shadow_texel * vec2(6.0, 1.0) : u_shadow_texel;
+}
+
+float shadow_texel_distance(ivec2 face_xy, int face, vec2 face_size) {
+    ivec2 xy = ivec2(clamp(vec2(face_xy), vec2(0.0), face_size - 1.0));
+    xy.x += u_light_type == LIGHT_POINT ? face * int(face_size.x) : 0;
+    return texelFetch(u_shadow_map, xy, 0).r;
+}
+
+// 1 where the tap's texels all see the receiver (lit), 0 where all are nearer: bilinear
+// interpolation of the four comparisons, written as a + (b - a) f so that four lit texels give
+// exactly 1.
+float shadow_tap_lit(vec4 tap) {
+    vec4 c = shadow_coordinates(tap.xyz);
     if (c.w == 0.0) {
         return 1.0;
     }
-    float receiver = light_distance(q) - bias - 1.5 * footprint * tan_incidence;
-    vec2 face_texel = u_light_type == LIGHT_POINT ? u_shadow_texel * vec2(6.0, 1.0) : u_shadow_texel;
-    float lit = 0.0;
-    for (int y = -1; y <= 1; ++y) {
-        for (int x = -1; x <= 1; ++x) {
-            vec2 face_uv = clamp(c.xy + vec2(float(x), float(y)) * face_texel, 0.5 * face_texel, 1.0 - 0.5 * face_texel);
-            lit += receiver <= texture(u_shadow_map, shadow_texture_uv(face_uv, c.z)).r ? 1.0 : 0.0;
+    vec2 face_size = 1.0 / shadow_face_texel();
+    vec2 texel = c.xy * face_size - 0.5;
+    vec2 base = floor(texel);
+    vec2 f = texel - base;
+    ivec2 b = ivec2(base);
+    int face = int(c.z);
+    float l00 = tap.w <= shadow_texel_distance(b, face, face_size) ? 1.0 : 0.0;
+    float l10 = tap.w <= shadow_texel_distance(b + ivec2(1, 0), face, face_size) ? 1.0 : 0.0;
+    float l01 = tap.w <= shadow_texel_distance(b + ivec2(0, 1), face, face_size) ? 1.0 : 0.0;
+    float l11 = tap.w <= shadow_texel_distance(b + ivec2(1, 1), face, face_size) ? 1.0 : 0.0;
+    float bottom = l00 + (l10 - l00) * f.x;
+    float top = l01 + (l11 - l01) * f.x;
+    return bottom + (top - bottom) * f.y;
+}
+
+// Lateral (mm) an occluder at light distance z may have and still hide part of the light from a
+// receiver at light distance d.
+float shadow_cone_radius(float d, float z) {
+    float along = max(d - z, 0.0);
+    return 0.5 * u_light_size * (u_light_type == LIGHT_DIRECTIONAL ? along : along / max(z, 1e-6));
+}
+
+vec2 shadow_disc(int k, int taps) {
+    float radius = sqrt((float(k) + 0.5) / float(taps));
+    float angle = float(k) * SHADOW_GOLDEN_ANGLE;
+    return radius * vec2(cos(angle), sin(angle));
+}
+
+// x = visibility in [0, 1], y = penumbra width across the light direction, mm (0 when the blocker
+// search finds no occluder).
+vec2 shadow_soft(vec3 p, vec3 n, vec3 l, float bias, float curvature) {
+    ShadowReceiver r = shadow_receiver(p, n, l, bias, curvature);
+    vec4 c = shadow_coordinates(r.p);
+    if (c.w == 0.0) {
+        return vec2(1.0, 0.0);
+    }
+    float d = light_distance(r.p);
+    float nearest = clamp(u_shadow_near, 0.25 * d, d);
+    float search = max(shadow_cone_radius(d, nearest), 2.0 * r.footprint);
+    vec2 face_size = 1.0 / shadow_face_texel();
+    float blockers = 0.0;
+    float blocker_sum = 0.0;
+    for (int k = 0; k < SHADOW_BLOCKER_TAPS; ++k) {
+        // Radii k / (n - 1) of the search disc: the receiver's own texel first, denser near it.
+        float angle = float(k) * SHADOW_GOLDEN_ANGLE;
+        vec2 offset = search * float(k) / float(SHADOW_BLOCKER_TAPS - 1) * vec2(cos(angle), sin(angle));
+        vec4 tap = shadow_tap_point(r, offset);
+        vec4 tc = shadow_coordinates(tap.xyz);
+        if (tc.w == 0.0) {
+            continue;
+        }
+        float z = shadow_texel_distance(ivec2(tc.xy * face_size), int(tc.z), face_size);
+        if (z < tap.w) {
+            blockers += 1.0;
+            blocker_sum += z;
         }
     }
-    return lit / 9.0;
+    if (blockers == 0.0) {
+        return vec2(1.0, 0.0);
+    }
+    float width = 2.0 * shadow_cone_radius(d, blocker_sum / blockers);
+    float radius = max(0.5 * width, r.footprint);
+    float lit = 0.0;
+    for (int k = 0; k < SHADOW_PCF_TAPS; ++k) {
+        lit += shadow_tap_lit(shadow_tap_point(r, radius * shadow_disc(k, SHADOW_PCF_TAPS)));
+    }
+    return vec2(lit / float(SHADOW_PCF_TAPS), width);
 }
+
+// n: geometric normal, l: unit vector towards the light, bias: constant bias in mm.
+float shadow_visibility(vec3 p, vec3 n, vec3 l, float bias) {
+    return shadow_soft(p, n, l, bias, 0.0).x;
+}
+
+#ifndef PENUMBRA
+#define PENUMBRA 0
+#endif
+
+#if PENUMBRA
+uniform sampler2D u_penumbra_lut;            // S(p, 1/w), RGB, linear filtering
+uniform float u_penumbra_max_inverse_width;  // 1/mm at v = 1
+uniform float u_penumbra_sharpening;         // s of the bake
+uniform float u_penumbra_min_width;          // mm, narrowest penumbra the LUT models
+
+float penumbra_ramp(float p) {
+    float x = clamp((p - 0.5) * u_penumbra_sharpening + 0.5, 0.0, 1.0);
+    return x * x * (3.0 - 2.0 * x);
+}
+
+vec3 penumbra_scattering(float p, float v) {
+    return texture(u_penumbra_lut, vec2(p, v)).rgb - penumbra_ramp(p);
+}
+
+// soft: shadow_soft's result at the same point. Returns the diffuse shadow per channel.
+vec3 shadow_penumbra_scattered(vec3 p, vec3 n, vec3 l, float bias, float curvature, vec2 soft) {
+    ShadowReceiver r = shadow_receiver(p, n, l, bias, curvature);
+    if (shadow_coordinates(r.p).w == 0.0) {
+        return vec3(soft.x);
+    }
+    float width = max(soft.y / r.n_dot_l, u_penumbra_min_width);   // on the skin, mm
+    float filter_width = u_penumbra_sharpening * width;
+    float x;
+    if (soft.x > 0.0 && soft.x < 1.0) {
+        x = -width * sin(asin(1.0 - 2.0 * soft.x) / 3.0);   // inverse smoothstep of V, times W
+    } else {
+        float lit = 0.0;
+        for (int k = 0; k < SHADOW_PENUMBRA_TAPS; ++k) {
+            float height = (float(k) + 0.5) / float(SHADOW_PENUMBRA_TAPS);
+            float angle = float(k) * SHADOW_GOLDEN_ANGLE;
+            vec2 offset = sqrt(1.0 - height * height) * vec2(cos(angle), sin(angle));
+            lit += shadow_tap_lit(shadow_tap_point(r, 0.5 * filter_width * r.n_dot_l * offset));
+        }
+        x = filter_width * (lit / float(SHADOW_PENUMBRA_TAPS) - 0.5);
+        x = soft.x >= 1.0 ? max(x, 0.5 * width) : min(x, -0.5 * width);
+    }
+    float u = clamp(0.5 + x / filter_width, 0.0, 1.0);
+    float v = 1.0 / (filter_width * u_penumbra_max_inverse_width);
+    vec3 at_shadow = penumbra_scattering(0.0, v);
+    vec3 at_light = penumbra_scattering(1.0, v);
+    vec3 scattering = penumbra_scattering(u, v) - mix(at_shadow, at_light, u);
+    return clamp(vec3(soft.x) + scattering, 0.0, 1.0);
+}
+#endif
 
 #endif

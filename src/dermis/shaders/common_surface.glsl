@@ -9,7 +9,9 @@
 // - SkinLight.radiance is the light's colour scaled so that a white Lambertian surface facing it
 //   reflects exactly that colour (pi folded into the light, as for punctual lights in UE4 and
 //   Filament). It already contains distance and cone attenuation, not the shadow.
-// - SkinLight.shadow is the light's visibility in [0, 1] (1 = lit).
+// - SkinLight.shadow is the light's visibility in [0, 1] (1 = lit); SkinLight.diffuse_shadow is
+//   the shadow of the diffuse term per channel: the visibility after Penner's penumbra
+//   scattering where the renderer applies it (common_shadow.glsl), vec3(shadow) elsewhere.
 // - skin_diffuse returns reflected diffuse radiance without albedo; the caller multiplies by
 //   albedo (pre-scatter texturing, as in Jimenez et al.'s separable SSS demo).
 
@@ -37,6 +39,7 @@ struct SkinLight {
     vec3 direction;        // unit vector from the surface towards the light
     vec3 radiance;         // see header
     float shadow;          // visibility, 1 = lit
+    vec3 diffuse_shadow;   // per-channel shadow of diffuse light, see header
 };
 
 float saturate(float x) { return clamp(x, 0.0, 1.0); }

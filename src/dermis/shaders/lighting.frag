@@ -8,7 +8,9 @@
 //   0 diffuse  = albedo * (skin_diffuse + translucency) on skin, a = 1; albedo * Lambert on opaque
 //                (non-skin) surfaces, a = 0: no scattering model, no transmitted light
 //   1 specular = skin_specular (common_specular.glsl)
-// Options: TRANSLUCENCY 1 adds common_translucency.glsl's transmitted light.
+// Options: TRANSLUCENCY 1 adds common_translucency.glsl's transmitted light; PENUMBRA 1 scatters
+// skin's shadow edges with Penner's penumbra LUT (common_shadow.glsl) into SkinLight.diffuse_shadow.
+// Shadows: soft, from the light's size (common_shadow.glsl); curvature biases the wide filters.
 // Attenuation: spot and point lights fall off as 1 / d^2 (d in mm); spot lights also by
 // smoothstep(cos_outer, cos_inner, cos angle).
 
@@ -70,9 +72,19 @@ void main() {
         }
     }
     l.radiance = radiance;
-    l.shadow = u_casts_shadow != 0 ? shadow_visibility(s.position, s.normal_blurred, l.direction, u_shadow_bias) : 1.0;
-
     bool skin = material_class == CLASS_SKIN;
+    vec2 soft = vec2(1.0, 0.0);
+    if (u_casts_shadow != 0) {
+        soft = shadow_soft(s.position, s.normal_blurred, l.direction, u_shadow_bias, s.curvature);
+    }
+    l.shadow = soft.x;
+    l.diffuse_shadow = vec3(soft.x);
+#if PENUMBRA
+    if (skin && u_casts_shadow != 0) {
+        l.diffuse_shadow = shadow_penumbra_scattered(s.position, s.normal_blurred, l.direction, u_shadow_bias,
+                                                     s.curvature, soft);
+    }
+#endif
     vec3 diffuse = skin ? skin_diffuse(s, l) : saturate(dot(s.normal, l.direction)) * l.radiance * l.shadow;
 #if TRANSLUCENCY
     if (skin && u_casts_shadow != 0) {

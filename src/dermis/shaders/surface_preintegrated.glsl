@@ -1,6 +1,7 @@
 // surface_preintegrated.glsl: Penner's pre-integrated skin diffuse, per channel.
 //
-// Provides: vec3 skin_diffuse(SkinSurface s, SkinLight l) = D(N.L, curvature) * radiance * shadow.
+// Provides: vec3 skin_diffuse(SkinSurface s, SkinLight l) = D(N.L, curvature) * radiance *
+//           diffuse_shadow (the shadow after Penner's penumbra scattering where it applies).
 // D comes from a per-channel (RGB) LUT that covers both the lit and the shadowed side of the
 // terminator (N.L in [-1, 1]), so light wraps past N.L = 0 by the profile's scattering.
 // Inputs: linear radiance; curvature in 1/mm (screen-space derivatives or per-vertex mesh
@@ -11,5 +12,5 @@
 #include "common_preintegrated_lut.glsl"
 
 vec3 skin_diffuse(SkinSurface s, SkinLight l) {
-    return preintegrated_lookup(dot(s.normal, l.direction), s.curvature) * l.radiance * l.shadow;
+    return preintegrated_lookup(dot(s.normal, l.direction), s.curvature) * l.radiance * l.diffuse_shadow;
 }

@@ -12,6 +12,7 @@ from dermis.render.codes import TEXTURE_UNITS
 from dermis.render.frame import bind_gbuffer
 from dermis.render.passes.gbuffer import material_uniforms
 from dermis.render.passes.shadow import light_uniforms
+from dermis.render.soft_shadows import light_shadow_uniforms, penumbra_enabled, penumbra_uniforms
 from dermis.render.tables import CONSTANT_CURVATURE_MAX, lut_texture, transmittance_texture
 
 #: Shading modes and the surface file each uses for skin_diffuse. The screen-space SSS modes light
@@ -38,10 +39,11 @@ def run(renderer, frame) -> None:
 
     ctx = renderer.ctx
     options, settings, targets = frame.options, frame.scene.settings, frame.targets
+    penumbra = penumbra_enabled(frame.scene, options.mode)
     program = renderer.program(
         "fullscreen.vert",
         "lighting.frag",
-        {"TRANSLUCENCY": int(options.translucency)},
+        {"TRANSLUCENCY": int(options.translucency), "PENUMBRA": int(penumbra)},
         {"SKIN_SURFACE": MODE_SURFACES[options.mode]},
     )
     targets["fb_lighting"].use()
@@ -65,6 +67,8 @@ def run(renderer, frame) -> None:
         program.set("u_transmittance_max", d_max)
         program.set("u_translucency_scale", settings.translucency_scale)
         program.set("u_translucency_shrink", CONSTANT_TRANSLUCENCY_SHRINK)
+    if penumbra:
+        penumbra_uniforms(renderer, program, options.profile, TEXTURE_UNITS["penumbra_lut"])
     shadow_unit = TEXTURE_UNITS["shadow_map"]
     program.set("u_shadow_map", shadow_unit)
     program.set("u_shadow_bias", CONSTANT_SHADOW_BIAS)
@@ -76,6 +80,7 @@ def run(renderer, frame) -> None:
             shadow.texture.use(location=shadow_unit)
             program.set("u_shadow_texel", shadow.texel)
             program.set("u_shadow_texel_size", shadow.texel_size)
+            light_shadow_uniforms(program, light, frame.centre, frame.radius)
             matrices, origin = shadow.matrices, shadow.origin
         else:
             matrices, origin = [np.eye(4)], np.asarray(light.position)

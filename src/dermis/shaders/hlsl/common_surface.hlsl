@@ -32,6 +32,7 @@ struct SkinLight {
     float3 direction;       // towards the light, unit
     float3 radiance;        // see header
     float shadow;           // visibility, 1 = lit
+    float3 diffuse_shadow;  // per-channel shadow of diffuse light (Penner's penumbra), else shadow
 };
 
 #endif

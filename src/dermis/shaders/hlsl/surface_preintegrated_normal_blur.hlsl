@@ -12,5 +12,5 @@ float3 skin_diffuse(SkinSurface s, SkinLight l) {
     float3 d = float3(preintegrated_lookup(dot(n_r, l.direction), s.curvature).r,
                       preintegrated_lookup(dot(n_g, l.direction), s.curvature).g,
                       preintegrated_lookup(dot(n_b, l.direction), s.curvature).b);
-    return d * l.radiance * l.shadow;
+    return d * l.radiance * l.diffuse_shadow;
 }

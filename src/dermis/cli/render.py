@@ -79,6 +79,13 @@ def _scene_options(function):
             help="Light transmitted through thin parts (shadow-casting lights).",
         ),
         click.option(
+            "--penumbra",
+            type=click.Choice(["on", "off"]),
+            default=None,
+            help="Penner's penumbra: shadow edges on skin scattered by the profile, in the pre-integrated "
+            "modes [default: the scene's render.penumbra, on].",
+        ),
+        click.option(
             "--probe",
             type=click.Choice(PROBE_MODES),
             default="none",
@@ -151,6 +158,8 @@ def _prepare(scene, options, default_size: str):
         options["light_scale"],
         options["material"],
     )
+    if options["penumbra"] is not None:
+        loaded = loaded.with_settings(penumbra=options["penumbra"] == "on")
     return loaded, {
         "translucency": options["translucency"] == "on",
         "probe": options["probe"],

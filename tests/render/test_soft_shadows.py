@@ -202,3 +202,31 @@ def test_cli_penumbra_flag_switches_the_scene_setting(renderer, tmp_path, capsys
         expected = render_scene(load_scene("face").with_settings(penumbra=penumbra), mode="preintegrated", size=40)
         np.testing.assert_array_equal(frames[flag], expected.linear)
     assert np.abs(frames["on"] - frames["off"]).max() > 1e-3
+
+
+@pytest.mark.parametrize(
+    ("light", "message"),
+    [
+        ({"type": "directional", "radius": 5.0}, "angular_diameter"),
+        ({"type": "spot", "angular_diameter": 1.0}, "radius"),
+        ({"type": "point", "radius": -1.0}, "radius"),
+        ({"type": "directional", "angular_diameter": 95.0}, "below 90"),
+        ({"type": "spot", "radius": True}, "radius"),
+    ],
+)
+def test_light_sizes_are_checked(light, message):
+    from dermis.errors import DermisError
+
+    with pytest.raises(DermisError, match=message):
+        scene_from_dict({"lights": [light], "objects": [{"mesh": "sphere"}]}, "sizes")
+
+
+def test_light_size_defaults_are_physical():
+    scene = scene_from_dict(
+        {"lights": [{"type": "directional"}, {"type": "spot"}], "objects": [{"mesh": "sphere"}]}, "defaults"
+    )
+    sun, lamp = scene.lights
+    # The sun subtends 0.53 degrees: 2 tan(0.265 deg) = 9.25e-3 mm of penumbra per mm behind the occluder.
+    assert sun.size == pytest.approx(9.25e-3, rel=1e-3)
+    assert lamp.size == 20.0
+    assert scene.settings.penumbra is True

@@ -43,10 +43,11 @@ with :mod:`tomllib`) looks like::
     exposure = 0.0                  # EV
     background = [0.0, 0.0, 0.0]    # linear radiance
     curvature = "vertex"            # or "derivatives"
-    sss_taps = 17                   # 11, 17 or 25
-    sss_kernel = "profile"          # "profile" (the chosen profile's 1-D marginal) or "jimenez2015"
+    sss_taps = 25                   # 11, 17 or 25 (ssss mode)
+    sss_kernel = "profile"          # "profile": weights from the surface (3-D distances, the profile's
+                                    # 1-D marginal); "jimenez2015": SeparableSSS.h's kernel and lerp
     sss_width = 1.0                 # kernel offset scale, 1 = the profile's own mm
-    follow_surface = 1.0            # 1/mm
+    follow_surface = 1.0            # jimenez2015 only: times SeparableSSS.h's own strength
     translucency_scale = 1.0
     shadow_map_size = 1024
     penumbra = true                 # Penner's penumbra scattering of shadow edges on skin
@@ -152,7 +153,7 @@ class RenderSettings:
     exposure: float = 0.0
     background: tuple = (0.0, 0.0, 0.0)
     curvature: str = "vertex"
-    sss_taps: int = 17
+    sss_taps: int = 25
     sss_kernel: str = "profile"
     sss_width: float = 1.0
     follow_surface: float = 1.0

@@ -29,6 +29,8 @@ CONSTANT_CURVATURE_MAX = 0.5
 #: Texels of the transmittance table T(d) (at most WebGL 2's guaranteed texture width; fine enough for
 #: linear interpolation between texel centres to follow d'Eon's narrowest Gaussians).
 CONSTANT_TRANSMITTANCE_TEXELS = 2048
+#: Share of the disk density inside the radius whose pixels the disk pass counts for its samples.
+CONSTANT_DISK_FOOTPRINT_ENERGY = 0.9
 #: Texels of each screen-space SSS table.
 CONSTANT_SSS_TABLE_TEXELS = 512
 
@@ -99,15 +101,16 @@ class SSSTables:
         C_c(x_i) at the same x_i = r_i, in [0, 1].
     inverse_cdf : ndarray, shape (texels,)
         Radius (mm) at which the disk density's CDF reaches (j + 0.5) / texels.
-    median_radius : float
-        The disk density's median radius, mm.
+    footprint_radius : float
+        Radius (mm) of the disk holding :data:`CONSTANT_DISK_FOOTPRINT_ENERGY` of the disk
+        density: the disk pass takes one sample per pixel of it, up to its budget.
     """
 
     radius_max: float
     profile: np.ndarray
     line_cdf: np.ndarray
     inverse_cdf: np.ndarray
-    median_radius: float
+    footprint_radius: float
 
 
 def sss_tables(profile_: Profile, texels: int = CONSTANT_SSS_TABLE_TEXELS) -> SSSTables:
@@ -138,13 +141,13 @@ def sss_tables(profile_: Profile, texels: int = CONSTANT_SSS_TABLE_TEXELS) -> SS
     mixture = profile_.cdf(dense).mean(axis=1)
     mixture = mixture / mixture[-1]
     inverse = np.interp(u, mixture, dense)
-    median = float(np.interp(0.5, mixture, dense))
+    footprint = float(np.interp(CONSTANT_DISK_FOOTPRINT_ENERGY, mixture, dense))
     return SSSTables(
         radius_max=float(radius_max),
         profile=profile_table.astype(np.float32),
         line_cdf=line_cdf.astype(np.float32),
         inverse_cdf=inverse.astype(np.float32),
-        median_radius=median,
+        footprint_radius=footprint,
     )
 
 

@@ -9,9 +9,9 @@
 // every channel's weight stays bounded; dermis.render.tables.sss_tables), azimuths
 // phi_i = i * golden angle + a per-pixel rotation (interleaved gradient noise, Jimenez 2014), so
 // the pattern is a sunflower spiral (Vogel 1979) turned differently at every pixel: banding
-// becomes fine noise. N grows with the footprint: N = clamp(ceil(pi (r_med / pixel)^2), 4,
-// u_max_samples), one tap per pixel of the disk holding half the light, with r_med the density's
-// median radius; a pixel whose r_max covers under half a pixel keeps its own light.
+// becomes fine noise. N grows with the footprint: N = clamp(ceil(pi (r_90 / pixel)^2), 4,
+// u_max_samples), one tap per pixel of the disk holding 90 % of the density (radius r_90); a
+// pixel whose r_max covers under half a pixel keeps its own light.
 // Weights: each tap's view-space position P_i is rebuilt from linear depth
 // (common_screen_space.glsl) and weighted, per channel, by the profile at the 3-D distance to
 // the centre over the density it was drawn with, times the surface area it stands for:
@@ -43,7 +43,7 @@ uniform sampler2D u_profile_table;    // R_c(r) / A_c, 1/mm^2
 uniform sampler2D u_inverse_cdf;      // r (mm) at CDF (j + 0.5) / n
 uniform mat3 u_view_rotation;         // world -> view rotation, for the normals
 uniform float u_radius_max;           // r_max, mm (times u_sss_width)
-uniform float u_median_radius;        // r_med, mm (times u_sss_width)
+uniform float u_footprint_radius;     // r_90, mm (times u_sss_width)
 uniform float u_sss_width;            // scale of every radius, 1 = the profile's own mm
 uniform int u_max_samples;
 
@@ -71,8 +71,9 @@ void main() {
         return;
     }
     vec3 pc = view_position(v_uv, depth);
-    float footprint = u_median_radius / pixel_mm;
-    int samples = int(clamp(ceil(3.14159265358979 * footprint * footprint), float(SSSS_MIN_SAMPLES), float(u_max_samples)));
+    float footprint = u_footprint_radius / pixel_mm;
+    int samples = int(clamp(ceil(3.14159265358979 * footprint * footprint), float(SSSS_MIN_SAMPLES),
+                            float(u_max_samples)));
     float rotation = 6.283185307179586 * interleaved_gradient_noise(gl_FragCoord.xy);
     vec2 to_uv = uv_per_mm(depth);
     vec3 sum = vec3(0.0);
@@ -81,10 +82,12 @@ void main() {
         float r = texture(u_inverse_cdf, vec2((float(i) + 0.5) / float(samples), 0.5)).r * u_sss_width;
         float phi = float(i) * SSSS_GOLDEN_ANGLE + rotation;
         vec2 uv = v_uv + r * vec2(cos(phi), sin(phi)) * to_uv;
-        if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || !is_skin(uv)) {
+        float z;
+        vec3 tap_color;
+        if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0)))
+            || !surface_tap(u_color, uv, u_radius_max, z, tap_color)) {
             continue;
         }
-        float z = linear_depth(uv);
         vec3 p = view_position(uv, z);
         float d = length(p - pc);
         if (d > u_radius_max) {
@@ -95,7 +98,7 @@ void main() {
         vec3 density = profile_at(r);
         float pdf = (density.r + density.g + density.b) / 3.0;
         vec3 w = profile_at(d) / max(pdf, 1e-30) * (z / depth) * (z / depth) / cosine;
-        sum += w * texture(u_color, uv).rgb;
+        sum += w * tap_color;
         total += w;
     }
     o_color = vec4(all(greaterThan(total, vec3(0.0))) ? sum / total : centre.rgb, centre.a);

@@ -50,6 +50,10 @@
 #endif
 
 #define SSSS_MAX_TAPS 25
+#define SSSS_MAX_SIDE 12
+#ifndef SSSS_MIRROR
+#define SSSS_MIRROR 0
+#endif
 // Largest surface stretch the tap step is divided by (a view angle of about 84 degrees).
 #define SSSS_MAX_STRETCH 10.0
 
@@ -113,37 +117,72 @@ void main() {
     vec2 step_uv = u_direction * uv_per_mm(depth) * (u_sss_width / stretch);
 
     int half_taps = u_kernel_taps / 2;
-    vec3 sum = vec3(0.0);
-    vec3 total = vec3(0.0);
-    for (int side = -1; side <= 1; side += 2) {
+    vec3 centre_weight = vec3(0.0);
+    vec3 weights[2 * SSSS_MAX_SIDE];
+    vec3 colors[2 * SSSS_MAX_SIDE];
+    int count[2];
+    for (int side = 0; side < 2; ++side) {
+        float sign = side == 0 ? -1.0 : 1.0;
         vec3 previous = pc;          // tap k - 1 (the centre first)
         vec3 previous_color = centre.rgb;
         float open_distance = 0.0;   // d_a of tap k - 1's piece
         float open_length = 0.0;     // its length up to tap k - 1
+        int closed = 0;
         for (int k = 1; k <= half_taps; ++k) {
-            vec2 uv = v_uv + float(side) * u_kernel[half_taps + k].a * step_uv;
-            if (!on_screen(uv) || !is_skin(uv)) {
+            vec2 uv = v_uv + sign * u_kernel[half_taps + k].a * step_uv;
+            float z;
+            vec3 tap_color;
+            if (!on_screen(uv) || !surface_tap(u_color, uv, u_radius_max, z, tap_color)) {
                 break;
             }
-            vec3 p = view_position(uv, linear_depth(uv));
+            vec3 p = view_position(uv, z);
             float segment = length(p - previous);
             if (segment > u_radius_max) {
                 break;
             }
             float middle = length(0.5 * (p + previous) - pc);
             vec3 w = cell_weight(open_distance, middle, open_length + 0.5 * segment);
-            sum += w * previous_color;
-            total += w;
+            if (k == 1) {
+                centre_weight += w;
+            } else {
+                weights[side * SSSS_MAX_SIDE + closed] = w;
+                colors[side * SSSS_MAX_SIDE + closed] = previous_color;
+                closed += 1;
+            }
             open_distance = middle;
             open_length = 0.5 * segment;
             previous = p;
-            previous_color = texture(u_color, uv).rgb;
+            previous_color = tap_color;
         }
-        vec3 w = cell_weight(open_distance, length(previous - pc), open_length);
-        sum += w * previous_color;
-        total += w;
+        if (open_length > 0.0) {
+            weights[side * SSSS_MAX_SIDE + closed] = cell_weight(open_distance, length(previous - pc), open_length);
+            colors[side * SSSS_MAX_SIDE + closed] = previous_color;
+            closed += 1;
+        }
+        count[side] = closed;
     }
-    o_color = vec4(all(greaterThan(total, vec3(0.0))) ? sum / total : centre.rgb, centre.a);
+    // Where one side's walk stopped before the other's, its missing taps take the other side's
+    // taps mirrored through the centre, extrapolated linearly (2 C_centre - C_mirror, at least 0):
+    // a smooth light field keeps its even (curvature) part, and a silhouette adds no odd part.
+    vec3 sum = centre_weight * centre.rgb;
+    vec3 total = centre_weight;
+    for (int k = 0; k < SSSS_MAX_SIDE; ++k) {
+        for (int side = 0; side < 2; ++side) {
+            int own = side * SSSS_MAX_SIDE + k;
+            int mirror = (1 - side) * SSSS_MAX_SIDE + k;
+            if (k < count[side]) {
+                sum += weights[own] * colors[own];
+                total += weights[own];
+            } else if (SSSS_MIRROR != 0 && k < count[1 - side]) {
+                sum += weights[mirror] * max(2.0 * centre.rgb - colors[mirror], vec3(0.0));
+                total += weights[mirror];
+            }
+        }
+    }
+    // Kernel mass cut off on both sides (the profile's 1-D marginal holds 1 per side) stays at
+    // the centre.
+    vec3 missing = max(vec3(2.0) - total, vec3(0.0));
+    o_color = vec4((sum + missing * centre.rgb) / (total + missing), centre.a);
 }
 #else
 void main() {

@@ -157,7 +157,7 @@ def disk(renderer, targets, view: ScreenView, profile_, sss_width: float, max_sa
         program.set(f"u_{name}", TEXTURE_UNITS[name])
     program.set("u_view_rotation", np.ascontiguousarray(view.view_rotation.T, dtype=np.float32).tobytes())
     program.set("u_radius_max", tables.radius_max * sss_width)
-    program.set("u_median_radius", tables.median_radius * sss_width)
+    program.set("u_footprint_radius", tables.footprint_radius * sss_width)
     program.set("u_sss_width", float(sss_width))
     program.set("u_max_samples", int(max_samples))
     framebuffer = targets["fb_blurred"]

@@ -19,18 +19,25 @@
 //       w_k = length_k (C(d_b) - C(d_a)) / (d_b - d_a),   C(x) = Int_0^x K / Int_0^r_max K,
 //   read from u_line_cdf (dermis.render.tables.sss_tables; texel centres at
 //   x = r_max ((i + 0.5) / n)^2, read at u = sqrt(x / r_max)). The result is
-//   sum_k w_k C_k / sum_k w_k per channel. On a flat surface facing the camera these weights are
-//   exactly dermis.bake.kernel.kernel_from_profile's cell integrals; on a slope or a curve the
+//   (sum_k w_k C_k + m C_centre) / (sum_k w_k + m) per channel, m the missing mass below. On a
+//   flat surface facing the camera these weights are exactly
+//   dermis.bake.kernel.kernel_from_profile's cell integrals; on a slope or a curve the
 //   path is longer than its screen projection (the 1 / cos of the view angle) and the distances
 //   are the true 3-D ones, so light keeps scattering where the surface turns away from the
 //   camera. The step is divided by the surface's stretch at the centre (3-D length per mm of
 //   screen, from the neighbouring pixels, clamped to [1, SSSS_MAX_STRETCH]) so that taps land
 //   about their offset apart on the surface.
+//   Taps between texel centres read depth and colour from the texels around them that lie on the
+//   same surface (common_screen_space.glsl's surface_tap).
 //   Silhouette guard: the walk stops at the first tap off skin, off screen, or more than r_max
 //   from the previous tap in 3-D (a depth jump no continuous surface inside the profile's reach
-//   makes); nothing beyond r_max of the centre contributes (C is constant there).
+//   makes); nothing beyond r_max of the centre contributes (C is constant there). The kernel mass
+//   the walk did not reach, 2 - sum_k w_k (C holds 1 per side), keeps the centre's light, so
+//   light is neither lost nor pulled in from one side only at a silhouette.
 //   Defaults, the same for every scene: r_max = the radius holding 99 % of the widest channel's
-//   reflectance (5.5 mm for d'Eon 2007), 17 taps, u_sss_width = 1 (the profile's own mm).
+//   reflectance (5.5 mm for d'Eon 2007), 25 taps (sss_taps), u_sss_width = 1 (the profile's own
+//   mm). On the built-in 5 mm sphere they bring the error to 0.48 of Lambert's
+//   (dermis.render.accuracy).
 //
 // SSSS_SURFACE_WEIGHTS 0 (sss_kernel = "jimenez2015", and the default of this file): the
 //   reference pass, SSSSBlurPS of Jimenez et al. (2012, SeparableSSS.h): weights u_kernel[i].rgb
@@ -50,10 +57,6 @@
 #endif
 
 #define SSSS_MAX_TAPS 25
-#define SSSS_MAX_SIDE 12
-#ifndef SSSS_MIRROR
-#define SSSS_MIRROR 0
-#endif
 // Largest surface stretch the tap step is divided by (a view angle of about 84 degrees).
 #define SSSS_MAX_STRETCH 10.0
 
@@ -117,19 +120,15 @@ void main() {
     vec2 step_uv = u_direction * uv_per_mm(depth) * (u_sss_width / stretch);
 
     int half_taps = u_kernel_taps / 2;
-    vec3 centre_weight = vec3(0.0);
-    vec3 weights[2 * SSSS_MAX_SIDE];
-    vec3 colors[2 * SSSS_MAX_SIDE];
-    int count[2];
-    for (int side = 0; side < 2; ++side) {
-        float sign = side == 0 ? -1.0 : 1.0;
+    vec3 sum = vec3(0.0);
+    vec3 total = vec3(0.0);
+    for (int side = -1; side <= 1; side += 2) {
         vec3 previous = pc;          // tap k - 1 (the centre first)
         vec3 previous_color = centre.rgb;
         float open_distance = 0.0;   // d_a of tap k - 1's piece
         float open_length = 0.0;     // its length up to tap k - 1
-        int closed = 0;
         for (int k = 1; k <= half_taps; ++k) {
-            vec2 uv = v_uv + sign * u_kernel[half_taps + k].a * step_uv;
+            vec2 uv = v_uv + float(side) * u_kernel[half_taps + k].a * step_uv;
             float z;
             vec3 tap_color;
             if (!on_screen(uv) || !surface_tap(u_color, uv, u_radius_max, z, tap_color)) {
@@ -142,45 +141,19 @@ void main() {
             }
             float middle = length(0.5 * (p + previous) - pc);
             vec3 w = cell_weight(open_distance, middle, open_length + 0.5 * segment);
-            if (k == 1) {
-                centre_weight += w;
-            } else {
-                weights[side * SSSS_MAX_SIDE + closed] = w;
-                colors[side * SSSS_MAX_SIDE + closed] = previous_color;
-                closed += 1;
-            }
+            sum += w * previous_color;
+            total += w;
             open_distance = middle;
             open_length = 0.5 * segment;
             previous = p;
             previous_color = tap_color;
         }
-        if (open_length > 0.0) {
-            weights[side * SSSS_MAX_SIDE + closed] = cell_weight(open_distance, length(previous - pc), open_length);
-            colors[side * SSSS_MAX_SIDE + closed] = previous_color;
-            closed += 1;
-        }
-        count[side] = closed;
+        vec3 w = cell_weight(open_distance, length(previous - pc), open_length);
+        sum += w * previous_color;
+        total += w;
     }
-    // Where one side's walk stopped before the other's, its missing taps take the other side's
-    // taps mirrored through the centre, extrapolated linearly (2 C_centre - C_mirror, at least 0):
-    // a smooth light field keeps its even (curvature) part, and a silhouette adds no odd part.
-    vec3 sum = centre_weight * centre.rgb;
-    vec3 total = centre_weight;
-    for (int k = 0; k < SSSS_MAX_SIDE; ++k) {
-        for (int side = 0; side < 2; ++side) {
-            int own = side * SSSS_MAX_SIDE + k;
-            int mirror = (1 - side) * SSSS_MAX_SIDE + k;
-            if (k < count[side]) {
-                sum += weights[own] * colors[own];
-                total += weights[own];
-            } else if (SSSS_MIRROR != 0 && k < count[1 - side]) {
-                sum += weights[mirror] * max(2.0 * centre.rgb - colors[mirror], vec3(0.0));
-                total += weights[mirror];
-            }
-        }
-    }
-    // Kernel mass cut off on both sides (the profile's 1-D marginal holds 1 per side) stays at
-    // the centre.
+    // Kernel mass cut off by the silhouette guard or the screen's edge (the marginal holds 1 per
+    // side) keeps the centre's light.
     vec3 missing = max(vec3(2.0) - total, vec3(0.0));
     o_color = vec4((sum + missing * centre.rgb) / (total + missing), centre.a);
 }

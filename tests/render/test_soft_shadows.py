@@ -168,7 +168,7 @@ def test_face_shadow_edges_are_red_with_the_penumbra_and_grey_without(renderer):
     def frame(shadows, penumbra):
         scene = dataclasses.replace(face, lights=(dataclasses.replace(key, shadows=shadows),))
         return render(
-            renderer, scene.with_settings(penumbra=penumbra), "preintegrated", False, "none", 128, deon, aovs=True
+            renderer, scene.with_settings(penumbra=penumbra), "preintegrated", False, "none", 160, deon, aovs=True
         ).aovs["diffuse"]
 
     scattered, grey, free = frame(True, True), frame(True, False), frame(False, False)
@@ -181,9 +181,12 @@ def test_face_shadow_edges_are_red_with_the_penumbra_and_grey_without(renderer):
     def red_over_green(image, where):
         return float(np.mean(image[where][:, 0] / image[where][:, 1]))
 
-    lit_ratio = red_over_green(grey, lit)
-    assert red_over_green(grey, band) == pytest.approx(lit_ratio, rel=0.03), "grey shadow edges without it"
-    assert red_over_green(scattered, band) > 1.25 * red_over_green(grey, band), "red shadow edges with it"
+    # Without the penumbra the shadow only darkens: the same hue as the unshadowed light there (whose
+    # red/green is that of the lit skin, give or take the pre-integrated LUT's own reddening).
+    grey_ratio = red_over_green(grey, band)
+    assert grey_ratio == pytest.approx(red_over_green(free, band), rel=1e-4), "grey shadow edges without it"
+    assert grey_ratio == pytest.approx(red_over_green(grey, lit), rel=0.05)
+    assert red_over_green(scattered, band) > 1.25 * grey_ratio, "red shadow edges with it"
 
 
 def test_cli_penumbra_flag_switches_the_scene_setting(renderer, tmp_path, capsys):

@@ -34,6 +34,9 @@ CONSTANT_PENUMBRA_SHARPENING = CONSTANT_FACEWORKS_SHARPENING
 #: filter is then at least 10 mm wide, where the LUT's value at its border, the part of the kernel
 #: it cannot place, is below 0.3 % for d'Eon & Luebke's skin.
 CONSTANT_PENUMBRA_MIN_WIDTH = 1.0
+#: Widest penumbra on the skin that is scattered, mm; the correction fades out from half of it. For
+#: d'Eon & Luebke's skin the LUT's largest correction (red) is 3.4 % at 8 mm and 1.1 % at 16 mm.
+CONSTANT_PENUMBRA_MAX_WIDTH = 16.0
 #: 1/mm at the LUT's last row: 1 / (s x the narrowest penumbra).
 CONSTANT_PENUMBRA_MAX_INVERSE_WIDTH = 1.0 / (CONSTANT_PENUMBRA_SHARPENING * CONSTANT_PENUMBRA_MIN_WIDTH)
 #: LUT texels: along p (the sharpened ramp spans 1/s of it: 25 texels) and along 1/w.
@@ -87,10 +90,33 @@ def penumbra_texture(renderer, profile_):
     return renderer.cached(("penumbra", profile_key(profile_)), build)
 
 
+#: Fraction of the profile's line-integrated kernel left beyond the reach (both sides together).
+CONSTANT_PENUMBRA_REACH_TAIL = 0.01
+
+
+def penumbra_reach(profile_) -> float:
+    """The distance (mm) beyond which less than 1 % of the profile's line integral K lies (both
+    sides, the widest channel): how far from a shadow edge scattering is followed."""
+    # Midpoint rule on 0..64 mm (K is even; Burley's K has a log singularity at 0, never sampled).
+    step = 64.0 / 16384
+    centres = (np.arange(16384) + 0.5) * step
+    kernel = np.asarray(profile_.line_integrated(centres), dtype=np.float64)  # (n, 3)
+    ends = np.arange(1, 16385) * step
+    cumulative = np.cumsum(kernel * step, axis=0)
+    tail = 1.0 - cumulative / cumulative[-1]
+    return float(max(np.interp(CONSTANT_PENUMBRA_REACH_TAIL, tail[::-1, c], ends[::-1]) for c in range(3)))
+
+
 def penumbra_uniforms(renderer, program, profile_, unit: int) -> None:
     """Bind the penumbra LUT to texture ``unit`` and set its uniforms (lighting.frag, PENUMBRA 1)."""
+    from dermis.render.frame import profile_key
+
     penumbra_texture(renderer, profile_).use(location=unit)
     program.set("u_penumbra_lut", unit)
     program.set("u_penumbra_max_inverse_width", CONSTANT_PENUMBRA_MAX_INVERSE_WIDTH)
     program.set("u_penumbra_sharpening", CONSTANT_PENUMBRA_SHARPENING)
     program.set("u_penumbra_min_width", CONSTANT_PENUMBRA_MIN_WIDTH)
+    program.set(
+        "u_penumbra_reach", renderer.cached(("penumbra reach", profile_key(profile_)), lambda: penumbra_reach(profile_))
+    )
+    program.set("u_penumbra_max_width", CONSTANT_PENUMBRA_MAX_WIDTH)

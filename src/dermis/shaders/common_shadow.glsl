@@ -34,16 +34,21 @@
 //
 // Penner's penumbra (PENUMBRA 1; Penner & Borshukov 2011, as NVIDIA FaceWorks applies it, Reed
 // 2014): the scattered shadow S(p, 1/w) of dermis.bake.penumbra.bake_penumbra (u_penumbra_lut,
-// u = p, v = (1/w) / u_penumbra_max_inverse_width), baked with sharpening s: S models a smoothstep
-// penumbra of width W = max(w on the skin, u_penumbra_min_width) (w on the skin = w / cos of the
-// incidence angle) at the middle of a filter s W wide, convolved with the profile's line
-// integral. The position x across the edge comes from the visibility V inside the physical
-// penumbra (the inverse smoothstep of V: the LUT's penumbra then matches V exactly) and, beyond
-// it, from a second filter s W wide whose taps project uniformly onto every line through the
-// centre (Archimedes' hat-box theorem: taps uniform on a hemisphere, seen from above), so that its
-// filtered value is linear in x. The result is V plus the LUT's scattering, S(p) - P'(p) at
-// p = 1/2 + x / (s W), less the straight line through its values at p = 0 and 1, which the LUT
-// takes for edges at the filter's border: where the wide filter sees no edge, the shadow is V.
+// u = p, v = (1/w) / u_penumbra_max_inverse_width), baked with sharpening s, is a smoothstep
+// penumbra of width w / s at the middle of a filter w wide, convolved with the profile's line
+// integral. Here w = s W, W = max(penumbra width on the skin, u_penumbra_min_width) (the width on
+// the skin is the soft shadow's divided by the cosine of the incidence angle), so the LUT's
+// penumbra is the physical one, and p = 1/2 + x / (s W) places the point x mm across the edge.
+// x comes from the visibility V inside the penumbra (the inverse smoothstep of V: the LUT's
+// penumbra then equals V) and, beyond it, from a second filter W + 2 u_penumbra_reach wide (24
+// taps whose projections on every line through the centre are uniform, Archimedes' hat-box
+// theorem: points uniform on a hemisphere seen from above, so its value is linear in x); an
+// estimate on the wrong side of the penumbra (cavities, small occluders) is reflected back about
+// the penumbra's border, so the more that filter disagrees with V, the less light it scatters.
+// The result is V plus the LUT's scattering S(p) - P'(p) (P' the sharpened ramp), less the
+// straight line through its values at the wide filter's borders: where that filter sees no edge,
+// the shadow is V. The correction fades out as W grows from u_penumbra_max_width / 2 to
+// u_penumbra_max_width.
 
 #ifndef DERMIS_COMMON_SHADOW
 #define DERMIS_COMMON_SHADOW
@@ -132,7 +137,7 @@ float shadow_footprint(vec3 p) {
 
 #define SHADOW_BLOCKER_TAPS 16
 #define SHADOW_PCF_TAPS 24
-#define SHADOW_PENUMBRA_TAPS 16
+#define SHADOW_PENUMBRA_TAPS 24
 // Golden angle, radians: successive taps turn by it (Vogel 1979).
 #define SHADOW_GOLDEN_ANGLE 2.39996323
 
@@ -278,6 +283,8 @@ uniform sampler2D u_penumbra_lut;            // S(p, 1/w), RGB, linear filtering
 uniform float u_penumbra_max_inverse_width;  // 1/mm at v = 1
 uniform float u_penumbra_sharpening;         // s of the bake
 uniform float u_penumbra_min_width;          // mm, narrowest penumbra the LUT models
+uniform float u_penumbra_reach;              // mm, beyond which the profile scatters under 1 %
+uniform float u_penumbra_max_width;          // mm, widest penumbra that is scattered (fading from half of it)
 
 float penumbra_ramp(float p) {
     float x = clamp((p - 0.5) * u_penumbra_sharpening + 0.5, 0.0, 1.0);
@@ -295,7 +302,14 @@ vec3 shadow_penumbra_scattered(vec3 p, vec3 n, vec3 l, float bias, float curvatu
         return vec3(soft.x);
     }
     float width = max(soft.y / r.n_dot_l, u_penumbra_min_width);   // on the skin, mm
-    float filter_width = u_penumbra_sharpening * width;
+    // Scattering fades out over penumbrae wider than the profile's reach (and where a grazing light
+    // stretches them): the LUT's correction there is a few percent at most.
+    float reach = 1.0 - smoothstep(0.5 * u_penumbra_max_width, u_penumbra_max_width, width);
+    if (reach == 0.0) {
+        return vec3(soft.x);
+    }
+    float lut_width = u_penumbra_sharpening * width;        // the LUT's filter: its p = 1/2 + x / lut_width
+    float filter_width = width + 2.0 * u_penumbra_reach;    // the wide filter that finds x, on the skin
     float x;
     if (soft.x > 0.0 && soft.x < 1.0) {
         x = -width * sin(asin(1.0 - 2.0 * soft.x) / 3.0);   // inverse smoothstep of V, times W
@@ -307,15 +321,21 @@ vec3 shadow_penumbra_scattered(vec3 p, vec3 n, vec3 l, float bias, float curvatu
             vec2 offset = sqrt(1.0 - height * height) * vec2(cos(angle), sin(angle));
             lit += shadow_tap_lit(shadow_tap_point(r, 0.5 * filter_width * r.n_dot_l * offset));
         }
+        // A straight edge puts x beyond the penumbra, on V's side of it; an estimate on the other
+        // side (cavities, small occluders) is reflected about the penumbra's border, so the more
+        // the wide filter disagrees with V, the less light it scatters.
         x = filter_width * (lit / float(SHADOW_PENUMBRA_TAPS) - 0.5);
-        x = soft.x >= 1.0 ? max(x, 0.5 * width) : min(x, -0.5 * width);
+        x = soft.x >= 1.0 ? 0.5 * width + abs(x - 0.5 * width) : -0.5 * width - abs(x + 0.5 * width);
     }
-    float u = clamp(0.5 + x / filter_width, 0.0, 1.0);
-    float v = 1.0 / (filter_width * u_penumbra_max_inverse_width);
-    vec3 at_shadow = penumbra_scattering(0.0, v);
-    vec3 at_light = penumbra_scattering(1.0, v);
-    vec3 scattering = penumbra_scattering(u, v) - mix(at_shadow, at_light, u);
-    return clamp(vec3(soft.x) + scattering, 0.0, 1.0);
+    float u = clamp(0.5 + x / lut_width, 0.0, 1.0);
+    float v = 1.0 / (lut_width * u_penumbra_max_inverse_width);
+    // The wide filter's borders in the LUT: where the correction must vanish.
+    float u0 = clamp(0.5 - 0.5 * filter_width / lut_width, 0.0, 1.0);
+    float u1 = clamp(0.5 + 0.5 * filter_width / lut_width, 0.0, 1.0);
+    vec3 at_shadow = penumbra_scattering(u0, v);
+    vec3 at_light = penumbra_scattering(u1, v);
+    vec3 scattering = penumbra_scattering(u, v) - mix(at_shadow, at_light, clamp((u - u0) / (u1 - u0), 0.0, 1.0));
+    return clamp(vec3(soft.x) + reach * scattering, 0.0, 1.0);
 }
 #endif
 

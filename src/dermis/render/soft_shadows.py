@@ -9,7 +9,8 @@ The LUT is :func:`dermis.bake.penumbra.bake_penumbra` of the render's profile wi
 FaceWorks' sharpening s = 10 (Reed 2014): it models a smoothstep penumbra of width W in the middle
 of a filter s W wide. The shader takes W from the soft shadow (the penumbra's width on the skin),
 at least :data:`CONSTANT_PENUMBRA_MIN_WIDTH`, so the LUT's rows need 1/(s W) only up to
-1 / (s x 1 mm): :data:`CONSTANT_PENUMBRA_MAX_INVERSE_WIDTH`.
+1 / (s x 1 mm): :data:`CONSTANT_PENUMBRA_MAX_INVERSE_WIDTH`. How far from an edge a point lies is
+found by a second filter W + 2 :func:`penumbra_reach` wide, the profile's own reach.
 
 References
 ----------

@@ -56,38 +56,25 @@ def face_data_file(name: str = FACE_FILE):
 
 def _read_obj(text: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(positions (n, 3), uvs (n, 2), triangles (m, 3)) of an OBJ whose vertices each have one UV."""
-    positions, uvs, corners = [], [], []
+    points: list[list[float]] = []
+    uvs: list[list[float]] = []
+    corners: list[list[list[int]]] = []
     for line in text.splitlines():
         fields = line.split()
         if not fields:
             continue
         if fields[0] == "v":
-            positions.append([float(value) for value in fields[1:4]])
+            points.append([float(value) for value in fields[1:4]])
         elif fields[0] == "vt":
             uvs.append([float(value) for value in fields[1:3]])
         elif fields[0] == "f":
             corners.append([[int(index) for index in corner.split("/")[:2]] for corner in fields[1:]])
     triangles = np.asarray(corners, dtype=np.int64) - 1  # (m, 3, 2): vertex and UV indices
-    positions = np.asarray(positions, dtype=np.float64)
+    positions = np.asarray(points, dtype=np.float64)
     uv_table = np.asarray(uvs, dtype=np.float64)
     per_vertex = np.zeros((positions.shape[0], 2))
     per_vertex[triangles[..., 0].ravel()] = uv_table[triangles[..., 1].ravel()]
     return positions, per_vertex, triangles[..., 0]
-
-
-def _taubin(positions: np.ndarray, triangles: np.ndarray, iterations: int, lam: float, mu: float) -> np.ndarray:
-    """Taubin's lambda|mu smoothing with the umbrella (uniform neighbour) Laplacian."""
-    edges = np.concatenate([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]])
-    edges = np.unique(np.sort(edges, axis=1), axis=0)
-    count = np.bincount(edges.ravel(), minlength=positions.shape[0]).astype(np.float64)[:, None]
-    points = positions.copy()
-    for _ in range(iterations):
-        for factor in (lam, mu):
-            total = np.zeros_like(points)
-            np.add.at(total, edges[:, 0], points[edges[:, 1]])
-            np.add.at(total, edges[:, 1], points[edges[:, 0]])
-            points = points + factor * (total / count - points)
-    return points
 
 
 def loop_subdivide(points: np.ndarray, triangles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

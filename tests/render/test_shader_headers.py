@@ -10,7 +10,7 @@ import re
 
 import pytest
 
-from dermis.render.shader_source import hlsl_names, read_shader, shader_names
+from dermis.shaders.source import hlsl_names, read_shader, shader_names
 
 _SIGNATURE = re.compile(r"\b(void|float|float3|vec3|vec4|float4|int|bool)\s+(\w+)\s*\(([^()]*)\)")
 _FILES = [(name, "") for name in shader_names()] + [(name, "hlsl") for name in hlsl_names()]

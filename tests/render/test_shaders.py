@@ -9,13 +9,13 @@ import subprocess
 import pytest
 
 from dermis.errors import DermisError
-from dermis.render.material import (
+from dermis.render.pipeline import MODE_SURFACES
+from dermis.shaders.material import (
     MATERIAL_PARAMETERS,
     material_uniform_block,
     material_values,
 )
-from dermis.render.pipeline import MODE_SURFACES
-from dermis.render.shader_source import (
+from dermis.shaders.source import (
     assemble,
     assemble_hlsl,
     hlsl_names,

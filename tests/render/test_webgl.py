@@ -14,7 +14,7 @@ import shutil
 import pytest
 
 from dermis.render.pipeline import MODE_SURFACES
-from dermis.render.shader_source import assemble, shader_names
+from dermis.shaders.source import assemble, shader_names
 
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 

@@ -514,7 +514,7 @@ KIT_SHADER_DEFINES: dict[str, dict] = {}
 
 def _bake_shaders(kit: Kit):
     from dermis.io.atomic import atomic_write_text
-    from dermis.render.shader_source import assemble, assemble_hlsl
+    from dermis.shaders.source import assemble, assemble_hlsl
 
     folder = kit.folder / "shaders"
     (folder / "hlsl").mkdir(parents=True, exist_ok=True)

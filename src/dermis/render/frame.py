@@ -142,9 +142,9 @@ class timed:
 
 
 def bind_gbuffer(frame: Frame, program, names=("albedo", "normal", "position", "blurred")) -> None:
-    """Bind G-buffer targets to their units (:data:`dermis.render.codes.TEXTURE_UNITS`) and set
+    """Bind G-buffer targets to their units (:data:`dermis.shaders.codes.TEXTURE_UNITS`) and set
     the ``u_gbuffer_*`` samplers of ``program``."""
-    from dermis.render.codes import TEXTURE_UNITS
+    from dermis.shaders.codes import TEXTURE_UNITS
 
     for name in names:
         unit = TEXTURE_UNITS[f"gbuffer_{name}"]

@@ -16,8 +16,8 @@ from pathlib import Path
 import numpy as np
 
 from dermis.render.meshes import Mesh, load_mesh_file, plane_mesh, slab_mesh, sphere_mesh
-from dermis.render.shader_source import assemble
 from dermis.render.transforms import translation
+from dermis.shaders.source import assemble
 
 #: G-buffer targets, in attachment order (see gbuffer.frag).
 GBUFFER_TARGETS = ("albedo", "normal", "position", "blurred")

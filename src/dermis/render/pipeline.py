@@ -4,7 +4,7 @@
 ``run(renderer, frame)`` over one :class:`~dermis.render.frame.Frame` and timed with a
 GL_TIME_ELAPSED query (``RenderResult.timings``). GL resources live in
 :class:`~dermis.render.gpu.Renderer`; the numbers shaders and Python share in
-:mod:`dermis.render.codes`; the baked tables in :mod:`dermis.render.tables`.
+:mod:`dermis.shaders.codes`; the baked tables in :mod:`dermis.render.tables`.
 
 Modes: ``lambert``, ``ue4_preintegrated``, ``preintegrated``, ``preintegrated_normal_blur``
 (the pre-integrated LUT for every light), ``ssss`` (Lambert light scattered by the separable pass
@@ -23,7 +23,6 @@ import numpy as np
 from dermis.errors import DermisError
 from dermis.profiles import Profile
 from dermis.profiles import profile as resolve_profile
-from dermis.render.codes import MATERIAL_CLASSES, PROBE_MODES
 from dermis.render.frame import Camera, Frame, RenderOptions, timed
 from dermis.render.gpu import GBUFFER_TARGETS, Renderer
 from dermis.render.passes import PASSES
@@ -43,6 +42,7 @@ from dermis.render.tables import (
     CONSTANT_TRANSMITTANCE_TEXELS,
     transmittance_table,
 )
+from dermis.shaders.codes import MATERIAL_CLASSES, PROBE_MODES
 
 __all__ = [
     "CONSTANT_CURVATURE_MAX",

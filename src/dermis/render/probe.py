@@ -14,8 +14,8 @@ from functools import lru_cache
 import numpy as np
 
 from dermis.errors import DermisError
-from dermis.render.codes import TEXTURE_UNITS
 from dermis.render.frame import profile_key
+from dermis.shaders.codes import TEXTURE_UNITS
 
 #: Curvature texels of the skin ZH table.
 CONSTANT_ZH_TEXELS = 256

@@ -31,7 +31,7 @@ with :mod:`tomllib`) looks like::
     albedo = [0.8, 0.52, 0.42]      # linear; an emitter's radiance
     kind = "skin"                   # "skin" (SSS), "emitter" or "opaque" (Lambert, no SSS)
 
-    [material]                      # skin material, see dermis.render.material
+    [material]                      # skin material, see dermis.shaders.material
     roughness = 0.3
 
     [probe]                         # one SH light probe (order 2): the sum of what is given
@@ -192,7 +192,7 @@ class Scene:
 
     def with_material(self, **overrides) -> Scene:
         """A copy with some skin material parameters replaced (validated)."""
-        from dermis.render.material import material_values
+        from dermis.shaders.material import material_values
 
         return replace(self, material=material_values({**self.material, **overrides}))
 
@@ -384,7 +384,7 @@ def _probe(data: dict, where: str, folder: Path | None) -> Probe:
 
 def scene_from_dict(data: dict, name: str = "scene", folder: Path | None = None) -> Scene:
     """Build a :class:`Scene` from the parsed TOML tables (see the module docstring)."""
-    from dermis.render.material import material_values
+    from dermis.shaders.material import material_values
 
     if not isinstance(data, dict):
         raise DermisError(f"{name}: a scene must be a table")
@@ -410,8 +410,8 @@ def scene_from_dict(data: dict, name: str = "scene", folder: Path | None = None)
 
 def _framing_scene(path: Path) -> Scene:
     """A scene around a bare mesh file: camera on +z fitted to its bounds, one key light."""
-    from dermis.render.material import material_values
     from dermis.render.meshes import load_mesh_file
+    from dermis.shaders.material import material_values
 
     meshes = load_mesh_file(path)
     low = np.min([m.bounds[0] for m in meshes], axis=0)

@@ -159,8 +159,8 @@ def sphere_scene(radius_mm, light_dir=None, sh=None):
     dermis.render.scene.Scene
     """
     from dermis.reference.view import matching_camera, unit_light
-    from dermis.render.material import material_values
     from dermis.render.scene import Camera, Light, Probe, RenderSettings, Scene, SceneObject
+    from dermis.shaders.material import material_values
 
     camera = Camera(**matching_camera(radius_mm))
     lights = ()

@@ -53,7 +53,7 @@
 #ifndef DERMIS_COMMON_SHADOW
 #define DERMIS_COMMON_SHADOW
 
-// LIGHT_DIRECTIONAL, LIGHT_SPOT, LIGHT_POINT: u_light_type codes, generated from dermis.render.codes.
+// LIGHT_DIRECTIONAL, LIGHT_SPOT, LIGHT_POINT: u_light_type codes, generated from dermis.shaders.codes.
 #include RENDER_CODES
 
 uniform int u_light_type;

@@ -19,7 +19,7 @@
 #define DERMIS_COMMON_SURFACE
 
 // The skin material's uniforms (u_roughness, u_specular, u_subsurface_color, u_normal_blur, ...),
-// generated from dermis.render.material.MATERIAL_PARAMETERS by the Python loader.
+// generated from dermis.shaders.material.MATERIAL_PARAMETERS by the Python loader.
 #include MATERIAL_UNIFORMS
 
 const float PI = 3.14159265358979;

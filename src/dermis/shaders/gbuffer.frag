@@ -2,7 +2,7 @@
 //
 // Targets (all RGBA32F, linear):
 //   0 albedo.rgb (linear; emission radiance for emitters), a = material class (CLASS_BACKGROUND,
-//     CLASS_SKIN with SSS, CLASS_EMITTER, CLASS_OPAQUE without SSS: dermis.render.codes)
+//     CLASS_SKIN with SSS, CLASS_EMITTER, CLASS_OPAQUE without SSS: dermis.shaders.codes)
 //   1 detail normal xyz (world, unit), w = curvature (1/mm)
 //   2 world position xyz (mm), w = linear view depth (mm, along the camera axis)
 //   3 blurred (interpolated vertex) normal xyz, w unused

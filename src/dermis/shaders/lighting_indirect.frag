@@ -12,7 +12,7 @@
 // Band-2 SH of a small bright source rings below zero away from it (Ramamoorthi & Hanrahan's
 // approximation, about -4 % of the peak); the irradiance is clamped at 0 so that no pixel emits
 // negative light. PROBE_NONE: no probe. The codes (PROBE_*, CLASS_*) are generated from
-// dermis.render.codes (slot RENDER_CODES).
+// dermis.shaders.codes (slot RENDER_CODES).
 
 #ifndef PROBE_MODE
 #define PROBE_MODE 0

@@ -3,8 +3,8 @@ tone map (Narkowicz 2015) and sRGB encoding = the display frame (PNG) (``shaders
 
 from __future__ import annotations
 
-from dermis.render.codes import TEXTURE_UNITS
 from dermis.render.frame import bind_gbuffer
+from dermis.shaders.codes import TEXTURE_UNITS
 
 
 def run(renderer, frame) -> None:

@@ -5,12 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from dermis.render.codes import MATERIAL_CLASSES, TEXTURE_UNITS
 from dermis.render.transforms import gl_bytes
+from dermis.shaders.codes import MATERIAL_CLASSES, TEXTURE_UNITS
 
 
 def material_uniforms(program, material: dict) -> None:
-    """The skin material's uniforms (generated from :data:`dermis.render.material.MATERIAL_PARAMETERS`)."""
+    """The skin material's uniforms (generated from :data:`dermis.shaders.material.MATERIAL_PARAMETERS`)."""
     program.update({f"u_{name}": value[0] if len(value) == 1 else value for name, value in material.items()})
 
 

@@ -3,9 +3,9 @@
 
 from __future__ import annotations
 
-from dermis.render.codes import PROBE_MODES
 from dermis.render.frame import bind_gbuffer
 from dermis.render.tables import CONSTANT_CURVATURE_MAX
+from dermis.shaders.codes import PROBE_MODES
 
 
 def run(renderer, frame) -> None:

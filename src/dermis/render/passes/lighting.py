@@ -8,12 +8,12 @@ import math
 
 import numpy as np
 
-from dermis.render.codes import TEXTURE_UNITS
 from dermis.render.frame import bind_gbuffer
 from dermis.render.passes.gbuffer import material_uniforms
 from dermis.render.passes.shadow import light_uniforms
 from dermis.render.soft_shadows import light_shadow_uniforms, penumbra_enabled, penumbra_uniforms
 from dermis.render.tables import CONSTANT_CURVATURE_MAX, lut_texture, transmittance_texture
+from dermis.shaders.codes import TEXTURE_UNITS
 
 #: Shading modes and the surface file each uses for skin_diffuse. The screen-space SSS modes light
 #: with Lambert and scatter the result afterwards (Jimenez et al. 2015; Golubev 2018).

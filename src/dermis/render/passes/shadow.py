@@ -11,8 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dermis.render.codes import LIGHT_TYPES
 from dermis.render.transforms import CUBE_FACES, gl_bytes, look_at, orthographic, perspective
+from dermis.shaders.codes import LIGHT_TYPES
 
 #: Value a shadow map holds where nothing was drawn: no occluder, fully lit.
 CONSTANT_SHADOW_CLEAR = 1.0e30

@@ -26,8 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from dermis.errors import DermisError
-from dermis.render.codes import TEXTURE_UNITS
 from dermis.render.tables import sss_textures
+from dermis.shaders.codes import TEXTURE_UNITS
 
 #: Most disk samples per pixel (Golubev 2018's budgets are 20 / 40 / 80).
 CONSTANT_DISK_MAX_SAMPLES = 64

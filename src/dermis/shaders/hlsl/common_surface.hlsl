@@ -5,7 +5,7 @@
 // Conventions as in the GLSL library: linear colour before tone mapping, mm, curvature in 1/mm,
 // SkinLight.radiance scaled so a white Lambertian facing the light reflects it (pi folded in),
 // skin_diffuse returns light without albedo. Material parameters are globals of $Globals
-// (generated from dermis.render.material); textures are globals too, sampled with
+// (generated from dermis.shaders.material); textures are globals too, sampled with
 // DermisLinearClamp (bilinear, clamp to edge).
 
 #ifndef DERMIS_COMMON_SURFACE

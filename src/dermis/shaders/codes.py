@@ -2,8 +2,8 @@
 
 Material classes (the G-buffer's albedo.a), light types, probe modes and the texture unit each
 sampler is bound to live here. :func:`codes_block` writes them as ``#define`` lines; the shader
-loader (:mod:`dermis.render.shader_source`) fills the ``RENDER_CODES`` slot with that block, as it
-fills ``MATERIAL_UNIFORMS`` from :mod:`dermis.render.material`, so the two sides cannot drift.
+loader (:mod:`dermis.shaders.source`) fills the ``RENDER_CODES`` slot with that block, as it
+fills ``MATERIAL_UNIFORMS`` from :mod:`dermis.shaders.material`, so the two sides cannot drift.
 """
 
 from __future__ import annotations
@@ -48,7 +48,7 @@ def codes_block(language: str = "glsl") -> str:
     if language not in ("glsl", "hlsl"):
         raise DermisError(f"language must be glsl or hlsl, got {language!r}")
     lines = [
-        "// Generated from dermis.render.codes: do not edit by hand.",
+        "// Generated from dermis.shaders.codes: do not edit by hand.",
         "#ifndef DERMIS_RENDER_CODES",
         "#define DERMIS_RENDER_CODES",
     ]

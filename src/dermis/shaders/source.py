@@ -8,8 +8,8 @@ resolves two kinds of include, once per file:
 - ``#include SKIN_SURFACE``: a *slot* the caller fills with a file name or with generated text
   (``slots={"SKIN_SURFACE": "surface_lambert.glsl"}``). An unfilled slot is an error, so a typo
   never silently drops code. ``MATERIAL_UNIFORMS`` is always filled with the block generated from
-  :data:`dermis.render.material.MATERIAL_PARAMETERS`, and ``RENDER_CODES`` with the material
-  classes, light types, probe modes and texture units of :mod:`dermis.render.codes`.
+  :data:`dermis.shaders.material.MATERIAL_PARAMETERS`, and ``RENDER_CODES`` with the material
+  classes, light types, probe modes and texture units of :mod:`dermis.shaders.codes`.
 
 The result is one self-contained string, suitable for moderngl, glslangValidator or a WebGL viewer.
 """
@@ -64,8 +64,8 @@ def resolve_includes(text: str, slots: dict[str, str] | None = None, folder: str
     folder : str
         Library sub-folder to read quoted includes from (``"hlsl"`` for the HLSL port).
     """
-    from dermis.render.codes import codes_block
-    from dermis.render.material import material_uniform_block
+    from dermis.shaders.codes import codes_block
+    from dermis.shaders.material import material_uniform_block
 
     language = "hlsl" if folder == "hlsl" else "glsl"
     slots = {

@@ -84,7 +84,7 @@ def material_uniform_block(language: str = "glsl") -> str:
     """
     if language not in ("glsl", "hlsl"):
         raise DermisError(f"language must be glsl or hlsl, got {language!r}")
-    lines = ["// Generated from dermis.render.material.MATERIAL_PARAMETERS: do not edit by hand."]
+    lines = ["// Generated from dermis.shaders.material.MATERIAL_PARAMETERS: do not edit by hand."]
     for p in MATERIAL_PARAMETERS:
         default = ", ".join(f"{v:g}" for v in p.default)
         comment = f"// {p.meaning}; [{p.minimum:g}, {p.maximum:g}] {p.units}, default ({default})"

@@ -106,7 +106,7 @@ def sphere_frame_errors(modes, size: int = 192, scene="sphere", profile="dEon200
     renderer = renderer or shared_renderer()
     profile_ = resolve_profile(profile)
     base = load_scene(scene).with_material(specular=0.0)
-    rows = [("lambert", "lambert", {})]
+    rows: list[tuple] = [("lambert", "lambert", {})]  # (label, mode, render options)
     for entry in modes:
         rows.append((entry, entry, {}) if isinstance(entry, str) else tuple(entry))
     frames = {}

@@ -20,10 +20,16 @@ from pathlib import Path
 
 import click
 
-from dermis.bake.preintegrated import GEOMETRIES, MAXIMUM_SIZE
-from dermis.cli.options import parse_size, parse_triple
+from dermis.cli.options import (
+    TEXTURE_SIZE_LIMIT,
+    LazyChoice,
+    LazyFloatRange,
+    LazyIntRange,
+    parse_size,
+    parse_triple,
+)
+from dermis.cli.process import one_line
 from dermis.errors import DermisError
-from dermis.io.formats import CLI_FORMATS
 
 
 # --------------------------------------------------------------------------------------- parsing
@@ -144,8 +150,8 @@ def step_progress(description: str):
 
 
 def report(path: Path) -> None:
-    """Say on stdout which file was written."""
-    click.echo(f"wrote {path}")
+    """Say on stdout which file was written (control characters in the name escaped)."""
+    click.echo(f"wrote {one_line(path)}")
 
 
 # --------------------------------------------------------------------------------------- options
@@ -168,7 +174,7 @@ def size_option(default: str = "256x256"):
         default=default,
         show_default=True,
         metavar="WxH",
-        help=f"Texture size in texels, each side 1..{MAXIMUM_SIZE}.",
+        help=f"Texture size in texels, each side 1..{TEXTURE_SIZE_LIMIT}.",
     )
 
 
@@ -177,7 +183,7 @@ def format_option(func):
     return click.option(
         "--format",
         "format_name",
-        type=click.Choice(CLI_FORMATS, case_sensitive=False),
+        type=LazyChoice("dermis.io.formats:CLI_FORMATS", case_sensitive=False),
         default=None,
         help="Output format; by default from the suffix of -o (exr = float, ktx2/dds = half).",
     )(func)
@@ -198,7 +204,7 @@ def kappa_max_option(func):
     """``--kappa-max K`` in 1/mm."""
     return click.option(
         "--kappa-max",
-        type=float,
+        type=LazyFloatRange("dermis.validation:KAPPA_MAX"),
         default=0.5,
         show_default=True,
         help="Curvature (1/mm) at the far edge of the last row; 0.5 means r >= 2 mm.",
@@ -220,7 +226,7 @@ def command() -> None:
 @size_option()
 @click.option(
     "--geometry",
-    type=click.Choice(GEOMETRIES),
+    type=LazyChoice("dermis.bake.preintegrated:GEOMETRIES"),
     default="ring",
     show_default=True,
     help="ring (Penner, exact for a cylinder), sphere, penner-book (the printed variant), "
@@ -250,14 +256,14 @@ def preintegrated(profile_name, size, geometry, kappa_max, format_name, output) 
 @size_option()
 @click.option(
     "--max-inverse-width",
-    type=float,
+    type=LazyFloatRange("dermis.bake.penumbra:INVERSE_WIDTH"),
     default=2.0,
     show_default=True,
     help="1/w (1/mm) at the far edge of the last row; 2 means penumbras down to 0.5 mm.",
 )
 @click.option(
     "--sharpening",
-    type=float,
+    type=LazyFloatRange("dermis.bake.penumbra:SHARPENING"),
     default=10.0,
     show_default=True,
     help="Slope multiplier of FaceWorks' sharpened penumbra, 1..1000 (1 keeps the filter's ramp).",
@@ -283,7 +289,7 @@ def penumbra(profile_name, size, max_inverse_width, sharpening, format_name, out
 @size_option(default="256x1")
 @click.option(
     "--max-thickness-mm",
-    type=float,
+    type=LazyFloatRange("dermis.bake.transmittance:THICKNESS_MM"),
     default=8.15,
     show_default=True,
     help="Thickness (mm) at the far edge of the last texel.",
@@ -308,7 +314,7 @@ def transmittance(profile_name, size, max_thickness_mm, format_name, output) -> 
 @profile_option(default=None)
 @click.option(
     "--samples",
-    type=int,
+    type=LazyIntRange(3, "dermis.bake.kernel:CONSTANT_KERNEL_MAX_SAMPLES"),
     default=17,
     show_default=True,
     help="Number of taps: odd, 3..255 (SeparableSSS.h ships 11, 17, 25).",
@@ -328,7 +334,7 @@ def transmittance(profile_name, size, max_thickness_mm, format_name, output) -> 
 )
 @click.option(
     "--radius-mm",
-    type=float,
+    type=LazyFloatRange("dermis.bake.kernel:KERNEL_RADIUS_MM"),
     default=None,
     help="Offset of the outermost taps of a profile's kernel, mm [default: 99% of its energy].",
 )
@@ -395,7 +401,7 @@ def kit(profile_name, size, kappa_max, output) -> None:
         raise DermisError(f"-o {output} is a file; the kit needs a folder")
     with step_progress("baking kit") as update:
         paths = bake_kit(profile_, output, progress=update, size=(width, height), kappa_max=kappa_max)
-    click.echo(f"wrote {len(paths)} files to {output}")
+    click.echo(f"wrote {len(paths)} files to {one_line(output)}")
 
 
 @command.command("zh")
@@ -411,16 +417,26 @@ def kit(profile_name, size, kappa_max, output) -> None:
 @click.option(
     "--size",
     "width",
-    type=int,
+    type=click.IntRange(1, TEXTURE_SIZE_LIMIT),
     default=256,
     show_default=True,
-    help=f"Curvature texels of the width x 3 LUT, 1..{MAXIMUM_SIZE}.",
+    help="Curvature texels of the width x 3 LUT.",
 )
 @kappa_max_option
 @click.option(
-    "--samples", type=int, default=30000, show_default=True, help="Monte Carlo samples per texel (seed-mc only)."
+    "--samples",
+    type=LazyIntRange(1, "dermis.bake.zh:MAXIMUM_SAMPLES"),
+    default=30000,
+    show_default=True,
+    help="Monte Carlo samples per texel (seed-mc only).",
 )
-@click.option("--seed", type=int, default=0, show_default=True, help="Random seed (seed-mc only).")
+@click.option(
+    "--seed",
+    type=LazyIntRange(0, "dermis.validation:SEED_MAX"),
+    default=0,
+    show_default=True,
+    help="Random seed (seed-mc only).",
+)
 @format_option
 @output_option
 def zh(profile_name, method, width, kappa_max, samples, seed, format_name, output) -> None:

@@ -5,8 +5,6 @@ from __future__ import annotations
 import time
 
 import click
-from rich.console import Console
-from rich.progress import BarColumn, Progress, TaskID, TextColumn, TimeElapsedColumn
 
 
 @click.command("demo")
@@ -23,6 +21,9 @@ from rich.progress import BarColumn, Progress, TaskID, TextColumn, TimeElapsedCo
 @click.option("--quick", is_flag=True, help="Small sizes (seconds instead of minutes): the same report, coarser.")
 def command(out_dir: str, profile: str, quick: bool) -> None:
     """Bake the skin kit, render the comparisons and write an accuracy report (out/report.html)."""
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TaskID, TextColumn, TimeElapsedColumn
+
     from dermis.report import DemoSettings, run_demo
     from dermis.report.demo import prepare_output
 

@@ -8,6 +8,7 @@ heavy module is looked up only when the option is parsed or its command's help i
 
 from __future__ import annotations
 
+import math
 import re
 from importlib import import_module
 
@@ -83,3 +84,54 @@ def parse_triple(text: str, what: str, broadcast: bool = False) -> tuple[float, 
         expected = "one number or three (R,G,B)" if broadcast else "three numbers separated by commas"
         raise DermisError(f"{what} must be {expected}, got {text!r}")
     return values[0], values[1], values[2]
+
+
+class _LazyRangeMixin:
+    """Bounds of a click number range read on first use from a ``module:attribute``.
+
+    The attribute is a :class:`dermis.validation.Range` (low, high, open ends; an infinite high
+    end means unbounded) or, for integers, the upper bound itself. Values that are not finite
+    (``nan``, ``inf``) are refused even when the range is unbounded.
+    """
+
+    def _setup(self, source: str, low=None) -> None:
+        self._source = source
+        self._low = low
+        self._bounds: tuple | None = None
+        self.clamp = False
+
+    def _resolve(self) -> tuple:
+        if self._bounds is None:
+            module_name, _, attribute = self._source.partition(":")
+            bound = getattr(import_module(module_name), attribute)
+            if hasattr(bound, "low"):
+                high = None if math.isinf(bound.high) else bound.high
+                self._bounds = (bound.low, high, bound.low_open, bound.high_open)
+            else:
+                self._bounds = (self._low, bound, False, False)
+        return self._bounds
+
+    min = property(lambda self: self._resolve()[0], lambda self, value: None)
+    max = property(lambda self: self._resolve()[1], lambda self, value: None)
+    min_open = property(lambda self: self._resolve()[2], lambda self, value: None)
+    max_open = property(lambda self: self._resolve()[3], lambda self, value: None)
+
+    def convert(self, value, param, ctx):
+        number = super().convert(value, param, ctx)
+        if isinstance(number, float) and not math.isfinite(number):
+            self.fail(f"{number} is not a finite number.", param, ctx)
+        return number
+
+
+class LazyFloatRange(_LazyRangeMixin, click.FloatRange):
+    """A :class:`click.FloatRange` whose bounds are a :class:`dermis.validation.Range` in ``source``."""
+
+    def __init__(self, source: str):
+        self._setup(source)
+
+
+class LazyIntRange(_LazyRangeMixin, click.IntRange):
+    """A :class:`click.IntRange` from ``low`` to the integer constant (or Range) in ``source``."""
+
+    def __init__(self, low: int, source: str):
+        self._setup(source, low)

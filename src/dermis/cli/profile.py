@@ -8,27 +8,37 @@ R(r) in 1/mm^2, r R(r) in 1/mm.
 from __future__ import annotations
 
 import click
-import numpy as np
-from rich.console import Console
-from rich.table import Table
 
+from dermis.cli.options import LazyIntRange
+from dermis.cli.process import one_line
 from dermis.errors import DermisError
-from dermis.profiles import REGISTRY
-from dermis.profiles import profile as load
-from dermis.profiles.fit import MAX_GAUSSIANS, fit_gaussians
-from dermis.profiles.plot import plot_profile
-from dermis.profiles.registry import save_profile
+
+# NumPy, rich and the profile modules are imported inside the commands: listing the commands
+# (``dermis --help``) must not pay for them.
+
+#: Gaussians a fit may use (:data:`dermis.profiles.fit.MAX_GAUSSIANS`).
+_GAUSSIANS = LazyIntRange(1, "dermis.profiles.fit:MAX_GAUSSIANS")
 
 #: Radii (mm) at which ``show`` prints R(r).
 SHOW_RADII_MM = (0.0, 0.1, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0)
 
 
 def _rgb(values) -> str:
+    import numpy as np
+
     return "  ".join(f"{v:.6g}" for v in np.asarray(values, dtype=np.float64))
 
 
-def _console() -> Console:
-    return Console(highlight=False, soft_wrap=True)
+def _console():
+    from rich.console import Console
+
+    return Console(highlight=False, soft_wrap=True, markup=False)  # names and paths are not markup
+
+
+def _load(source: str):
+    from dermis.profiles import profile
+
+    return profile(source)
 
 
 @click.group(name="profile")
@@ -43,6 +53,10 @@ def command() -> None:
 @command.command(name="list")
 def list_profiles() -> None:
     """Registered profiles with their family and total reflectance (RGB)."""
+    from rich.table import Table
+
+    from dermis.profiles import REGISTRY
+
     table = Table(title="registered diffusion profiles")
     table.add_column("name")
     table.add_column("family")
@@ -57,9 +71,12 @@ def list_profiles() -> None:
 @click.argument("source")
 def show(source: str) -> None:
     """Parameters, total reflectance, support radius and a few values of SOURCE."""
-    item = load(source)
+    import numpy as np
+    from rich.table import Table
+
+    item = _load(source)
     console = _console()
-    parameters = Table(title=f"{item.name or source} ({item.kind})")
+    parameters = Table(title=f"{one_line(item.name or source)} ({item.kind})")
     parameters.add_column("parameter")
     parameters.add_column("value")
     for key, value in item.to_dict().items():
@@ -92,7 +109,7 @@ def show(source: str) -> None:
     "--gaussians",
     "-n",
     "count",
-    type=click.IntRange(1, MAX_GAUSSIANS),
+    type=_GAUSSIANS,
     default=6,
     show_default=True,
     help="Number of Gaussians (shared variances across channels).",
@@ -112,8 +129,14 @@ def show(source: str) -> None:
 )
 def fit(source: str, count: int, r_max: float | None, output: str) -> None:
     """Fit a non-negative sum of Gaussians to SOURCE and write it as a profile JSON."""
-    item = load(source)
+    from rich.table import Table
+
+    from dermis.profiles.fit import fit_gaussians
+    from dermis.profiles.registry import save_profile
+
+    item = _load(source)
     fitted, report = fit_gaussians(item, count, r_max=r_max)
+    path = save_profile(fitted, output)  # the work first: a reader that stops early loses only text
     console = _console()
     table = Table(title=f"{fitted.name}: {fitted.variances.size} Gaussians over [0, {report.r_max:.4g}] mm")
     for label in ("variance (mm^2)", "w R", "w G", "w B"):
@@ -129,8 +152,7 @@ def fit(source: str, count: int, r_max: float | None, output: str) -> None:
     errors.add_row("max of r R(r) / peak", *(f"{e:.3%}" for e in report.relative_max))
     errors.add_row("total reflectance", *(f"{e:+.3%}" for e in report.total_error))
     console.print(errors)
-    path = save_profile(fitted, output)
-    console.print(f"wrote {path}")
+    console.print(f"wrote {one_line(path)}")
 
 
 @command.command(name="plot")
@@ -139,7 +161,7 @@ def fit(source: str, count: int, r_max: float | None, output: str) -> None:
 @click.option(
     "--fit",
     "fit_count",
-    type=click.IntRange(1, MAX_GAUSSIANS),
+    type=_GAUSSIANS,
     default=None,
     help="Also fit this many Gaussians and draw them dashed.",
 )
@@ -152,10 +174,12 @@ def fit(source: str, count: int, r_max: float | None, output: str) -> None:
 def plot(source: str, output: str, fit_count: int | None, r_max: float | None) -> None:
     """Plot r R(r) of SOURCE per channel to a PNG (fitted Gaussians dashed with --fit N)."""
     from dermis.io.atomic import atomic_write_bytes
+    from dermis.profiles.fit import fit_gaussians
+    from dermis.profiles.plot import plot_profile
 
     if not output.lower().endswith(".png"):
         raise DermisError(f"plot writes PNG: give an output file ending in .png, got {output!r}")
-    item = load(source)
+    item = _load(source)
     fitted = fit_gaussians(item, fit_count)[0] if fit_count is not None else None
     path = atomic_write_bytes(output, plot_profile(item, fitted, r_max))
-    _console().print(f"wrote {path}")
+    _console().print(f"wrote {one_line(path)}")

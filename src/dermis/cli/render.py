@@ -7,10 +7,12 @@ from __future__ import annotations
 
 import click
 
-from dermis.cli.options import parse_size, parse_triple
+from dermis.cli.options import LazyChoice, LazyFloatRange, parse_size, parse_triple
+from dermis.cli.process import one_line
 from dermis.errors import DermisError
-from dermis.render.pipeline import CONSTANT_MAX_SIZE, LUT_GEOMETRIES, MODES, PROBE_MODES
-from dermis.render.scene import CURVATURE_SOURCES, SSS_KERNELS, SSS_TAPS
+
+# The renderer (moderngl, EGL) is imported inside the commands; option choices and ranges are read
+# from it only when a render command parses its options or shows its help.
 
 
 def _material(assignments) -> dict:
@@ -87,7 +89,7 @@ def _scene_options(function):
         ),
         click.option(
             "--probe",
-            type=click.Choice(PROBE_MODES),
+            type=LazyChoice("dermis.render.pipeline:PROBE_MODES"),
             default="none",
             show_default=True,
             help="Diffuse from the scene's SH probe: Lambert or skin zonal harmonics.",
@@ -102,32 +104,50 @@ def _scene_options(function):
         ),
         click.option(
             "--lut-geometry",
-            type=click.Choice(LUT_GEOMETRIES),
+            type=LazyChoice("dermis.render.pipeline:LUT_GEOMETRIES"),
             default="ring",
             show_default=True,
             help="Geometry of the pre-integrated LUT.",
         ),
-        click.option("--exposure", type=float, default=None, help="Exposure in EV (overrides the scene)."),
+        click.option(
+            "--exposure",
+            type=LazyFloatRange("dermis.validation:EXPOSURE_EV"),
+            default=None,
+            help="Exposure in EV (overrides the scene).",
+        ),
         click.option(
             "--curvature",
-            type=click.Choice(CURVATURE_SOURCES),
+            type=LazyChoice("dermis.render.scene:CURVATURE_SOURCES"),
             default=None,
             help="Curvature from smoothed mesh vertices or screen-space derivatives.",
         ),
         click.option(
-            "--sss-taps", type=click.Choice([str(t) for t in SSS_TAPS]), default=None, help="Separable SSS taps."
+            "--sss-taps",
+            type=LazyChoice("dermis.render.scene:SSS_TAPS", convert=str),
+            default=None,
+            help="Separable SSS taps.",
         ),
         click.option(
             "--sss-kernel",
-            type=click.Choice(SSS_KERNELS),
+            type=LazyChoice("dermis.render.scene:SSS_KERNELS"),
             default=None,
             help="SSS kernel: the profile's own, or SeparableSSS.h's reference kernel.",
         ),
         click.option("--sss-width", type=float, default=None, help="Scale of the SSS kernel (1 = the profile's mm)."),
         click.option("--camera-position", default=None, help="x,y,z in mm."),
         click.option("--camera-target", default=None, help="x,y,z in mm."),
-        click.option("--fov", type=float, default=None, help="Vertical field of view, degrees."),
-        click.option("--light-scale", type=float, default=None, help="Multiply every light's intensity."),
+        click.option(
+            "--fov",
+            type=LazyFloatRange("dermis.validation:FOV_DEG"),
+            default=None,
+            help="Vertical field of view, degrees.",
+        ),
+        click.option(
+            "--light-scale",
+            type=LazyFloatRange("dermis.validation:LIGHT"),
+            default=None,
+            help="Multiply every light's intensity.",
+        ),
         click.option(
             "--set",
             "material",
@@ -145,6 +165,8 @@ def _scene_options(function):
 
 
 def _prepare(scene, options, default_size: str):
+    from dermis.render.pipeline import CONSTANT_MAX_SIZE
+
     loaded = _scene(
         scene,
         options["exposure"],
@@ -172,7 +194,11 @@ def _prepare(scene, options, default_size: str):
 @click.command("render")
 @click.argument("scene")
 @click.option(
-    "--mode", type=click.Choice(MODES), default="preintegrated", show_default=True, help="Diffuse shading model."
+    "--mode",
+    type=LazyChoice("dermis.render.pipeline:MODES"),
+    default="preintegrated",
+    show_default=True,
+    help="Diffuse shading model.",
 )
 @_scene_options
 @click.option(
@@ -201,7 +227,8 @@ def command(scene, mode, output, **options):
         result, output, metadata={"texture": description, "profile": resolve_profile(keywords["profile"])}
     )
     height, width, _ = result.linear.shape
-    click.echo(f"wrote {path} ({width}x{height}, {mode}, {result.timings['total_cpu_ms']:.0f} ms on {renderer_name()})")
+    milliseconds = result.timings["total_cpu_ms"]
+    click.echo(f"wrote {one_line(path)} ({width}x{height}, {mode}, {milliseconds:.0f} ms on {renderer_name()})")
 
 
 @click.command("compare")
@@ -223,7 +250,7 @@ def compare_command(scene, modes, output, **options):
     loaded, keywords = _prepare(scene, options, "256")
     sheet = compare(loaded, modes, **keywords)
     path = write_sheet(sheet, output)
-    click.echo(f"wrote {path} ({', '.join(modes)})")
+    click.echo(f"wrote {one_line(path)} ({', '.join(modes)})")
 
 
 commands = (command, compare_command)

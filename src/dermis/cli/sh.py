@@ -12,12 +12,9 @@ from __future__ import annotations
 from pathlib import Path
 
 import click
-import numpy as np
-from rich.console import Console
-from rich.table import Table
 
+from dermis.cli.process import one_line
 from dermis.errors import DermisError
-from dermis.sh.probe_file import BASIS_FUNCTIONS, COEFFICIENT_NAMES, write_probe
 
 
 @click.group(name="sh")
@@ -43,7 +40,12 @@ def command() -> None:
 )
 def project(envmap: Path, output: Path | None, quadrature: str) -> None:
     """Project ENVMAP (.exr, .hdr, .npy equirect or .npy cubemap) onto 9 RGB SH coefficients."""
+    import numpy as np
+    from rich.console import Console
+    from rich.table import Table
+
     from dermis.sh import read_environment, sh_project
+    from dermis.sh.probe_file import BASIS_FUNCTIONS, COEFFICIENT_NAMES, write_probe
 
     if output is not None:
         if output.suffix.lower() != ".json":
@@ -53,12 +55,13 @@ def project(envmap: Path, output: Path | None, quadrature: str) -> None:
             raise DermisError(f"cannot write {output}: folder {folder} does not exist")
     env = read_environment(envmap)
     sh = sh_project(env, quadrature=quadrature)
-    table = Table(title=f"radiance SH of {envmap.name} (linear RGB)")
+    if output is not None:  # the work first: a reader that stops early loses only text
+        write_probe(output, sh, source=envmap.name, source_shape=np.shape(env), quadrature=quadrature)
+    table = Table(title=f"radiance SH of {one_line(envmap.name)} (linear RGB)")
     for label in ("coefficient", "basis function", "R", "G", "B"):
         table.add_column(label, justify="right" if label in "RGB" else "left")
     for name, basis, row in zip(COEFFICIENT_NAMES, BASIS_FUNCTIONS, sh, strict=True):
         table.add_row(name, basis, *(f"{v:.6g}" for v in row))
-    Console(highlight=False, soft_wrap=True).print(table)
+    Console(highlight=False, soft_wrap=True, markup=False).print(table)
     if output is not None:
-        write_probe(output, sh, source=envmap.name, source_shape=np.shape(env), quadrature=quadrature)
-        click.echo(f"wrote {output}")
+        click.echo(f"wrote {one_line(output)}")

@@ -6,8 +6,8 @@ compiles the Numba kernel, is reported separately), the baseline timed in the sa
 speed-up, and the largest absolute error of both against ``scipy.integrate.quad`` (tight
 tolerances, ``points=`` at the kinks) at random texels.
 
-Baselines, as described in the dermis reference notes (section 6): a midpoint rule with 4096
-samples per texel, vectorised as a matrix product,
+Baselines (docs/preintegrated.md#how-dermis-integrates): a midpoint rule with 4096 samples per texel,
+vectorised as a matrix product,
 
 * ring / ue4 / penner-book: x over [-pi, pi] (penner-book: [-pi/2, pi/2], kernel K(c/sqrt(1.414))),
   D = sat(cos(theta + x)) @ K(2 r sin(|x|/2)) / sum K;

@@ -78,13 +78,13 @@ REFERENCES = {"ring": ring_quad, "sphere": sphere_quad}
     [("ring", [0.0650, 0.1547, 0.4714, 0.8416]), ("sphere", [0.0523, 0.1281, 0.4346, 0.7883])],
 )
 def test_reference_values_dEon_red_at_2mm(geometry, expected):
-    # skin-shading reference section 2: d'Eon profile, red channel, r = 2 mm.
+    # docs/preintegrated.md#reference-values: d'Eon profile, red channel, r = 2 mm.
     got = evaluate_preintegrated("dEon2007", [-0.5, 0.0, 0.5, 1.0], 0.5, geometry)[:, 0]
     np.testing.assert_allclose(got, expected, atol=5e-5)
 
 
 def test_sphere_band_factors_match_published_s1_s2():
-    # Reference section 4: for the sphere geometry the ZH of D are s_l times Lambert's;
+    # docs/sh.md#band-factors-of-a-sphere: for the sphere geometry the ZH of D are s_l times Lambert's;
     # d'Eon red at r = 2 mm: s_1 = 0.7647, s_2 = 0.5914.
     mu, weight = _composite_gauss(-1.0, 1.0, 256, 8)
     d = evaluate_preintegrated("dEon2007", mu, 0.5, "sphere")[:, 0]

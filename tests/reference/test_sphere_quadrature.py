@@ -84,14 +84,14 @@ def test_matches_nested_scipy_quad(theta):
 
 def test_published_sphere_values():
     # Penner & Borshukov's sphere integral, d'Eon profile, red channel, r = 2 mm, at
-    # N.L = -0.5 / 0 / 0.5 / 1 (values quoted to 4 decimals in dermis' reference notes).
+    # N.L = -0.5 / 0 / 0.5 / 1, to 4 decimals (docs/preintegrated.md#reference-values).
     expected = [0.0523, 0.1281, 0.4346, 0.7883]
     values = scattered_irradiance_sphere("dEon2007", 2.0, np.arccos([-0.5, 0.0, 0.5, 1.0]))[:, 0]
     assert values == pytest.approx(expected, abs=6e-5)
 
 
 def test_published_band_factors():
-    # von Mises-Fisher closed form for the d'Eon Gaussians (reference notes, section 4).
+    # von Mises-Fisher closed form for the d'Eon Gaussians (docs/sh.md#band-factors-of-a-sphere).
     s2mm = sphere_band_factors("dEon2007", 2.0)
     assert s2mm[1, 0] == pytest.approx(0.7647, abs=6e-5)
     assert s2mm[2, 0] == pytest.approx(0.5914, abs=6e-5)

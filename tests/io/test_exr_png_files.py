@@ -100,8 +100,9 @@ def test_png_samples_and_colour_tags(tmp_path, encoding, fmt, bits, channels, co
     np.testing.assert_array_equal(samples, np.round(expected * ((1 << bits) - 1)))
 
 
-@pytest.mark.skipif(IDENTIFY is None or CONVERT is None, reason="ImageMagick is not installed")
 def test_imagemagick_sees_the_tags_and_the_srgb_samples(tmp_path):
+    # scripts/setup.sh installs ImageMagick, so a missing one is a broken setup, not an optional test
+    assert IDENTIFY and CONVERT, "ImageMagick's identify and convert are not on PATH: run scripts/setup.sh"
     data = np.random.default_rng(2).random((3, 4, 3)).astype(np.float32)
     linear = write_texture(tmp_path / "linear.png", data, format="png16")
     srgb = write_texture(tmp_path / "srgb.png", data, format="png16", encoding="srgb")

@@ -148,7 +148,7 @@ def test_kit_steps_are_extensible(tmp_path):
 
     step = KitStep("extra", bake_extra, lambda kit: "EXTRA\n  extra.json  a test table\n")
     paths = bake_kit("burley-hdrp", tmp_path, size=(4, 4), steps=(step,))
-    assert [path.name for path in paths] == ["extra.json", "README.txt"]
+    assert [path.name for path in paths] == ["extra.json", "README.txt", "SHA256SUMS"]
     assert "EXTRA" in (tmp_path / "README.txt").read_text()
     np.testing.assert_array_equal(read_texture(tmp_path / "extra.json"), np.full((1, 2, 3), 0.25, np.float32))
 

@@ -8,6 +8,13 @@ is adding one entry to :data:`KIT_STEPS`.
 The kit is deterministic: the same profile and settings give byte-identical files (no clock, no
 random numbers, sorted JSON keys, shortest float32 text).
 
+The kit is written as one unit: the steps bake into a hidden sibling of the target folder, which
+then takes the target's place in one step (:func:`dermis.io.atomic.replacing_folder`), so an
+interrupted or failed bake leaves the previous kit (or nothing) and never a folder that mixes two
+bakes. ``SHA256SUMS`` lists every file with its SHA-256 (``sha256sum -c SHA256SUMS`` or
+:func:`dermis.io.manifest.verify` checks a kit). Because the whole folder is replaced, a folder that
+holds files no kit wrote is refused rather than emptied.
+
 The ``*_metadata`` functions describe each artefact for its sidecar (what it is, axes with units,
 channel meaning); ``dermis bake`` uses them too, so a texture baked alone and the kit's copy carry
 the same description.
@@ -15,6 +22,7 @@ the same description.
 
 from __future__ import annotations
 
+import re
 import textwrap
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -41,7 +49,9 @@ from dermis.bake.transmittance import DEFAULT_MAX_THICKNESS_MM, bake_transmittan
 from dermis.bake.zh import bake_zh, zh_lut_metadata, zh_texture_image
 from dermis.errors import DermisError
 from dermis.io import find_format, sidecar_path, texture_axis, write_output
+from dermis.io.atomic import folder_destination, replacing_folder
 from dermis.io.float_text import float32_text
+from dermis.io.manifest import MANIFEST_NAME, manifest_text, read_manifest
 from dermis.profiles import Profile, save_profile
 from dermis.profiles import profile as resolve_profile
 from dermis.validation import largest_curvature, texel_count
@@ -587,8 +597,13 @@ encoding and value range; the .json tables hold the same description and the num
 
 """
     sections = [section(kit) for section in (step.readme for step in steps)]
-    files = "\n".join(f"  {path.name}" for path in sorted(kit.written, key=lambda p: p.name))
-    return head + "\n".join(s for s in sections if s) + f"\nFILES\n{files}\n  README.txt\n"
+    names = sorted([path.relative_to(kit.folder).as_posix() for path in kit.written] + ["README.txt"])
+    files = "\n".join(f"  {name}" for name in names)
+    check = (
+        f"  {MANIFEST_NAME}  the SHA-256 of every file above; check the kit with sha256sum -c {MANIFEST_NAME}\n"
+        "  (dermis.io.manifest.verify(folder) also checks each texture against its sidecar)\n"
+    )
+    return head + "\n".join(s for s in sections if s) + f"\nFILES\n{files}\n{check}"
 
 
 def _check_settings(size, kappa_max) -> tuple[int, int, float]:
@@ -600,14 +615,53 @@ def _check_settings(size, kappa_max) -> tuple[int, int, float]:
     return texel_count(width, "kit width"), texel_count(height, "kit height"), largest_curvature(kappa_max)
 
 
+#: First line of every kit README (how an older kit without SHA256SUMS is recognised).
+_README_HEAD = re.compile(r"dermis \S+ skin kit for profile ")
+
+
+def _kit_files(folder: Path) -> set[str] | None:
+    """Files (relative paths, or bare names for kits older than SHA256SUMS) a kit in ``folder``
+    wrote; None when the folder holds no dermis kit."""
+    listed = read_manifest(folder)
+    if listed is not None:
+        return set(listed) | {MANIFEST_NAME}
+    readme = folder / "README.txt"
+    try:
+        text = readme.read_text(encoding="utf-8", errors="replace")
+    except OSError:
+        return None
+    if not _README_HEAD.match(text):
+        return None
+    section = text.partition("\nFILES\n")[2]
+    return {line.split()[0] for line in section.splitlines() if line.startswith("  ") and line.strip()}
+
+
 def _prepare_folder(out_dir) -> Path:
+    """Check that the kit may take the place of ``out_dir``; create its parents. Returns the folder.
+
+    Raises
+    ------
+    DermisError
+        If ``out_dir`` is a file, or an existing folder holds files that no dermis kit wrote.
+    """
     folder = Path(out_dir)
     if folder.exists() and not folder.is_dir():
         raise DermisError(f"cannot write the kit into {folder}: it is a file, not a folder")
     try:
-        folder.mkdir(parents=True, exist_ok=True)
+        folder.absolute().parent.mkdir(parents=True, exist_ok=True)
     except OSError as error:
         raise DermisError(f"cannot create the kit folder {folder}: {error.strerror}") from None
+    real = folder_destination(folder)
+    if real.is_dir():
+        present = sorted(p.relative_to(real).as_posix() for p in real.rglob("*") if not p.is_dir())
+        known = _kit_files(real) if present else set()
+        foreign = [name for name in present if known is None or (name not in known and Path(name).name not in known)]
+        if foreign:
+            shown = ", ".join(foreign[:3]) + (f" and {len(foreign) - 3} more" if len(foreign) > 3 else "")
+            raise DermisError(
+                f"{folder} holds files that are not part of a dermis kit ({shown}); a kit replaces its whole "
+                "folder, so move them or choose another folder"
+            )
     return folder
 
 
@@ -627,8 +681,9 @@ def bake_kit(
     profile : Profile or str
         The diffusion profile, a registered name or a profile file.
     out_dir : str or Path
-        Folder to write into; created (with its parents) if missing. Existing kit files are
-        replaced, each atomically.
+        The kit's folder; created (with its parents) if missing. An existing kit there is replaced
+        as a whole, in one step, when the new one is complete; a folder holding other files is
+        refused.
     progress : callable, optional
         ``progress(step_name, completed, total)``, called before each step and once at the end
         with ``completed == total``.
@@ -647,22 +702,25 @@ def bake_kit(
     Raises
     ------
     DermisError
-        Unknown profile, bad size or curvature, or a folder that cannot be created or written.
+        Unknown profile, bad size or curvature, or a folder that cannot be created or written, or
+        that holds files no kit wrote.
     """
     profile_ = resolve_profile(profile)
     width, height, kappa_max = _check_settings(size, kappa_max)
     folder = _prepare_folder(out_dir)
-    kit = Kit(profile_, folder, width, height, kappa_max)
     total = len(steps)
-    for index, step in enumerate(steps):
-        if progress is not None:
-            progress(step.name, index, total)
-        step.bake(kit)
-    readme = save_readme(kit, steps)
-    kit.written.append(readme)
+    with replacing_folder(folder) as building:
+        kit = Kit(profile_, building, width, height, kappa_max)
+        for index, step in enumerate(steps):
+            if progress is not None:
+                progress(step.name, index, total)
+            step.bake(kit)
+        kit.written.append(save_readme(kit, steps))
+        kit.written.append(save_manifest(kit))
+        written = [folder / path.relative_to(building) for path in kit.written]
     if progress is not None:
         progress("done", total, total)
-    return list(kit.written)
+    return written
 
 
 def save_readme(kit: Kit, steps) -> Path:
@@ -670,3 +728,10 @@ def save_readme(kit: Kit, steps) -> Path:
     from dermis.io.atomic import atomic_write_text
 
     return atomic_write_text(kit.folder / "README.txt", _readme(kit, steps))
+
+
+def save_manifest(kit: Kit) -> Path:
+    """Write ``SHA256SUMS`` (atomically): the SHA-256 of every file in :attr:`Kit.written`."""
+    from dermis.io.atomic import atomic_write_text
+
+    return atomic_write_text(kit.folder / MANIFEST_NAME, manifest_text(kit.folder, kit.written))

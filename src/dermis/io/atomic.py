@@ -15,7 +15,7 @@ What dermis promises about every file it writes (on a local POSIX file system):
   a power loss in the microseconds between two renames can leave a mixed group; a texture's
   sidecar records the texture's size and SHA-256 for that reason, so readers detect it
   (:func:`dermis.io.read_texture`, :func:`dermis.io.verify`).
-- **A folder is one unit** (:func:`atomic_replace_folder`; the skin kit). The new folder is built
+- **A folder is one unit** (:func:`replacing_folder`; the skin kit). The new folder is built
   as a hidden sibling and exchanged with the old one in one step (Linux ``renameat2`` with
   ``RENAME_EXCHANGE``; elsewhere two renames), then the old one is removed.
 - **Symbolic links are written through**: the file the link points to is replaced (its temporary
@@ -40,9 +40,11 @@ import ctypes.util
 import errno
 import fcntl
 import os
+import re
 import shutil
 import stat
 import tempfile
+import time
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 
@@ -158,18 +160,27 @@ def _new_file_mode() -> int:
     return 0o666 & ~_umask()
 
 
-def _temporary(real: Path, data: bytes, shown) -> str:
-    """Write ``data`` to a fsynced temporary file beside ``real``; returns its path."""
-    kept = os.fsencode(real.name)[:_TEMPORARY_NAME_BYTES].decode(errors="ignore")
+def _kept_name(real: Path) -> str:
+    return os.fsencode(real.name)[:_TEMPORARY_NAME_BYTES].decode(errors="ignore")
+
+
+def _temporary(real: Path, data: bytes, shown) -> tuple[str, int]:
+    """Write ``data`` to a fsynced temporary file beside ``real``.
+
+    Returns the temporary's path and an open descriptor holding an exclusive ``flock`` on it: the
+    mark of a live writer, which :func:`_sweep` leaves alone. Close the descriptor when done.
+    """
     try:
-        handle, temporary = tempfile.mkstemp(prefix=f".{kept}.", suffix=".tmp", dir=real.parent)
+        handle, temporary = tempfile.mkstemp(prefix=f".{_kept_name(real)}.", suffix=".tmp", dir=real.parent)
     except OSError as error:
         raise _fail(shown, error) from None
     try:
-        with os.fdopen(handle, "wb") as stream:
-            stream.write(data)
-            stream.flush()
-            os.fsync(stream.fileno())
+        with contextlib.suppress(OSError):
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        view = memoryview(data)
+        while view:
+            view = view[os.write(handle, view) :]
+        os.fsync(handle)
         try:
             mode = stat.S_IMODE(os.stat(real).st_mode)
         except FileNotFoundError:
@@ -177,11 +188,63 @@ def _temporary(real: Path, data: bytes, shown) -> str:
         os.chmod(temporary, mode)
     except OSError as error:
         Path(temporary).unlink(missing_ok=True)
+        os.close(handle)
         raise _fail(shown, error) from None
     except BaseException:
         Path(temporary).unlink(missing_ok=True)
+        os.close(handle)
         raise
-    return temporary
+    return temporary, handle
+
+
+#: A leftover temporary younger than this is never swept (its writer may not have locked it yet), s.
+_SWEEP_AGE_S = 60.0
+
+
+def _leftovers(real: Path):
+    """Hidden temporaries (and undo backups) of ``real`` in its folder: ``.<name>.<8 chars>.(tmp|bak)``."""
+    pattern = re.compile(rf"\.{re.escape(_kept_name(real))}\.[a-z0-9_]{{8}}\.(tmp|bak)")
+    try:
+        names = os.listdir(real.parent)
+    except OSError:
+        return
+    for name in names:
+        if pattern.fullmatch(name):
+            yield real.parent / name
+
+
+def _abandoned(path: Path) -> bool:
+    """Whether a leftover's writer is gone: old enough, and nobody holds its lock."""
+    try:
+        status = os.lstat(path)
+    except OSError:
+        return False
+    if time.time() - status.st_mtime < _SWEEP_AGE_S or stat.S_ISLNK(status.st_mode):
+        return False
+    if path.suffix == ".bak":
+        return True  # undo backups live for the microseconds of a rename
+    try:
+        descriptor = os.open(path, os.O_RDONLY | os.O_NOFOLLOW)
+    except OSError:
+        return False
+    try:
+        fcntl.flock(descriptor, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        return True
+    except OSError:
+        return False
+    finally:
+        os.close(descriptor)
+
+
+def _sweep(real: Path) -> None:
+    """Remove what killed writers of ``real`` left (a kill -9 cannot clean up after itself)."""
+    for leftover in _leftovers(real):
+        if _abandoned(leftover):
+            with contextlib.suppress(OSError):
+                if leftover.is_dir():
+                    shutil.rmtree(leftover)
+                else:
+                    leftover.unlink()
 
 
 def _write_stream(real: Path, data: bytes, shown) -> None:
@@ -203,6 +266,11 @@ def _write_stream(real: Path, data: bytes, shown) -> None:
         os.close(descriptor)
 
 
+#: Real paths of the hidden folders this process is building (:func:`replacing_folder`); their
+#: liveness lock is held for the whole build, so the folder locks of writes inside them are skipped.
+_BUILDING: set[str] = set()
+
+
 @contextlib.contextmanager
 def folder_lock(folder, *, shared: bool = False) -> Iterator[int | None]:
     """Hold an advisory ``flock`` on ``folder`` (exclusive, or shared for readers).
@@ -210,6 +278,9 @@ def folder_lock(folder, *, shared: bool = False) -> Iterator[int | None]:
     Yields the folder's descriptor (so that callers can fsync it), or ``None`` where the folder
     cannot be opened or the file system has no locks; then nothing is held.
     """
+    if os.path.realpath(folder) in _BUILDING:
+        yield None  # a folder this process is building aside: nobody else writes there
+        return
     try:
         descriptor = os.open(folder, os.O_RDONLY | os.O_DIRECTORY)
     except OSError:
@@ -245,9 +316,8 @@ def _backup(real: Path) -> str | None:
     """A hidden hard link to the current ``real`` (to restore it), or None if there is none."""
     if not real.exists():
         return None
-    kept = os.fsencode(real.name)[:_TEMPORARY_NAME_BYTES].decode(errors="ignore")
     for _ in range(8):
-        name = str(real.parent / f".{kept}.{os.urandom(4).hex()}.bak")
+        name = str(real.parent / f".{_kept_name(real)}.{os.urandom(4).hex()}.bak")
         try:
             os.link(real, name)
             return name
@@ -288,10 +358,15 @@ def atomic_write_group(files: Sequence[tuple[object, bytes]]) -> list[Path]:
         plans.append((given, real, data))
     if len({real for _, real, _ in plans}) != len(plans):
         raise DermisError("two files of one write resolve to the same path; give each its own name")
+    for _, real, _ in plans:
+        _sweep(real)
     temporaries: list[str] = []
+    descriptors_held: list[int] = []
     try:
         for given, real, data in plans:
-            temporaries.append(_temporary(real, data, given))
+            temporary, descriptor = _temporary(real, data, given)
+            temporaries.append(temporary)
+            descriptors_held.append(descriptor)
         with _folder_locks([real.parent for _, real, _ in plans]) as descriptors:
             for given, _, _ in plans:
                 destination(given)  # still a file: nothing took its name while the temporaries were written
@@ -302,6 +377,8 @@ def atomic_write_group(files: Sequence[tuple[object, bytes]]) -> list[Path]:
     finally:
         for temporary in temporaries:
             Path(temporary).unlink(missing_ok=True)
+        for descriptor in descriptors_held:
+            os.close(descriptor)
     return [given for given, _, _ in plans]
 
 
@@ -380,61 +457,89 @@ def _exchange(first: Path, second: Path) -> bool:
     raise OSError(code, os.strerror(code), str(second))
 
 
-def temporary_folder(final) -> Path:
-    """A new hidden, empty folder beside ``final`` to build its replacement in.
-
-    Raises
-    ------
-    DermisError
-        If the parent folder does not exist or is not writable.
-    """
-    final = Path(final)
-    kept = os.fsencode(final.name)[:_TEMPORARY_NAME_BYTES].decode(errors="ignore")
+def _temporary_folder(final: Path) -> Path:
     try:
-        return Path(tempfile.mkdtemp(prefix=f".{kept}.", suffix=".tmp", dir=final.parent))
+        return Path(tempfile.mkdtemp(prefix=f".{_kept_name(final)}.", suffix=".tmp", dir=final.parent))
     except OSError as error:
         raise _fail(final, error) from None
 
 
-def atomic_replace_folder(built, final) -> Path:
-    """Put the folder ``built`` in the place of ``final`` in one step; remove the old ``final``.
-
-    Parameters
-    ----------
-    built : Path
-        A complete folder from :func:`temporary_folder` (same parent as ``final``).
-    final : Path
-        A folder (replaced) or a name that does not exist yet.
-
-    Returns
-    -------
-    Path
-        ``final``.
+def folder_destination(path) -> Path:
+    """The folder a write to ``path`` replaces (symbolic links followed); its parent must exist.
 
     Raises
     ------
     DermisError
-        If ``final`` is not a folder, or the swap fails (``final`` is then unchanged).
+        If ``path`` is a file or special file, or its parent folder is missing.
     """
-    built, final = Path(built), Path(final)
+    given = as_path(path, "folder")
+    _check_name(given)
+    real = Path(os.path.realpath(given))
+    if real.exists() and not real.is_dir():
+        raise DermisError(f"cannot write into {given}: it is a file, not a folder")
+    if not real.parent.is_dir():
+        raise DermisError(f"cannot write {given}: folder {real.parent} does not exist")
+    return real
+
+
+@contextlib.contextmanager
+def replacing_folder(path) -> Iterator[Path]:
+    """Build a folder's new contents aside, then swap them in for the old folder in one step.
+
+    Yields a new, empty hidden folder beside ``path``. When the ``with`` block ends normally, the
+    new folder takes the place of ``path`` (Linux ``renameat2(RENAME_EXCHANGE)``, or two renames
+    where the file system cannot exchange) and the old contents are removed; if the block raises,
+    the new folder is removed and ``path`` is untouched. Concurrent replacements of one folder
+    each swap under an exclusive lock on the parent, so the folder ends as one of them made it.
+    A build interrupted by kill -9 leaves its hidden folder, which the next replacement of the
+    same folder removes.
+
+    Raises
+    ------
+    DermisError
+        As :func:`folder_destination`, or if the parent is not writable.
+    """
+    final = folder_destination(path)
+    _sweep(final)
+    built = _temporary_folder(final)
+    marker = os.open(built, os.O_RDONLY | os.O_DIRECTORY)
+    _BUILDING.add(os.path.realpath(built))
+    try:
+        with contextlib.suppress(OSError):
+            fcntl.flock(marker, fcntl.LOCK_EX | fcntl.LOCK_NB)  # the mark of a live build, for _sweep
+        try:
+            yield built
+            old = _swap_folder(built, final)
+        except BaseException:
+            shutil.rmtree(built, ignore_errors=True)
+            raise
+    finally:
+        _BUILDING.discard(os.path.realpath(built))
+        os.close(marker)
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
+
+
+def _swap_folder(built: Path, final: Path) -> Path | None:
+    """Put ``built`` where ``final`` is; returns where the old folder went (to remove), if any."""
     try:
         mode = stat.S_IMODE(os.stat(final).st_mode)
     except FileNotFoundError:
         mode = 0o777 & ~_umask()
     except OSError as error:
         raise _fail(final, error) from None
-    old = None
     with folder_lock(final.parent) as descriptor:
         try:
             os.chmod(built, mode)
-            if not final.exists():
+            if not os.path.lexists(final):
                 os.rename(built, final)
+                old = None
             elif not final.is_dir() or final.is_symlink():
-                raise DermisError(f"cannot replace {final}: it is not a folder")
+                raise DermisError(f"cannot replace {final}: it is no longer a folder")
             elif _exchange(built, final):
                 old = built
             else:
-                old = temporary_folder(final)
+                old = _temporary_folder(final)
                 os.rename(final, old / final.name)
                 try:
                     os.rename(built, final)
@@ -446,6 +551,4 @@ def atomic_replace_folder(built, final) -> Path:
         if descriptor is not None:
             with contextlib.suppress(OSError):
                 os.fsync(descriptor)
-    if old is not None:
-        shutil.rmtree(old, ignore_errors=True)
-    return final
+    return old

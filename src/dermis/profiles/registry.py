@@ -85,15 +85,10 @@ def from_dict(data: dict) -> Profile:
 
 def load_profile(path) -> Profile:
     """Read a profile JSON file written by :func:`save_profile` (or by hand)."""
-    from dermis.io.reading import read_input_text
+    from dermis.io.reading import read_json_file
 
-    path = Path(path)
-    text = read_input_text(path, "profile file")
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as error:
-        raise DermisError(f"malformed profile file {path}: {error}") from None
-    return from_dict(data)
+    # Size, binary data and nesting depth are checked before and while parsing (dermis.io.reading).
+    return from_dict(read_json_file(Path(path), "profile file"))
 
 
 def save_profile(profile_: Profile, path) -> Path:

@@ -210,6 +210,7 @@ def load_mesh_file(path, scale: float | None = None) -> list[Mesh]:
     import trimesh
 
     from dermis.io import srgb_decode
+    from dermis.io.reading import MAX_BINARY_FILE_BYTES
 
     path = Path(path)
     suffix = path.suffix.lower()
@@ -217,6 +218,8 @@ def load_mesh_file(path, scale: float | None = None) -> list[Mesh]:
         raise DermisError(f"mesh files must be .gltf, .glb or .obj, got {path.name}")
     if not path.is_file():
         raise DermisError(f"mesh file not found: {path}")
+    if path.stat().st_size > MAX_BINARY_FILE_BYTES:
+        raise DermisError(f"mesh file {path} is larger than dermis reads ({MAX_BINARY_FILE_BYTES >> 20} MiB)")
     if scale is None:
         scale = 1000.0 if suffix in (".gltf", ".glb") else 1.0
     try:
@@ -230,6 +233,15 @@ def load_mesh_file(path, scale: float | None = None) -> list[Mesh]:
             continue
         positions = np.asarray(geometry.vertices, dtype=np.float64) * scale
         faces = np.asarray(geometry.faces, dtype=np.int64)
+        # trimesh (process=False) passes a file's indices through unchecked; refuse them here.
+        outside = faces[(faces < 0) | (faces >= len(positions))]
+        if outside.size:
+            raise DermisError(
+                f"mesh file {path}: a triangle uses vertex {int(outside[0])} but the mesh has "
+                f"{len(positions)} vertices (0..{len(positions) - 1}); the file is malformed"
+            )
+        if not np.isfinite(positions).all():
+            raise DermisError(f"mesh file {path}: vertex positions include NaN or infinity; the file is malformed")
         normals = np.asarray(geometry.vertex_normals, dtype=np.float64)
         visual = geometry.visual
         uvs = getattr(visual, "uv", None)

@@ -462,11 +462,7 @@ def load_scene(scene) -> Scene:
             f"unknown scene {key!r}: use one of {', '.join(BUILTIN_SCENES)}, "
             "a .toml scene file or a .gltf/.glb/.obj mesh"
         )
-    from dermis.io.reading import read_input_text
+    from dermis.io.reading import read_toml_file
 
-    text = read_input_text(path, "scene file")
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as error:
-        raise DermisError(f"malformed scene file {path}: {error}") from None
-    return scene_from_dict(data, path.stem, path.parent)
+    # Size, binary data and nesting depth are checked before and while parsing (dermis.io.reading).
+    return scene_from_dict(read_toml_file(path, "scene file"), path.stem, path.parent)

@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from dermis.errors import DermisError
-from dermis.io.reading import read_input_bytes
+from dermis.io.reading import check_image_size, read_input_bytes
 
 _MAGIC = (b"#?RADIANCE", b"#?RGBE")
 
@@ -63,7 +63,16 @@ def _parse_header(data: bytes, path) -> tuple[int, int, bool, float, int]:
         raise DermisError(f"{path}: malformed resolution line") from None
     if height <= 0 or width <= 0 or not (exposure > 0.0):
         raise DermisError(f"{path}: image size and EXPOSURE must be positive")
+    check_image_size(height, width, str(path), texel_bytes=_fewest_bytes(width) / width, available=len(data) - newline)
     return height, width, fields[0] == b"+Y", exposure, newline + 1
+
+
+def _fewest_bytes(width: int) -> int:
+    """Fewest bytes a scanline of ``width`` pixels can take: 4 per pixel flat, or run-length
+    encoded, a 4-byte start and per component one 2-byte run per 127 pixels."""
+    if 8 <= width < 32768:
+        return min(4 * width, 4 + 4 * 2 * -(-width // 127))
+    return 4 * width
 
 
 def _decode_scanline(data: bytes, offset: int, width: int, path) -> tuple[np.ndarray, int]:

@@ -3,9 +3,11 @@
 A tolerance in this suite states the size of the error the computation is allowed to make, so that
 it holds on every machine and still fails for a real bug. NumPy and SciPy reach different machine
 code on different CPUs: OpenBLAS picks its matrix and dot kernels at run time (Haswell, SkylakeX,
-Cooperlake, SapphireRapids, Zen... each with its own blocking, vector width and FMA use), and
-NumPy's ufuncs dispatch to SSE, AVX2 or AVX-512 loops. Each path is correctly rounded per
-operation, but sums come out in a different order, so the last bits differ. A tolerance that only
+Cooperlake, SapphireRapids, Zen... each with its own blocking, vector width and FMA use), NumPy's
+ufuncs dispatch to SSE, AVX2 or AVX-512 loops, and Numba compiles dermis's kernels for the host
+CPU (and small inputs run their NumPy version instead, see ``dermis._jit``). Each path rounds
+correctly per operation or nearly so, but sums come out in a different order, so the last bits
+differ. ``tests/conftest.py`` says how to reproduce another machine's paths. A tolerance that only
 holds for one kernel's rounding (``atol=1e-14`` on a sum of 8192 texels) is a flaky test.
 
 The rules

@@ -8,9 +8,10 @@ pyproject.toml).
 
 The header of every run names the kernel overrides in effect, so that a failure can be tied to the
 machine code that produced it: OpenBLAS picks its kernels by CPU unless ``OPENBLAS_CORETYPE`` says
-otherwise (Haswell, SkylakeX, Cooperlake, SapphireRapids, Zen, Prescott...), and NumPy's ufuncs
-skip the SIMD extensions listed in ``NPY_DISABLE_CPU_FEATURES`` (for example
-``"X86_V4 AVX512_ICL AVX512_SPR"``). Setting them reproduces another machine's rounding here.
+otherwise (Haswell, SkylakeX, Cooperlake, SapphireRapids, Zen, Prescott...), NumPy's ufuncs skip
+the SIMD extensions listed in ``NPY_DISABLE_CPU_FEATURES`` (for example
+``"X86_V4 AVX512_ICL AVX512_SPR"``), and Numba compiles for ``NUMBA_CPU_NAME`` (``generic``,
+``haswell``, ...) instead of the host CPU. Setting them reproduces another machine's rounding here.
 """
 
 from __future__ import annotations
@@ -20,6 +21,8 @@ import os
 
 def pytest_report_header(config):
     settings = [
-        f"{name}={os.environ[name]}" for name in ("OPENBLAS_CORETYPE", "NPY_DISABLE_CPU_FEATURES") if name in os.environ
+        f"{name}={os.environ[name]}"
+        for name in ("OPENBLAS_CORETYPE", "NPY_DISABLE_CPU_FEATURES", "NUMBA_CPU_NAME")
+        if name in os.environ
     ]
     return "kernel overrides: " + (", ".join(settings) or "none (the CPU's own OpenBLAS and SIMD paths)")

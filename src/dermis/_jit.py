@@ -14,9 +14,14 @@ the plain decorator breaks:
   compile in memory on every run (slower, same results). ``NUMBA_CACHE_DIR`` still takes
   precedence when the user sets it.
 
+A kernel may also have a NumPy version (``numpy_version``) and a measure of its work (``work``,
+from the arguments' sizes): calls whose work is at most :data:`SMALL_WORK` run the NumPy version
+and never start Numba, which is what keeps a small command-line bake well under a second.
+
 On first use every kernel registered so far becomes a Numba dispatcher and replaces its placeholder
 in the module that defines it, so that kernels calling kernels (Numba resolves such calls through
-the module's globals when it compiles) see dispatchers.
+the module's globals when it compiles) see dispatchers. Kernels with a NumPy version keep their
+placeholder there (Python callers must keep choosing by size), so no other kernel may call them.
 """
 
 from __future__ import annotations
@@ -25,6 +30,12 @@ import os
 import stat
 import tempfile
 import threading
+
+#: Largest work (each kernel's own measure, about its innermost loop iterations) done by a kernel's
+#: NumPy version instead of Numba: at most a few tens of milliseconds of NumPy, against about
+#: 0.5 s to start Numba. The 256 x 256 bakes of Gaussian sums stay entirely in NumPy; larger
+#: ones run their wider loops in Numba.
+SMALL_WORK = 1 << 21
 
 #: Kernels defined but not yet handed to Numba: (placeholder, options).
 _PENDING: list[tuple[_Kernel, dict]] = []
@@ -38,8 +49,10 @@ _numba = None
 class _Kernel:
     """Placeholder for a Numba kernel: compiles (or loads from the cache) on the first call."""
 
-    def __init__(self, function, options: dict):
+    def __init__(self, function, numpy_version=None, work=None):
         self.py_func = function
+        self.numpy_version = numpy_version
+        self.work = work
         self.dispatcher = None
         self.__name__ = function.__name__
         self.__qualname__ = function.__qualname__
@@ -48,6 +61,8 @@ class _Kernel:
         self.__wrapped__ = function
 
     def __call__(self, *args, **kwargs):
+        if self.numpy_version is not None and self.work(*args, **kwargs) <= SMALL_WORK:
+            return self.numpy_version(*args, **kwargs)
         if self.dispatcher is None:
             _materialise()
         return self.dispatcher(*args, **kwargs)
@@ -56,18 +71,24 @@ class _Kernel:
         return f"<dermis kernel {self.__module__}.{self.__qualname__}>"
 
 
-def jit(**options):
+def jit(numpy_version=None, work=None, **options):
     """Decorator: ``numba.njit(cache=True, **options)``, applied on the first call of any kernel.
 
     Parameters
     ----------
+    numpy_version : callable, optional
+        The same computation in NumPy, taking the same arguments, for small calls.
+    work : callable, optional
+        ``work(*args)`` -> int, the call's amount of work; required with ``numpy_version``.
     **options
         Numba compilation options (``nogil``, ``fastmath``, ``parallel``, ``inline``, ...);
         ``cache`` is decided here (see the module notes).
     """
+    if (numpy_version is None) != (work is None):
+        raise TypeError("numpy_version and work go together")
 
     def decorate(function):
-        placeholder = _Kernel(function, options)
+        placeholder = _Kernel(function, numpy_version, work)
         with _LOCK:
             if _numba is None:
                 _PENDING.append((placeholder, options))
@@ -119,7 +140,7 @@ def _compile(placeholder: _Kernel, options: dict) -> None:
     dispatcher = _njit(placeholder.py_func, options)
     placeholder.dispatcher = dispatcher
     namespace = placeholder.py_func.__globals__
-    if namespace.get(placeholder.__name__) is placeholder:
+    if placeholder.numpy_version is None and namespace.get(placeholder.__name__) is placeholder:
         namespace[placeholder.__name__] = dispatcher
 
 

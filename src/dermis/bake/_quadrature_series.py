@@ -23,6 +23,7 @@ import numpy as np
 from scipy.special import gammaln
 
 from dermis._jit import jit
+from dermis.bake import _numpy_loops
 
 #: Extra backward-recurrence steps above the highest order wanted; enough for k <= 64.
 _RECURRENCE_HEADROOM = 96
@@ -50,7 +51,7 @@ def bessel_ratios(k: np.ndarray, count: int, order_offset: float) -> np.ndarray:
     return table.T.reshape(k.shape + (count + 1,))
 
 
-@jit(nogil=True)
+@jit(numpy_version=_numpy_loops.bessel_ratio_table, work=_numpy_loops.bessel_ratio_table_work, nogil=True)
 def _bessel_ratio_table(k, count, order_offset, headroom):
     """Backward recurrence rho_n = I_{n+nu} / I_{n-1+nu} = 1 / (2 (n + nu) / k + rho_{n+1}), then
     running products; shape (count + 1, size), the loops over k innermost so that they vectorise."""

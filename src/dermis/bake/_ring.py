@@ -52,6 +52,7 @@ import numpy as np
 from scipy.special import i0e, i1e
 
 from dermis._jit import jit
+from dermis.bake import _numpy_loops
 from dermis.bake._quadrature import (
     ChebyshevCumulative,
     chebyshev_matrices,
@@ -335,7 +336,7 @@ def lobe_constants(lobe_k: np.ndarray) -> np.ndarray:
     return np.concatenate([np.stack(columns, axis=-1), beta], axis=-1)
 
 
-@jit(nogil=True)
+@jit(numpy_version=_numpy_loops.accumulate_windows, work=_numpy_loops.accumulate_windows_work, nogil=True)
 def accumulate_windows(out, mu, b_half_sine, lobe_row, lobe_lo, lobe_hi, constants, lobe_weight):
     """Add each lobe's terminator-window correction D_lobe - A1 saturate(mu), times its weight.
 

@@ -60,6 +60,7 @@ from __future__ import annotations
 import numpy as np
 
 from dermis._jit import jit
+from dermis.bake import _numpy_loops
 from dermis.bake._ring import (
     SERIES_LIMIT,
     accumulate_windows,
@@ -198,7 +199,7 @@ def _gaussian_grid(geometry: str, variances, weights, width: int, radius: np.nda
         _finish_rows(table, odd_slope[start:stop], mu, out[start:stop])
 
 
-@jit(nogil=True)
+@jit(numpy_version=_numpy_loops.finish_rows, work=_numpy_loops.finish_rows_work, nogil=True)
 def _finish_rows(positive, odd_slope, mu, out):
     """Write rows of D from their N.L >= 0 half: mirror, clamp to [0, 1], make non-decreasing.
 

@@ -4,7 +4,8 @@ Each subcommand parses its options, checks every one of them and the output path
 starts (so a mistake costs nothing and leaves no file), calls the public baker, and writes through
 :func:`dermis.io.write_output` (atomic, with a JSON sidecar). The format comes from ``--format``
 or else from the suffix of ``-o``; naming a format whose suffix differs from the path's is an
-error. Anything that takes a while shows a progress display on a terminal (stderr).
+error. Big jobs announce their estimated memory and time first and are refused when they cannot
+fit in memory; long ones show progress on stderr (:mod:`dermis.cli.progress`).
 
 Adding a subcommand: decorate a function with ``@command.command("name")``, reuse the option
 decorators below (:func:`profile_option`, :func:`size_option`, :func:`format_option`,
@@ -15,7 +16,6 @@ decorators below (:func:`profile_option`, :func:`size_option`, :func:`format_opt
 from __future__ import annotations
 
 import os
-from contextlib import contextmanager
 from pathlib import Path
 
 import click
@@ -29,6 +29,7 @@ from dermis.cli.options import (
     parse_triple,
 )
 from dermis.cli.process import one_line
+from dermis.cli.progress import check_job, job_progress
 from dermis.errors import DermisError
 
 
@@ -106,47 +107,6 @@ def write_baked(path: Path, fmt, array, metadata: dict) -> Path:
     if fmt.name in ("png16", "png8"):
         array = clip_rounding(array)
     return write_output(path, array, fmt.name, metadata)
-
-
-# --------------------------------------------------------------------------------------- progress
-def _console():
-    from rich.console import Console
-
-    return Console(stderr=True)
-
-
-@contextmanager
-def working(description: str):
-    """A spinner with elapsed time on stderr while the block runs (terminals only)."""
-    from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
-
-    console = _console()
-    columns = (SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn())
-    with Progress(*columns, console=console, transient=True, disable=not console.is_terminal) as progress:
-        progress.add_task(description, total=None)
-        yield
-
-
-@contextmanager
-def step_progress(description: str):
-    """A progress bar over named steps; yields ``update(step_name, completed, total)``."""
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-    )
-
-    console = _console()
-    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
-    with Progress(*columns, console=console, transient=True, disable=not console.is_terminal) as progress:
-        task = progress.add_task(description, total=None)
-
-        def update(step: str, completed: int, total: int) -> None:
-            progress.update(task, description=f"{description}: {step}", completed=completed, total=total)
-
-        yield update
 
 
 def report(path: Path) -> None:
@@ -243,7 +203,8 @@ def preintegrated(profile_name, size, geometry, kappa_max, format_name, output) 
     width, height = parse_size(size)
     profile_ = load_profile_option(profile_name)
     path, fmt = resolve_output(output, format_name, texels=width * height)
-    with working(f"baking {width}x{height} {geometry} LUT"):
+    what = f"baking a {width}x{height} {geometry} LUT"
+    with job_progress(what, check_job("preintegrated", width * height, what)):
         lut = bake_preintegrated(profile_, width, height, geometry=geometry, kappa_max=kappa_max)
     metadata = preintegrated_metadata(profile_, width, height, geometry, kappa_max)
     if geometry == "ue4" and fmt.name in ("png16", "png8"):
@@ -278,7 +239,8 @@ def penumbra(profile_name, size, max_inverse_width, sharpening, format_name, out
     width, height = parse_size(size)
     profile_ = load_profile_option(profile_name)
     path, fmt = resolve_output(output, format_name, texels=width * height)
-    with working(f"baking {width}x{height} penumbra LUT"):
+    what = f"baking a {width}x{height} penumbra LUT"
+    with job_progress(what, check_job("penumbra", width * height, what)):
         lut = bake_penumbra(profile_, width, height, max_inverse_width, sharpening)
     meta = penumbra_metadata(profile_, width, height, max_inverse_width, sharpening)
     report(write_baked(path, fmt, lut, meta))
@@ -399,7 +361,8 @@ def kit(profile_name, size, kappa_max, output) -> None:
     profile_ = load_profile_option(profile_name)
     if output.exists() and not output.is_dir():
         raise DermisError(f"-o {output} is a file; the kit needs a folder")
-    with step_progress("baking kit") as update:
+    what = f"baking a {width}x{height} kit"
+    with job_progress(what, check_job("kit", width * height, what)) as update:
         paths = bake_kit(profile_, output, progress=update, size=(width, height), kappa_max=kappa_max)
     click.echo(f"wrote {len(paths)} files to {one_line(output)}")
 
@@ -446,6 +409,6 @@ def zh(profile_name, method, width, kappa_max, samples, seed, format_name, outpu
     profile_ = load_profile_option(profile_name)
     path, fmt = resolve_output(output, format_name, texels=3 * width)
     meta = zh_lut_metadata(profile_, width, kappa_max, method, samples, seed)
-    with working(f"baking {width}-texel {method} ZH LUT"):
+    with job_progress(f"baking a {width}-texel {method} ZH LUT"):
         lut = bake_zh(profile_, width, kappa_max=kappa_max, method=method, samples=samples, seed=seed)
     report(write_baked(path, fmt, zh_texture_image(lut), meta))

@@ -16,7 +16,7 @@ from pathlib import Path
 from dermis.errors import DermisError
 from dermis.io.atomic import as_path
 from dermis.io.reading import MAX_TEXT_FILE_BYTES, read_input_bytes, read_input_text
-from dermis.io.sidecar import read_sidecar, sidecar_path, stale_reason
+from dermis.io.sidecar import read_sidecar, sidecar_of, stale_reason
 
 #: Name of the checksum list in a folder dermis writes as one unit.
 MANIFEST_NAME = "SHA256SUMS"
@@ -104,8 +104,8 @@ def verify(path) -> list[Path]:
         return _verify_folder(path)
     if not path.exists():
         raise DermisError(f"nothing to verify: {path} does not exist")
-    if not sidecar_path(path).exists():
-        raise DermisError(f"{path} has no sidecar {sidecar_path(path).name}; dermis cannot check it")
+    if not sidecar_of(path).exists():
+        raise DermisError(f"{path} has no sidecar {sidecar_of(path).name}; dermis cannot check it")
     problem = _texture_problem(path)
     if problem is not None:
         raise DermisError(problem)
@@ -131,7 +131,7 @@ def _verify_folder(folder: Path) -> list[Path]:
             problems.append(f"{relative}: changed since the folder was written")
         checked.append(file)
     for file in checked:
-        if file.suffix != ".json" and sidecar_path(file).exists():
+        if file.suffix != ".json" and sidecar_of(file).exists():
             problem = _texture_problem(file)
             if problem is not None:
                 problems.append(problem)

@@ -21,6 +21,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import os
 from pathlib import Path
 from typing import Any
 
@@ -62,6 +63,11 @@ def sidecar_path(path) -> Path:
     """Where the sidecar of texture ``path`` lives: the same name with ``.json`` appended."""
     path = Path(path)
     return path.with_name(path.name + ".json")
+
+
+def sidecar_of(path) -> Path:
+    """The sidecar that describes the file ``path`` names: beside the file a symbolic link points to."""
+    return sidecar_path(os.path.realpath(path))
 
 
 def texture_axis(
@@ -228,6 +234,8 @@ def sidecar_text(sidecar: dict) -> str:
 def read_sidecar(path) -> dict | None:
     """The sidecar of texture ``path`` as a dict, or ``None`` when there is none.
 
+    Through a symbolic link this is the linked file's sidecar (:func:`sidecar_of`).
+
     Raises
     ------
     DermisError
@@ -235,7 +243,7 @@ def read_sidecar(path) -> dict | None:
     """
     from dermis.io.reading import parse_json, read_input_text
 
-    location = sidecar_path(path)
+    location = sidecar_of(path)
     if not location.exists():
         return None
     data = parse_json(read_input_text(location, "sidecar"), f"sidecar {location}")

@@ -22,6 +22,7 @@ depend only on the data and the zlib/libdeflate version).
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import Any
 
@@ -48,7 +49,7 @@ from dermis.io.npy import decode_npy, encode_npy
 from dermis.io.pngfile import decode_png, encode_png, png_encoding_tag
 from dermis.io.reading import read_input_bytes, read_input_text
 from dermis.io.shader_constants import constant_name_for, texture_constants
-from dermis.io.sidecar import build_sidecar, read_sidecar, sidecar_path, sidecar_text, stale_reason
+from dermis.io.sidecar import build_sidecar, read_sidecar, sidecar_of, sidecar_path, sidecar_text, stale_reason
 
 #: Largest finite half-float value (IEEE 754 binary16): 65504.
 CONSTANT_HALF_MAX = 65504.0
@@ -320,16 +321,21 @@ def write_texture(
 
 
 def _write_pair(target: Path, data: bytes, text: str | None) -> None:
-    """Write a file and its sidecar as one unit (the sidecar first); a device or FIFO gets no sidecar."""
-    if text is None or destination(target)[1] == "stream":
+    """Write a file and its sidecar as one unit (the sidecar first); a device or FIFO gets no sidecar.
+
+    Through a symbolic link, the pair is the linked file and the sidecar beside it (where a read
+    through any link to that file finds it), so that no other name is left with a stale sidecar.
+    """
+    real, kind = destination(target)
+    if text is None or kind == "stream":
         atomic_write_bytes(target, data)
     else:
-        atomic_write_group([(sidecar_path(target), text.encode("utf-8")), (target, data)])
+        atomic_write_group([(sidecar_path(real), text.encode("utf-8")), (real, data)])
 
 
 def _describe(target: Path, image, fmt: FileFormat, details: dict, encoding: str, metadata, data: bytes | None) -> dict:
     return build_sidecar(
-        target.name,
+        Path(os.path.realpath(target)).name,  # the file the sidecar sits beside, after symbolic links
         image,
         file_bytes=data,
         format_details={"name": fmt.name, **details},
@@ -454,13 +460,13 @@ def read_texture(path) -> np.ndarray:
         raise DermisError(f"{path}: read_texture reads textures and JSON tables, not shader source")
     if fmt.kind == "table":
         return decode_json_table(read_input_text(path, "JSON table"), str(path))[0]
-    with shared_folder_locks([path, sidecar_path(path)]):
+    with shared_folder_locks([path, sidecar_of(path)]):
         data = read_input_bytes(path, "texture file")
         sidecar = read_sidecar(path)
     reason = None if sidecar is None else stale_reason(sidecar, data)
     if reason is not None:
         raise DermisError(
-            f"{path}: the sidecar is stale ({sidecar_path(path).name}: {reason}; left by an interrupted or "
+            f"{path}: the sidecar is stale ({sidecar_of(path).name}: {reason}; left by an interrupted or "
             "outside write); write the texture again or delete the sidecar"
         )
     if fmt.extension == ".exr":

@@ -1,0 +1,135 @@
+"""What a write does to what is already at the target: links are followed, devices written through,
+nothing that is not a regular file is ever replaced by one."""
+
+import os
+import socket
+import stat
+import threading
+
+import numpy as np
+import pytest
+
+from dermis.cli.main import main
+from dermis.errors import DermisError
+from dermis.io import read_sidecar, read_texture, write_output, write_texture
+from dermis.io.atomic import atomic_write_text
+from dermis.io.npy import load_npy
+
+
+def image(value=0.5):
+    return np.full((4, 4, 3), value, dtype=np.float32)
+
+
+def test_a_symlink_is_written_through_and_stays_a_link(tmp_path):
+    (tmp_path / "store").mkdir()
+    real = tmp_path / "store" / "lut.exr"
+    write_texture(real, image(0.25))
+    link = tmp_path / "link.exr"
+    link.symlink_to(real)
+    write_texture(link, image(0.75))
+    assert link.is_symlink() and os.readlink(link) == str(real)
+    np.testing.assert_array_equal(read_texture(real), image(0.75))  # the target got the bytes
+    np.testing.assert_array_equal(read_texture(link), image(0.75))
+    assert read_sidecar(link)["file"] == "lut.exr"  # the pair is the linked file and its sidecar
+    assert sorted(p.name for p in tmp_path.rglob("*")) == ["link.exr", "lut.exr", "lut.exr.json", "store"]
+
+
+def test_a_dangling_symlink_creates_its_target(tmp_path):
+    link = tmp_path / "table.json"
+    link.symlink_to(tmp_path / "made.json")
+    write_output(link, np.arange(6.0).reshape(2, 3))
+    assert link.is_symlink() and (tmp_path / "made.json").is_file()
+    np.testing.assert_array_equal(read_texture(link), np.arange(6.0, dtype=np.float32).reshape(1, 2, 3))
+
+
+def test_a_symlink_loop_is_refused(tmp_path):
+    (tmp_path / "a.exr").symlink_to(tmp_path / "b.exr")
+    (tmp_path / "b.exr").symlink_to(tmp_path / "a.exr")
+    with pytest.raises(DermisError, match="loops"):
+        write_texture(tmp_path / "a.exr", image())
+    assert all(p.is_symlink() for p in tmp_path.iterdir())
+
+
+def test_a_fifo_is_written_through_without_a_sidecar(tmp_path):
+    fifo = tmp_path / "pipe.npy"
+    os.mkfifo(fifo)
+    received = []
+    reader = threading.Thread(target=lambda: received.append(fifo.read_bytes()))
+    reader.start()
+    write_texture(fifo, image(0.75))
+    reader.join(timeout=30)
+    assert stat.S_ISFIFO(os.lstat(fifo).st_mode)
+    np.testing.assert_array_equal(load_npy(received[0]), image(0.75))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["pipe.npy"]
+
+
+def test_dev_null_stays_a_device_and_gets_no_sidecar():
+    before = os.stat("/dev/null")
+    assert stat.S_ISCHR(before.st_mode)
+    had_sidecar = os.path.exists("/dev/null.json")
+    write_texture("/dev/null", image(), format="exr-half")
+    atomic_write_text("/dev/null", "text\n")
+    after = os.stat("/dev/null")
+    assert stat.S_ISCHR(after.st_mode) and after.st_rdev == before.st_rdev and after.st_ino == before.st_ino
+    assert os.path.exists("/dev/null.json") == had_sidecar
+
+
+def test_the_cli_writes_through_dev_null_and_a_symlink(tmp_path, capsys):
+    assert main(["bake", "transmittance", "--size", "8", "--format", "exr", "-o", "/dev/null"]) == 0
+    assert stat.S_ISCHR(os.stat("/dev/null").st_mode)
+    real = tmp_path / "real.exr"
+    real.write_bytes(b"old")
+    link = tmp_path / "t.exr"
+    link.symlink_to(real)
+    assert main(["bake", "transmittance", "--size", "8", "-o", str(link)]) == 0, capsys.readouterr().err
+    assert link.is_symlink()
+    assert read_texture(link).shape == (1, 8, 3)
+
+
+@pytest.mark.parametrize("kind", ["folder", "socket"])
+def test_what_is_not_a_file_or_stream_is_refused(tmp_path, kind):
+    target = tmp_path / "t.exr"
+    if kind == "folder":
+        target.mkdir()
+    else:
+        server = socket.socket(socket.AF_UNIX)
+        server.bind(str(target))
+    try:
+        with pytest.raises(DermisError, match="folder|socket"):
+            write_texture(target, image())
+        assert stat.S_ISDIR(os.lstat(target).st_mode) if kind == "folder" else stat.S_ISSOCK(os.lstat(target).st_mode)
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["t.exr"]
+    finally:
+        if kind == "socket":
+            server.close()
+
+
+def test_a_replaced_file_keeps_its_permissions(tmp_path):
+    target = tmp_path / "lut.exr"
+    write_texture(target, image(0.25))
+    os.chmod(target, 0o600)
+    write_texture(target, image(0.75))
+    assert stat.S_IMODE(os.stat(target).st_mode) == 0o600
+
+
+def test_a_new_file_follows_the_umask(tmp_path):
+    previous = os.umask(0o027)
+    try:
+        write_texture(tmp_path / "lut.exr", image())
+    finally:
+        os.umask(previous)
+    assert stat.S_IMODE(os.stat(tmp_path / "lut.exr").st_mode) == 0o640
+
+
+@pytest.mark.parametrize("length", [251, 300])
+def test_names_too_long_for_the_file_system_are_one_error_and_leave_nothing(tmp_path, length):
+    name = "x" * (length - 4) + ".exr"  # 251: the texture fits in 255 bytes, its sidecar does not
+    with pytest.raises(DermisError, match="file name is .* bytes and file systems allow 255"):
+        write_texture(tmp_path / name, image())
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_name_just_within_the_limit_is_written(tmp_path):
+    name = "y" * 246 + ".exr"  # the sidecar's name is 255 bytes; the temporary names are shorter
+    write_texture(tmp_path / name, image())
+    assert sorted(len(p.name) for p in tmp_path.iterdir()) == [250, 255]

@@ -83,7 +83,11 @@ from dermis.profiles import Profile
 from dermis.profiles import profile as _lookup_profile
 from dermis.validation import (
     CONSTANT_MAXIMUM_TEXTURE_SIZE,
+    CURVATURE,
+    Range,
+    choice,
     largest_curvature,
+    reals,
     texel_count,
 )
 
@@ -108,9 +112,7 @@ def _as_profile(profile_) -> Profile:
 
 
 def _check_geometry(geometry) -> str:
-    if geometry not in GEOMETRIES:
-        raise DermisError(f"unknown geometry {geometry!r}; choose one of {', '.join(GEOMETRIES)}")
-    return geometry
+    return choice(geometry, "geometry", GEOMETRIES)
 
 
 def _ring_kernel(profile_: Profile, scale: float = 1.0):
@@ -337,11 +339,12 @@ def _to_ue4(rgb: np.ndarray, mu: np.ndarray) -> np.ndarray:
     return (rgb @ CONSTANT_REC709_LUMINANCE - np.maximum(mu, 0.0))[..., None]
 
 
-def _check_points(mu: np.ndarray, kappa: np.ndarray) -> None:
-    if not np.all(np.isfinite(mu)) or np.any(np.abs(mu) > 1.0):
-        raise DermisError("n_dot_l must be finite and within [-1, 1]")
-    if not np.all(np.isfinite(kappa)) or np.any(kappa < 0.0):
-        raise DermisError("curvature must be finite and >= 0 (1/mm)")
+#: N.L, a cosine.
+COSINE = Range(-1.0, 1.0)
+
+
+def _check_points(n_dot_l, curvature) -> tuple[np.ndarray, np.ndarray]:
+    return reals(n_dot_l, "n_dot_l", COSINE, min_size=0), reals(curvature, "curvature", CURVATURE, min_size=0)
 
 
 def evaluate_preintegrated_grid(profile, n_dot_l, curvature, geometry: str = "ring") -> np.ndarray:
@@ -359,7 +362,7 @@ def evaluate_preintegrated_grid(profile, n_dot_l, curvature, geometry: str = "ri
     n_dot_l : array_like, shape (q,)
         Cosines between the normal and the light, in [-1, 1], in any order.
     curvature : array_like, shape (n,)
-        Curvatures kappa = 1 / r in 1/mm, >= 0 (0 gives Lambert).
+        Curvatures kappa = 1 / r in 1/mm, in [0, 100] (0 gives Lambert).
     geometry : {"ring", "sphere", "penner-book", "ue4"}
         As in :func:`bake_preintegrated`.
 
@@ -370,11 +373,9 @@ def evaluate_preintegrated_grid(profile, n_dot_l, curvature, geometry: str = "ri
     """
     geometry = _check_geometry(geometry)
     profile_ = _as_profile(profile)
-    mu = np.asarray(n_dot_l, dtype=np.float64)
-    kappa = np.asarray(curvature, dtype=np.float64)
+    mu, kappa = _check_points(n_dot_l, curvature)
     if mu.ndim != 1 or kappa.ndim != 1:
         raise DermisError(f"n_dot_l and curvature must be 1-D, got shapes {mu.shape} and {kappa.shape}")
-    _check_points(mu, kappa)
     base = "ring" if geometry == "ue4" else geometry
     gaussians = _fast_path(profile_, base)
     if gaussians is not None:
@@ -401,7 +402,8 @@ def evaluate_preintegrated(profile, n_dot_l, curvature, geometry: str = "ring") 
     n_dot_l : array_like, shape (...)
         Cosine between the normal and the light direction, in [-1, 1].
     curvature : array_like, shape (...)
-        Curvature kappa = 1 / r in 1/mm, >= 0 (0 gives Lambert); broadcast against ``n_dot_l``.
+        Curvature kappa = 1 / r in 1/mm, in [0, 100] (0 gives Lambert); broadcast against
+        ``n_dot_l``.
     geometry : {"ring", "sphere", "penner-book", "ue4"}
         As in :func:`bake_preintegrated`.
 
@@ -413,10 +415,9 @@ def evaluate_preintegrated(profile, n_dot_l, curvature, geometry: str = "ring") 
     geometry = _check_geometry(geometry)
     profile_ = _as_profile(profile)
     try:
-        mu, kappa = np.broadcast_arrays(np.asarray(n_dot_l, dtype=np.float64), np.asarray(curvature, dtype=np.float64))
+        mu, kappa = np.broadcast_arrays(*_check_points(n_dot_l, curvature))
     except ValueError as error:
         raise DermisError(f"n_dot_l and curvature must broadcast together: {error}") from None
-    _check_points(mu, kappa)
     flat_mu, flat_kappa = mu.reshape(-1), kappa.reshape(-1)
     base = "ring" if geometry == "ue4" else geometry
     result = np.empty((flat_mu.size, 3))
@@ -452,8 +453,9 @@ def bake_preintegrated(profile, width: int, height: int, geometry: str = "ring",
     geometry : {"ring", "sphere", "penner-book", "ue4"}
         Which integral to bake (see the module notes).
     kappa_max : float
-        Curvature at the top edge of the last row, 1/mm (> 0): row j holds
-        kappa = kappa_max (j + 0.5) / height. The default 0.5/mm means r >= 2 mm.
+        Curvature at the top edge of the last row, 1/mm, in (0, 100]
+        (:data:`dermis.validation.KAPPA_MAX`): row j holds kappa = kappa_max (j + 0.5) / height.
+        The default 0.5/mm means r >= 2 mm.
 
     Returns
     -------

@@ -65,16 +65,22 @@ from functools import partial
 import numpy as np
 
 from dermis._jit import jit
-from dermis.errors import DermisError
 from dermis.profiles import Profile
 from dermis.profiles import profile as _lookup_profile
 from dermis.sh.basis import DATA_ZH_NORMALISATION
 from dermis.sh.irradiance import DATA_LAMBERT_ZH
 from dermis.validation import (
     CONSTANT_MAXIMUM_TEXTURE_SIZE,
+    CURVATURE,
+    Range,
+    choice,
+    count,
     largest_curvature,
+    real,
+    reals,
     texel_count,
 )
+from dermis.validation import seed as check_seed
 
 #: Methods :func:`bake_zh` understands.
 METHODS = ("sphere", "ring", "seed-mc")
@@ -120,25 +126,15 @@ def _as_profile(profile_) -> Profile:
 
 
 def _check_method(method) -> str:
-    if method not in METHODS:
-        raise DermisError(f"unknown ZH method {method!r}: use one of {', '.join(METHODS)}")
-    return method
+    return choice(method, "ZH method", METHODS)
 
 
 def _check_curvature(curvature) -> np.ndarray:
-    try:
-        curvature = np.asarray(curvature, dtype=np.float64).reshape(-1)
-    except (TypeError, ValueError):
-        raise DermisError("curvature must be numbers in 1/mm") from None
-    if curvature.size == 0 or not np.all(np.isfinite(curvature)) or np.any(curvature < 0.0):
-        raise DermisError("curvature must be finite and >= 0 (1/mm)")
-    return curvature
+    return reals(curvature, "curvature", CURVATURE).reshape(-1)
 
 
 def _check_samples(samples) -> int:
-    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or not (1 <= samples <= MAXIMUM_SAMPLES):
-        raise DermisError(f"samples must be an integer in 1..{MAXIMUM_SAMPLES} per texel, got {samples!r}")
-    return int(samples)
+    return count(samples, "samples", 1, MAXIMUM_SAMPLES, "per texel")
 
 
 def _gauss_legendre_panels(edges: np.ndarray, order: int = _NODES_PER_PANEL) -> tuple[np.ndarray, np.ndarray]:
@@ -230,7 +226,7 @@ def sphere_band_factors(profile, curvature) -> np.ndarray:
     profile : Profile or str
         Diffusion profile or a registry name (``"dEon2007"``).
     curvature : array_like, shape (n,)
-        kappa = 1 / r in 1/mm, >= 0 (0 gives s_l = 1: flat skin).
+        kappa = 1 / r in 1/mm, in [0, 100] (0 gives s_l = 1: flat skin).
 
     Returns
     -------
@@ -307,7 +303,7 @@ def zh_ring(profile, curvature, theta_max: float = np.pi) -> np.ndarray:
     ----------
     profile : Profile or str
     curvature : array_like, shape (n,)
-        1/mm, >= 0.
+        1/mm, in [0, 100].
     theta_max : float
         pi (default) for the whole sphere; pi/2 gives the upper-hemisphere part that a
         hemisphere-only integration (``"seed-mc"``) converges to.
@@ -318,9 +314,8 @@ def zh_ring(profile, curvature, theta_max: float = np.pi) -> np.ndarray:
     """
     profile_ = _as_profile(profile)
     curvature = _check_curvature(curvature)
-    if not (0.0 < theta_max <= np.pi):
-        raise DermisError(f"theta_max must be in (0, pi], got {theta_max}")
-    theta, weights = _terminator_rule(float(theta_max))
+    theta_max = real(theta_max, "theta_max", Range(0.0, np.pi, "rad", low_open=True))
+    theta, weights = _terminator_rule(theta_max)
     values = _ring_transfer(profile_, np.cos(theta), curvature)
     return _project_zonal(values, theta, weights)
 
@@ -333,7 +328,7 @@ def zh_seed_mc(profile, curvature, samples: int = CONSTANT_SEED_MC_SAMPLES, seed
     ----------
     profile : Profile or str
     curvature : array_like, shape (n,)
-        1/mm, >= 0.
+        1/mm, in [0, 100].
     samples : int
         Uniform random theta in [0, pi/2] per texel (the blog used 30000).
     seed : int
@@ -343,7 +338,7 @@ def zh_seed_mc(profile, curvature, samples: int = CONSTANT_SEED_MC_SAMPLES, seed
     profile_ = _as_profile(profile)
     curvature = _check_curvature(curvature)
     samples = _check_samples(samples)
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(check_seed(seed))
     grid = np.linspace(0.0, 0.5 * np.pi, _SEED_MC_TABLE)
     table = np.ascontiguousarray(_ring_transfer(profile_, np.cos(grid), curvature))
     step = grid[1] - grid[0]
@@ -394,7 +389,7 @@ def zh_transfer(
     profile : Profile or str
         Diffusion profile or a registry name.
     curvature : array_like, shape (n,)
-        kappa = 1 / r in 1/mm, >= 0.
+        kappa = 1 / r in 1/mm, in [0, 100].
     method : {"sphere", "ring", "seed-mc"}
         See the module notes.
     samples, seed : int
@@ -435,12 +430,12 @@ def bake_zh(
     width : int
         Number of curvature texels, 1..8192.
     kappa_max : float
-        Curvature at the right edge of the last texel, 1/mm; texel i holds
+        Curvature at the right edge of the last texel, 1/mm, in (0, 100]; texel i holds
         kappa = kappa_max (i + 0.5) / width. The default 0.5/mm means r >= 2 mm.
     method : {"sphere", "ring", "seed-mc"}
         See the module notes; ``"sphere"`` is exact and takes well under 10 ms at width 256.
     samples, seed : int
-        Monte Carlo samples per texel and seed, for ``"seed-mc"`` only.
+        Monte Carlo samples per texel (1..10**7) and seed (0..2**63 - 1), for ``"seed-mc"`` only.
 
     Returns
     -------
@@ -457,7 +452,7 @@ def bake_zh(
     curvature = lut_curvatures(width, kappa_max)
     method = _check_method(method)
     if method == "seed-mc":
-        samples = _check_samples(samples)
+        samples, seed = _check_samples(samples), check_seed(seed)
     return zh_transfer(profile, curvature, method, samples, seed).astype(np.float32)
 
 
@@ -469,7 +464,7 @@ def zh_lookup(lut, curvature, kappa_max: float = 0.5) -> np.ndarray:
     lut : array_like, shape (3, width, 3)
         As returned by :func:`bake_zh`.
     curvature : array_like, shape (...)
-        1/mm, >= 0.
+        1/mm, in [0, 100].
     kappa_max : float
         The LUT's kappa_max, 1/mm.
 
@@ -478,12 +473,8 @@ def zh_lookup(lut, curvature, kappa_max: float = 0.5) -> np.ndarray:
     ndarray, shape (..., 3, 3)
         z_l [..., band, channel], float64, for :func:`dermis.sh.sh_irradiance_zonal`.
     """
-    lut = np.asarray(lut, dtype=np.float64)
-    if lut.ndim != 3 or lut.shape[0] != 3 or lut.shape[2] != 3:
-        raise DermisError(f"a ZH LUT has shape (3, width, 3), got {lut.shape}")
-    curvature = np.asarray(curvature, dtype=np.float64)
-    if not np.all(np.isfinite(curvature)) or np.any(curvature < 0.0):
-        raise DermisError("curvature must be finite and >= 0 (1/mm)")
+    lut = reals(lut, "a ZH LUT", shape=(3, -1, 3))
+    curvature = reals(curvature, "curvature", CURVATURE, min_size=0)
     width = lut.shape[1]
     position = np.clip(curvature / largest_curvature(kappa_max) * width - 0.5, 0.0, width - 1.0)
     left = np.minimum(np.floor(position).astype(np.int64), max(width - 2, 0))
@@ -494,9 +485,7 @@ def zh_lookup(lut, curvature, kappa_max: float = 0.5) -> np.ndarray:
 
 def zh_texture_image(lut) -> np.ndarray:
     """Texture data of a ZH LUT: z_l / z_l(Lambert), shape (3, width, 3), float32 (row l = band l)."""
-    lut = np.asarray(lut, dtype=np.float64)
-    if lut.ndim != 3 or lut.shape[0] != 3 or lut.shape[2] != 3:
-        raise DermisError(f"a ZH LUT has shape (3, width, 3), got {lut.shape}")
+    lut = reals(lut, "a ZH LUT", shape=(3, -1, 3))
     return (lut / DATA_LAMBERT_ZH[:, None, None]).astype(np.float32)
 
 
@@ -536,7 +525,7 @@ def zh_lut_metadata(
         "profile": _as_profile(profile),
     }
     if method == "seed-mc":
-        meta |= {"seed_mc_samples": _check_samples(samples), "seed_mc_seed": int(seed)}
+        meta |= {"seed_mc_samples": _check_samples(samples), "seed_mc_seed": check_seed(seed)}
     return meta
 
 

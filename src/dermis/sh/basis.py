@@ -31,6 +31,7 @@ from __future__ import annotations
 import numpy as np
 
 from dermis.errors import DermisError
+from dermis.validation import RADIANCE, reals
 
 #: Number of real SH coefficients up to and including band 2.
 CONSTANT_SH_COUNT = 9
@@ -58,13 +59,16 @@ DATA_ZH_ROTATION = np.sqrt(4.0 * np.pi / (2.0 * np.arange(3) + 1.0))
 
 def unit_directions(directions, name: str = "directions") -> np.ndarray:
     """Return ``directions`` (..., 3) as float64 unit vectors; zero or non-finite ones are an error."""
-    directions = np.asarray(directions, dtype=np.float64)
+    directions = reals(directions, name, min_size=0)
     if directions.ndim == 0 or directions.shape[-1] != 3:
         raise DermisError(f"{name} must have shape (..., 3), got {directions.shape}")
-    length = np.linalg.norm(directions, axis=-1, keepdims=True)
-    if not np.all(np.isfinite(length)) or np.any(length == 0.0):
-        raise DermisError(f"{name} must be finite, non-zero vectors")
-    return directions / length
+    # Components beyond 1e150 would overflow the squared length; scale by the largest first.
+    largest = np.max(np.abs(directions), axis=-1, keepdims=True) if directions.size else directions[..., :1]
+    scaled = directions / np.where(largest > 0.0, largest, 1.0)
+    length = np.linalg.norm(scaled, axis=-1, keepdims=True)
+    if np.any(length == 0.0):
+        raise DermisError(f"{name} must be non-zero vectors")
+    return scaled / length
 
 
 def sh_basis(directions) -> np.ndarray:
@@ -105,14 +109,22 @@ def sh_basis(directions) -> np.ndarray:
 
 def as_coefficients(sh, name: str = "sh") -> np.ndarray:
     """Validate SH coefficients: shape (9,) or (9, 3) (RGB last); returns float64 (9, 3)."""
-    sh = np.asarray(sh, dtype=np.float64)
+    sh = reals(sh, name, RADIANCE)
     if sh.shape == (CONSTANT_SH_COUNT,):
         sh = np.repeat(sh[:, None], 3, axis=1)
     if sh.shape != (CONSTANT_SH_COUNT, 3):
         raise DermisError(f"{name} must have shape (9, 3) (nine coefficients, RGB), got {sh.shape}")
-    if not np.all(np.isfinite(sh)):
-        raise DermisError(f"{name} must be finite")
     return sh
+
+
+def as_zonal(zonal, name: str = "zonal coefficients") -> np.ndarray:
+    """Validate zonal coefficients: shape (3,) or (3, 3) (band, RGB); returns float64 (3, 3)."""
+    zonal = reals(zonal, name, RADIANCE)
+    if zonal.shape == (3,):
+        zonal = np.repeat(zonal[:, None], 3, axis=1)
+    if zonal.shape != (3, 3):
+        raise DermisError(f"{name} must have shape (3,) or (3, 3), got {zonal.shape}")
+    return zonal
 
 
 def sh_evaluate(sh, directions) -> np.ndarray:
@@ -149,11 +161,7 @@ def zonal_to_sh(zonal, axis) -> np.ndarray:
     ndarray, shape (9, 3)
         f_lm = sqrt(4 pi / (2l + 1)) z_l Y_lm(axis) (Sloan 2008, section "Zonal harmonics").
     """
-    zonal = np.asarray(zonal, dtype=np.float64)
-    if zonal.shape == (3,):
-        zonal = np.repeat(zonal[:, None], 3, axis=1)
-    if zonal.shape != (3, 3):
-        raise DermisError(f"zonal coefficients must have shape (3,) or (3, 3), got {zonal.shape}")
+    zonal = as_zonal(zonal)
     basis = sh_basis(axis)
     if basis.shape != (CONSTANT_SH_COUNT,):
         raise DermisError(f"axis must be one direction of shape (3,), got {np.shape(axis)}")

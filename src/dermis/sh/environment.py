@@ -15,6 +15,7 @@ from dermis.errors import DermisError
 from dermis.io.exr import decode_exr
 from dermis.io.reading import read_input_bytes
 from dermis.sh.rgbe import read_hdr
+from dermis.validation import describe
 
 #: File name suffixes :func:`read_environment` understands.
 ENVIRONMENT_SUFFIXES = (".exr", ".hdr", ".pic", ".npy")
@@ -30,16 +31,11 @@ def read_exr(path) -> np.ndarray:
 
 def read_npy(path) -> np.ndarray:
     """Read an equirect (H, W, 3) or cubemap (6, N, N, 3) array from a ``.npy`` file."""
+    from dermis.io.npy import load_npy
+
     path = Path(path)
-    try:
-        array = np.load(path, allow_pickle=False)
-    except FileNotFoundError:
-        raise DermisError(f"environment file not found: {path}") from None
-    except (OSError, ValueError) as error:
-        raise DermisError(f"cannot read {path} as a NumPy array: {error}") from None
-    if not np.issubdtype(array.dtype, np.number):
-        raise DermisError(f"{path} must hold a numeric array, got dtype {array.dtype}")
-    return array
+    # Header and length are checked before anything is allocated (dermis.io.npy).
+    return load_npy(read_input_bytes(path, "environment file"), f"environment file {path}")
 
 
 def read_environment(path) -> np.ndarray:
@@ -49,6 +45,8 @@ def read_environment(path) -> np.ndarray:
     -------
     ndarray, shape (H, W, 3) or (6, N, N, 3)
     """
+    if not isinstance(path, (str, Path)) or not str(path):
+        raise DermisError(f"an environment file is a path (.exr, .hdr or .npy), got {describe(path)}")
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix == ".exr":

@@ -22,8 +22,9 @@ from __future__ import annotations
 import numpy as np
 
 from dermis.errors import DermisError
-from dermis.sh.basis import DATA_SH_BAND, DATA_ZH_ROTATION, as_coefficients, sh_basis
+from dermis.sh.basis import DATA_SH_BAND, DATA_ZH_ROTATION, as_coefficients, as_zonal, sh_basis
 from dermis.sh.windowing import sh_window
+from dermis.validation import RADIANCE, reals
 
 #: Lambert's band factors A_l = (pi, 2 pi / 3, pi / 4), irradiance over radiance [1]_, shape (3,).
 DATA_LAMBERT_BAND_FACTORS = np.array([np.pi, 2.0 * np.pi / 3.0, np.pi / 4.0])
@@ -50,11 +51,7 @@ def sh_convolve_zonal(sh, zonal) -> np.ndarray:
         :func:`dermis.sh.sh_evaluate` at a normal gives E(n).
     """
     sh = as_coefficients(sh)
-    zonal = np.asarray(zonal, dtype=np.float64)
-    if zonal.shape == (3,):
-        zonal = np.repeat(zonal[:, None], 3, axis=1)
-    if zonal.shape != (3, 3) or not np.all(np.isfinite(zonal)):
-        raise DermisError(f"zonal coefficients must be finite with shape (3,) or (3, 3), got {zonal.shape}")
+    zonal = as_zonal(zonal)
     return sh * (DATA_ZH_ROTATION[:, None] * zonal)[DATA_SH_BAND]
 
 
@@ -107,10 +104,10 @@ def sh_irradiance_zonal(sh, normals, zonal) -> np.ndarray:
     -------
     ndarray, shape (..., 3)
     """
-    zonal = np.asarray(zonal, dtype=np.float64)
+    zonal = reals(zonal, "zonal coefficients", RADIANCE)
     if zonal.shape == (3,):
         zonal = np.repeat(zonal[:, None], 3, axis=1)
-    if zonal.ndim < 2 or zonal.shape[-2:] != (3, 3) or not np.all(np.isfinite(zonal)):
+    if zonal.ndim < 2 or zonal.shape[-2:] != (3, 3):
         raise DermisError(
             f"zonal coefficients must be finite with shape (3,), (3, 3) or (..., 3, 3), got {zonal.shape}"
         )

@@ -39,7 +39,12 @@ from dermis.sh.basis import (
     unit_directions,
     zonal_to_sh,
 )
-from dermis.validation import rgb
+from dermis.validation import LIGHT, Range, real, reals, rgb
+
+#: Accepted cone sizes: cosine of the half-angle, the half-angle (rad) and the solid angle (sr).
+COS_HALF_ANGLE = Range(-1.0, 1.0, high_open=True)
+HALF_ANGLE_RAD = Range(0.0, np.pi, "rad", low_open=True)
+SOLID_ANGLE_SR = Range(0.0, 4.0 * np.pi, "sr", low_open=True)
 
 
 def _one_direction(direction) -> np.ndarray:
@@ -59,7 +64,7 @@ def sh_directional_light(direction, irradiance=1.0) -> np.ndarray:
     irradiance : float or array_like of shape (3,)
         Irradiance E on a surface facing the light (radiance x solid angle of the source), RGB.
     """
-    return sh_basis(_one_direction(direction))[:, None] * rgb(irradiance, "irradiance")[None, :]
+    return sh_basis(_one_direction(direction))[:, None] * rgb(irradiance, "irradiance", LIGHT)[None, :]
 
 
 def zh_cone(cos_half_angle=None, solid_angle=None) -> np.ndarray:
@@ -71,15 +76,11 @@ def zh_cone(cos_half_angle=None, solid_angle=None) -> np.ndarray:
     if (cos_half_angle is None) == (solid_angle is None):
         raise DermisError("give exactly one of half_angle and solid_angle for a cone light")
     if solid_angle is not None:
-        solid_angle = float(solid_angle)
-        if not (0.0 < solid_angle <= 4.0 * np.pi):
-            raise DermisError(f"solid_angle must be in (0, 4 pi] sr, got {solid_angle}")
+        solid_angle = real(solid_angle, "solid_angle", SOLID_ANGLE_SR)
         one_minus_c = solid_angle / (2.0 * np.pi)
         c = 1.0 - one_minus_c
     else:
-        c = float(cos_half_angle)
-        if not (-1.0 <= c < 1.0):
-            raise DermisError(f"the cone's half-angle must be in (0, pi] rad, got cos = {c}")
+        c = real(cos_half_angle, "cos_half_angle", COS_HALF_ANGLE)
         one_minus_c = 1.0 - c
     one_minus_c2 = one_minus_c * (1.0 + c)
     integrals = np.array([one_minus_c, 0.5 * one_minus_c2, 0.5 * c * one_minus_c2])  # Int_c^1 P_l
@@ -100,13 +101,14 @@ def sh_cone_light(direction, radiance=1.0, half_angle=None, solid_angle=None) ->
     solid_angle : float, optional
         Solid angle Omega = 2 pi (1 - cos(alpha)), sr, instead of ``half_angle``.
     """
+    radiance = rgb(radiance, "radiance", LIGHT)
     if half_angle is not None:
-        half_angle = float(half_angle)
-        if not (0.0 < half_angle <= np.pi):
-            raise DermisError(f"half_angle must be in (0, pi] rad, got {half_angle}")
+        if solid_angle is not None:
+            raise DermisError("give exactly one of half_angle and solid_angle for a cone light")
+        half_angle = real(half_angle, "half_angle", HALF_ANGLE_RAD)
         solid_angle = 4.0 * np.pi * np.sin(0.5 * half_angle) ** 2
     zonal = zh_cone(solid_angle=solid_angle)
-    return zonal_to_sh(zonal, _one_direction(direction)) * rgb(radiance, "radiance")[None, :]
+    return zonal_to_sh(zonal, _one_direction(direction)) * radiance[None, :]
 
 
 def sh_sphere_light(center, radius: float, radiance=1.0) -> np.ndarray:
@@ -121,10 +123,10 @@ def sh_sphere_light(center, radius: float, radiance=1.0) -> np.ndarray:
     radiance : float or array_like of shape (3,)
         Radiance of the sphere's surface, RGB.
     """
-    center = np.asarray(center, dtype=np.float64)
-    distance = float(np.linalg.norm(center)) if center.shape == (3,) else np.nan
-    radius = float(radius)
-    if not (np.isfinite(distance) and 0.0 < radius < distance):
+    center = reals(center, "center", Range(-1e150, 1e150), shape=(3,))
+    distance = float(np.linalg.norm(center))
+    radius = real(radius, "radius", Range(0.0, 1e150, low_open=True))
+    if not radius < distance:
         raise DermisError("the sphere light must lie outside the receiver: 0 < radius < |center|")
     sin_alpha = radius / distance
     # 1 - cos(alpha) = sin^2 / (1 + cos) keeps precision for small, far spheres.

@@ -15,6 +15,7 @@ import numpy as np
 
 from dermis.errors import DermisError
 from dermis.sh.basis import as_coefficients
+from dermis.validation import choice, count, describe
 
 #: ``"format"`` and ``"version"`` of the probe files ``project`` writes.
 PROBE_FILE_FORMAT = "dermis-sh-probe"
@@ -96,28 +97,27 @@ def write_probe(path, sh, *, source: str, source_shape, quadrature: str = "solid
     path = Path(path)
     if path.suffix.lower() != ".json":
         raise DermisError(f"{path}: a probe is written as JSON; use a .json file name")
-    if quadrature not in QUADRATURE_DESCRIPTIONS:
-        raise DermisError(f"unknown quadrature {quadrature!r}")
+    quadrature = choice(quadrature, "quadrature", QUADRATURE_DESCRIPTIONS)
+    if not isinstance(source, str):
+        raise DermisError(f"source must be a str (what the probe was projected from), got {describe(source)}")
+    try:
+        source_shape = [count(side, "source_shape entry", 0, 2**31) for side in source_shape]
+    except TypeError:
+        raise DermisError(f"source_shape must be a sequence of integers, got {describe(source_shape)}") from None
     document = probe_document(sh, source, source_shape, quadrature)
     return atomic_write_text(path, json.dumps(document, indent=2, sort_keys=True) + "\n")
 
 
 def read_probe(path) -> np.ndarray:
     """The radiance coefficients (9, 3), float64, of a probe file written by :func:`write_probe`."""
+    from dermis.io.reading import read_json_file
+
     path = Path(path)
-    try:
-        document = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise DermisError(f"probe file not found: {path}") from None
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
-        raise DermisError(f"cannot read probe file {path}: {error}") from None
+    document = read_json_file(path, "probe file")
     if not isinstance(document, dict) or document.get("format") != PROBE_FILE_FORMAT:
         raise DermisError(f'{path} is not a dermis SH probe file (no "format": "{PROBE_FILE_FORMAT}")')
     if document.get("version") != PROBE_FILE_VERSION:
-        raise DermisError(f"{path}: probe file version {document.get('version')!r} is not {PROBE_FILE_VERSION}")
-    try:
-        return as_coefficients(np.asarray(document["coefficients"], dtype=np.float64), "coefficients")
-    except (KeyError, TypeError, ValueError) as error:
-        if isinstance(error, DermisError):
-            raise
-        raise DermisError(f"{path}: malformed coefficients ({error})") from None
+        raise DermisError(f"{path}: probe file version {describe(document.get('version'))} is not {PROBE_FILE_VERSION}")
+    if "coefficients" not in document:
+        raise DermisError(f"{path}: malformed probe file: no coefficients")
+    return as_coefficients(document["coefficients"], f"{path}: coefficients")

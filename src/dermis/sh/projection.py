@@ -49,14 +49,24 @@ from pathlib import Path
 import numpy as np
 
 from dermis.errors import DermisError
-from dermis.sh.basis import sh_basis, sh_evaluate
+from dermis.sh.basis import as_coefficients, sh_basis, sh_evaluate
+from dermis.validation import RADIANCE, choice, count, describe, reals
 
 #: Cube faces in OpenGL order (GL_TEXTURE_CUBE_MAP_POSITIVE_X + index).
 DATA_CUBE_FACES = ("+X", "-X", "+Y", "-Y", "+Z", "-Z")
 
 
+#: Largest side of an environment map, texels (an equirect of 16384 x 32768 is 2^29 texels).
+MAXIMUM_SIDE = 32768
+
+
+def _side(value, what: str, low: int = 1) -> int:
+    return count(value, what, low, MAXIMUM_SIDE, "texels")
+
+
 def equirect_directions(height: int, width: int) -> np.ndarray:
     """Unit directions of the texel centres of an equirect image, shape (height, width, 3)."""
+    height, width = _side(height, "height"), _side(width, "width")
     theta = np.pi * (np.arange(height) + 0.5) / height
     phi = 2.0 * np.pi * (np.arange(width) + 0.5) / width
     sin_theta = np.sin(theta)[:, None]
@@ -76,6 +86,7 @@ def equirect_solid_angles(height: int, width: int) -> np.ndarray:
     (2 pi / W)(cos(theta_0) - cos(theta_1)), written as 2 sin(mid) sin(half width) so that thin
     bands near the poles keep full precision.
     """
+    height, width = _side(height, "height"), _side(width, "width")
     edges = np.pi * np.arange(height + 1) / height
     mid = 0.5 * (edges[1:] + edges[:-1])
     half = 0.5 * (edges[1:] - edges[:-1])
@@ -89,8 +100,8 @@ def equirect_band_limited_weights(height: int, width: int) -> np.ndarray:
     The exact band solid angles with a minimal correction (see the module notes) so that the rows
     integrate the Legendre polynomials P_0..P_4 of cos(theta) exactly (to 2, 0, 0, 0, 0).
     """
-    if height < 5:
-        raise DermisError(f"band-limited weights need an equirect of at least 5 rows, got {height}")
+    height = _side(height, "height (band-limited weights need an equirect of at least 5 rows)", 5)
+    width = _side(width, "width")
     band = equirect_solid_angles(height, 1)[:, 0] / (2.0 * np.pi)  # cos(theta_0) - cos(theta_1)
     t = np.cos(np.pi * (np.arange(height) + 0.5) / height)
     legendre = np.polynomial.legendre.legvander(t, 4)  # (H, 5): P_0..P_4 at the row centres
@@ -107,8 +118,7 @@ def cubemap_band_limited_weights(size: int) -> np.ndarray:
     The exact solid angles times (1 + a + b (x^4 + y^4 + z^4)) at the texel centres, with the
     smallest (a, b) that integrate 1 and x^4 + y^4 + z^4 exactly (see the module notes).
     """
-    if size < 3:
-        raise DermisError(f"band-limited weights need cube faces of at least 3 x 3 texels, got {size}")
+    size = _side(size, "cube face size (band-limited weights need faces of at least 3 x 3 texels)", 3)
     omega = cubemap_solid_angles(size).reshape(-1)
     quartic = np.sum(cubemap_directions(size) ** 4, axis=-1).reshape(-1)
     basis = np.stack([np.ones_like(quartic), quartic], axis=-1)
@@ -130,6 +140,7 @@ def cubemap_directions(size: int) -> np.ndarray:
     directions +X: (1, -b, -a), -X: (-1, -b, a), +Y: (a, 1, b), -Y: (a, -1, -b), +Z: (a, -b, 1),
     -Z: (-a, -b, -1).
     """
+    size = _side(size, "cube face size")
     a = np.broadcast_to(_face_coordinates(size)[None, :], (size, size))
     b = np.broadcast_to(_face_coordinates(size)[:, None], (size, size))
     one = np.ones((size, size))
@@ -151,6 +162,7 @@ def cubemap_solid_angles(size: int) -> np.ndarray:
     The solid angle of the face rectangle from the centre to (x, y) at unit distance is
     A(x, y) = atan2(x y, sqrt(x^2 + y^2 + 1)); a texel is A at its four corners with signs.
     """
+    size = _side(size, "cube face size")
     edges = 2.0 * np.arange(size + 1) / size - 1.0
     x, y = np.meshgrid(edges, edges, indexing="xy")
     corner = np.arctan2(x * y, np.sqrt(x * x + y * y + 1.0))
@@ -160,15 +172,15 @@ def cubemap_solid_angles(size: int) -> np.ndarray:
 
 def _as_radiance(env) -> np.ndarray:
     """Environment as float64 with RGB last: (..., 3); a single channel is repeated, alpha dropped."""
-    env = np.asarray(env, dtype=np.float64)
+    env = reals(env, "the environment map", min_size=0)
     if env.ndim in (2, 3) and (env.ndim == 2 or env.shape[-1] not in (1, 3, 4)):
         env = env[..., None]
     if env.shape[-1] == 1:
         env = np.repeat(env, 3, axis=-1)
     elif env.shape[-1] == 4:
         env = env[..., :3]
-    if not np.all(np.isfinite(env)):
-        raise DermisError("the environment map has NaN or infinite texels: fix or clamp them first")
+    if env.size and not np.all(RADIANCE.contains(env)):
+        raise DermisError(f"the environment map's texels must lie in {RADIANCE} (linear radiance)")
     return env
 
 
@@ -207,17 +219,18 @@ def sh_project(env, quadrature: str = "solid-angle") -> np.ndarray:
         from dermis.sh.environment import read_environment
 
         env = read_environment(env)
-    if quadrature not in QUADRATURES:
-        raise DermisError(f"unknown quadrature {quadrature!r}: use one of {', '.join(QUADRATURES)}")
+    quadrature = choice(quadrature, "quadrature", QUADRATURES)
+    if env is None or isinstance(env, (bytes, dict)):
+        raise DermisError(f"an environment is an image array or a file path, got {describe(env)}")
     env = _as_radiance(env)
-    if env.ndim == 4 and env.shape[0] == 6 and env.shape[1] == env.shape[2]:
+    if env.ndim == 4 and env.shape[0] == 6 and env.shape[1] == env.shape[2] and env.shape[1] >= 1:
         size = env.shape[1]
         directions = cubemap_directions(size)
         if quadrature == "band-limited":
             weights = cubemap_band_limited_weights(size)
         else:
             weights = cubemap_solid_angles(size)
-    elif env.ndim == 3 and env.shape[1] >= 5 and env.shape[0] >= 1:
+    elif env.ndim == 3 and env.shape[1] >= 5 and env.shape[0] >= 1 and env.shape[-1] == 3:
         height, width = env.shape[:2]
         directions = equirect_directions(height, width)
         if quadrature == "band-limited":
@@ -226,19 +239,24 @@ def sh_project(env, quadrature: str = "solid-angle") -> np.ndarray:
             weights = equirect_solid_angles(height, width)
     else:
         raise DermisError(
-            f"an environment must be an equirect image (H, W, 3) with W >= 5 or a cubemap "
-            f"(6, N, N, 3), got shape {env.shape}"
+            f"an environment must be an equirect image (H, W, 3) with H >= 1 and W >= 5 or a cubemap "
+            f"(6, N, N, 3) with N >= 1, got shape {env.shape}"
         )
     basis = sh_basis(directions.reshape(-1, 3))  # (texels, 9)
     weighted = env.reshape(-1, 3) * weights.reshape(-1, 1)
-    return basis.T @ weighted
+    coefficients = basis.T @ weighted
+    if not np.all(np.isfinite(coefficients)):
+        raise DermisError("the environment map's radiance is too large to project: scale it down")
+    return coefficients
 
 
 def sh_render_equirect(sh, height: int, width: int) -> np.ndarray:
     """Radiance of SH coefficients at the texel centres of an equirect image, shape (H, W, 3)."""
+    sh = as_coefficients(sh)
     return sh_evaluate(sh, equirect_directions(height, width))
 
 
 def sh_render_cubemap(sh, size: int) -> np.ndarray:
     """Radiance of SH coefficients at the texel centres of a cubemap, shape (6, size, size, 3)."""
+    sh = as_coefficients(sh)
     return sh_evaluate(sh, cubemap_directions(size))

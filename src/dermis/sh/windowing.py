@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from dermis.errors import DermisError
+from dermis.validation import Range, choice, real, reals
 
 #: Cut-off w = L + 1 of the windows for band-2 SH (L = 2) [1]_.
 CONSTANT_WINDOW_CUTOFF = 3.0
@@ -40,13 +40,19 @@ CONSTANT_WINDOW_CUTOFF = 3.0
 def window_hann(cutoff: float = CONSTANT_WINDOW_CUTOFF) -> np.ndarray:
     """Hann window w_l = (1 + cos(pi l / cutoff)) / 2 for l = 0, 1, 2 [1]_, shape (3,)."""
     bands = np.arange(3)
-    return 0.5 * (1.0 + np.cos(np.pi * bands / cutoff))
+    return 0.5 * (1.0 + np.cos(np.pi * bands / real(cutoff, "cutoff", CUTOFF)))
 
 
 def window_lanczos(cutoff: float = CONSTANT_WINDOW_CUTOFF) -> np.ndarray:
     """Lanczos sigma factors w_l = sinc(l / cutoff) for l = 0, 1, 2 [1]_, shape (3,)."""
-    return np.sinc(np.arange(3) / cutoff)
+    return np.sinc(np.arange(3) / real(cutoff, "cutoff", CUTOFF))
 
+
+#: Accepted cut-offs w of the named windows.
+CUTOFF = Range(0.0, 1e6, low_open=True)
+
+#: Band factors of a window of one's own (a window attenuates; 1 keeps a band).
+WINDOW_FACTOR = Range(0.0, 1.0)
 
 #: Named windows, by the name ``window=`` accepts.
 WINDOWS = {
@@ -62,7 +68,8 @@ def sh_window(window=None) -> np.ndarray:
     Parameters
     ----------
     window : None, str or array_like of shape (3,)
-        ``None`` or ``"none"`` (no window), ``"hann"``, ``"lanczos"``, or three factors of one's own.
+        ``None`` or ``"none"`` (no window), ``"hann"``, ``"lanczos"``, or three factors of one's own,
+        each in [0, 1].
 
     Returns
     -------
@@ -71,10 +78,5 @@ def sh_window(window=None) -> np.ndarray:
     if window is None:
         return np.ones(3)
     if isinstance(window, str):
-        if window not in WINDOWS:
-            raise DermisError(f"unknown SH window {window!r}: use one of {', '.join(WINDOWS)}")
-        return WINDOWS[window]()
-    factors = np.asarray(window, dtype=np.float64)
-    if factors.shape != (3,) or not np.all(np.isfinite(factors)):
-        raise DermisError(f"an SH window is a name or three finite band factors, got {factors.shape}")
-    return factors
+        return WINDOWS[choice(window, "SH window", WINDOWS)]()
+    return reals(window, "SH window factors", WINDOW_FACTOR, shape=(3,))

@@ -76,6 +76,24 @@ from pathlib import Path
 import numpy as np
 
 from dermis.errors import DermisError
+from dermis.validation import (
+    CLIP_MM,
+    CLIP_RATIO_MAX,
+    COORDINATE_MM,
+    EXPOSURE_EV,
+    FOV_DEG,
+    LIGHT,
+    RADIANCE,
+    RADIUS_MM,
+    REFLECTANCE,
+    Range,
+    describe,
+    real,
+    reals,
+)
+
+#: Largest magnitude of any other number in a scene (scales, widths): finite with float32 room.
+SCENE_NUMBER_MAX = 1e6
 
 #: Scenes shipped with dermis (``dermis render sphere``).
 BUILTIN_SCENES = ("sphere", "ear", "probe-sphere", "face")
@@ -187,7 +205,7 @@ class Scene:
 
     def with_light_scale(self, factor: float) -> Scene:
         """A copy with every light's intensity multiplied by ``factor`` (>= 0)."""
-        factor = _number(factor, "light intensity scale", 0.0)
+        factor = _number(factor, "light intensity scale", 0.0, maximum=1e6)
         return replace(self, lights=tuple(replace(light, intensity=light.intensity * factor) for light in self.lights))
 
     def with_material(self, **overrides) -> Scene:
@@ -208,22 +226,17 @@ class Scene:
         return tuple(result)
 
 
-def _vector(value, what: str, size: int = 3) -> tuple:
-    try:
-        array = np.asarray(value, dtype=np.float64).reshape(-1)
-    except (TypeError, ValueError):
-        raise DermisError(f"{what} must be {size} numbers, got {value!r}") from None
-    if array.size != size or not np.all(np.isfinite(array)):
-        raise DermisError(f"{what} must be {size} finite numbers, got {value!r}")
-    return tuple(float(v) for v in array)
+def _vector(value, what: str, size: int = 3, bounds: Range = COORDINATE_MM) -> tuple:
+    """``size`` real numbers, each in ``bounds`` (positions: +-1e6 mm), as a tuple of floats."""
+    return tuple(float(v) for v in reals(value, what, bounds, shape=(size,)))
 
 
-def _number(value, what: str, minimum: float | None = None, strict: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise DermisError(f"{what} must be a finite number, got {value!r}")
-    if minimum is not None and (value <= minimum if strict else value < minimum):
-        raise DermisError(f"{what} must be {'>' if strict else '>='} {minimum:g}, got {value}")
-    return float(value)
+def _number(
+    value, what: str, minimum: float | None = None, strict: bool = False, maximum: float = SCENE_NUMBER_MAX
+) -> float:
+    """A real number (dermis.validation's policy) in [minimum, maximum] ((minimum, ...] if strict)."""
+    low = -SCENE_NUMBER_MAX if minimum is None else minimum
+    return real(value, what, Range(low, maximum, low_open=strict))
 
 
 def _check_keys(table: dict, allowed, what: str) -> None:
@@ -238,14 +251,21 @@ def _camera(data: dict, where: str) -> Camera:
         position=_vector(data.get("position", Camera.position), f"{where} camera.position"),
         target=_vector(data.get("target", Camera.target), f"{where} camera.target"),
         up=_vector(data.get("up", Camera.up), f"{where} camera.up"),
-        fov_y=_number(data.get("fov_y", Camera.fov_y), f"{where} camera.fov_y", 0.0, strict=True),
-        near=_number(data.get("near", Camera.near), f"{where} camera.near", 0.0, strict=True),
-        far=_number(data.get("far", Camera.far), f"{where} camera.far", 0.0, strict=True),
+        fov_y=real(data.get("fov_y", Camera.fov_y), f"{where} camera.fov_y", FOV_DEG),
+        near=real(data.get("near", Camera.near), f"{where} camera.near", CLIP_MM),
+        far=real(data.get("far", Camera.far), f"{where} camera.far", CLIP_MM),
     )
-    if camera.fov_y >= 180.0 or camera.far <= camera.near:
-        raise DermisError(f"{where}: camera needs 0 < fov_y < 180 degrees and far > near")
-    if np.linalg.norm(np.subtract(camera.target, camera.position)) == 0:
-        raise DermisError(f"{where}: camera.position and camera.target must differ")
+    if not camera.near < camera.far <= camera.near * CLIP_RATIO_MAX:
+        raise DermisError(
+            f"{where}: camera needs near < far <= {CLIP_RATIO_MAX:g} near (depth precision), got near = "
+            f"{camera.near:g} mm and far = {camera.far:g} mm"
+        )
+    view = np.subtract(camera.target, camera.position)
+    if np.linalg.norm(view) < 1e-6:
+        raise DermisError(f"{where}: camera.position and camera.target must be at least 1e-6 mm apart")
+    up = np.asarray(camera.up)
+    if np.linalg.norm(np.cross(view / np.linalg.norm(view), up)) < 1e-6 * max(np.linalg.norm(up), 1e-300):
+        raise DermisError(f"{where}: camera.up must be non-zero and not parallel to the view direction")
     return camera
 
 
@@ -279,8 +299,8 @@ def _light(data: dict, where: str) -> Light:
         type=kind,
         direction=tuple(np.asarray(direction) / np.linalg.norm(direction)),
         position=_vector(data.get("position", Light.position), f"{where} light.position"),
-        color=_vector(data.get("color", Light.color), f"{where} light.color"),
-        intensity=_number(data.get("intensity", Light.intensity), f"{where} light.intensity", 0.0),
+        color=_vector(data.get("color", Light.color), f"{where} light.color", bounds=LIGHT),
+        intensity=real(data.get("intensity", Light.intensity), f"{where} light.intensity", LIGHT),
         shadows=shadows,
         cone=cone,
         radius=radius,
@@ -312,12 +332,12 @@ def _object(data: dict, where: str) -> SceneObject:
         elif key == "thickness" and isinstance(value, list):
             if len(value) != 2:
                 raise DermisError(f"{what} must be a number or [left, right] in mm")
-            shape[key] = [_number(v, what, 0.0, strict=True) for v in value]
+            shape[key] = [_number(v, what, 0.0, strict=True, maximum=RADIUS_MM.high) for v in value]
         else:
-            shape[key] = _number(value, what, 0.0, strict=True)
-    albedo = _vector(data.get("albedo", SceneObject.albedo), f"{where} object.albedo")
-    if min(albedo) < 0:
-        raise DermisError(f"{where}: object.albedo must be >= 0")
+            shape[key] = _number(value, what, 0.0, strict=True, maximum=RADIUS_MM.high)
+    # A surface reflects at most what reaches it; an emitter's "albedo" is its radiance.
+    albedo_range = LIGHT if kind == "emitter" else REFLECTANCE
+    albedo = _vector(data.get("albedo", SceneObject.albedo), f"{where} object.albedo", bounds=albedo_range)
     return SceneObject(
         mesh, _vector(data.get("position", (0.0, 0.0, 0.0)), f"{where} object.position"), albedo, kind, shape
     )
@@ -330,7 +350,7 @@ def _settings(data: dict, where: str) -> RenderSettings:
     if curvature not in CURVATURE_SOURCES:
         raise DermisError(f"{where}: render.curvature must be one of {', '.join(CURVATURE_SOURCES)}")
     taps = data.get("sss_taps", defaults.sss_taps)
-    if taps not in SSS_TAPS:
+    if isinstance(taps, bool) or not isinstance(taps, int) or taps not in SSS_TAPS:
         raise DermisError(f"{where}: render.sss_taps must be one of {', '.join(map(str, SSS_TAPS))}")
     kernel = data.get("sss_kernel", defaults.sss_kernel)
     if kernel not in SSS_KERNELS:
@@ -339,20 +359,23 @@ def _settings(data: dict, where: str) -> RenderSettings:
     if not isinstance(penumbra, bool):
         raise DermisError(f"{where}: render.penumbra must be true or false")
     shadow_size = data.get("shadow_map_size", defaults.shadow_map_size)
-    if not isinstance(shadow_size, int) or not 16 <= shadow_size <= 8192:
+    if isinstance(shadow_size, bool) or not isinstance(shadow_size, int) or not 16 <= shadow_size <= 8192:
         raise DermisError(f"{where}: render.shadow_map_size must be an integer in 16..8192")
     return RenderSettings(
-        exposure=_number(data.get("exposure", defaults.exposure), f"{where} render.exposure"),
-        background=_vector(data.get("background", defaults.background), f"{where} render.background"),
+        exposure=real(data.get("exposure", defaults.exposure), f"{where} render.exposure", EXPOSURE_EV),
+        background=_vector(data.get("background", defaults.background), f"{where} render.background", bounds=LIGHT),
         curvature=curvature,
         sss_taps=taps,
         sss_kernel=kernel,
-        sss_width=_number(data.get("sss_width", defaults.sss_width), f"{where} render.sss_width", 0.0),
+        sss_width=_number(data.get("sss_width", defaults.sss_width), f"{where} render.sss_width", 0.0, maximum=100.0),
         follow_surface=_number(
-            data.get("follow_surface", defaults.follow_surface), f"{where} render.follow_surface", 0.0
+            data.get("follow_surface", defaults.follow_surface), f"{where} render.follow_surface", 0.0, maximum=1e3
         ),
         translucency_scale=_number(
-            data.get("translucency_scale", defaults.translucency_scale), f"{where} render.translucency_scale", 0.0
+            data.get("translucency_scale", defaults.translucency_scale),
+            f"{where} render.translucency_scale",
+            0.0,
+            maximum=100.0,
         ),
         shadow_map_size=shadow_size,
         penumbra=penumbra,
@@ -372,12 +395,7 @@ def _probe(data: dict, where: str, folder: Path | None) -> Probe:
             raise DermisError(f"{where}: probe environment map not found: {environment}")
     sh = data.get("sh")
     if sh is not None:
-        try:
-            array = np.asarray(sh, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise DermisError(f"{where}: probe.sh must be 9 rows of 3 numbers") from None
-        if array.shape != (9, 3) or not np.all(np.isfinite(array)):
-            raise DermisError(f"{where}: probe.sh must be 9 rows of 3 finite numbers, got shape {array.shape}")
+        array = reals(sh, f"{where} probe.sh (9 rows of 3 numbers)", RADIANCE, shape=(9, 3))
         sh = tuple(tuple(float(v) for v in row) for row in array)
     return Probe(_vector(data.get("position", (0.0, 0.0, 0.0)), f"{where} probe.position"), environment, sh)
 
@@ -449,6 +467,11 @@ def load_scene(scene) -> Scene:
     """
     if isinstance(scene, Scene):
         return scene
+    if not isinstance(scene, (str, Path)) or not str(scene):
+        raise DermisError(
+            f"a scene is a built-in name ({', '.join(BUILTIN_SCENES)}), a .toml or mesh file path or a Scene, "
+            f"got {describe(scene)}"
+        )
     key = str(scene)
     if key in BUILTIN_SCENES:
         text = resources.files("dermis.render").joinpath("scenes", f"{key}.toml").read_text(encoding="utf-8")
@@ -459,7 +482,7 @@ def load_scene(scene) -> Scene:
         return _framing_scene(path)
     if suffix != ".toml":
         raise DermisError(
-            f"unknown scene {key!r}: use one of {', '.join(BUILTIN_SCENES)}, "
+            f"unknown scene {describe(key)}: use one of {', '.join(BUILTIN_SCENES)}, "
             "a .toml scene file or a .gltf/.glb/.obj mesh"
         )
     from dermis.io.reading import read_toml_file

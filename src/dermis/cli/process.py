@@ -54,8 +54,9 @@ class StdoutUnwritable(Exception):
         self.error = error
 
 
-def one_line(text: str) -> str:
-    """``text`` with line breaks and other control or format characters escaped (``\\n``, ``\\x1b``)."""
+def one_line(text: object) -> str:
+    """``str(text)`` (a message, a path) with line breaks and other control or format characters
+    escaped (``\\n``, ``\\x1b``)."""
     out = []
     for char in str(text):
         if unicodedata.category(char) in _ESCAPED_CATEGORIES:

@@ -264,7 +264,7 @@ def _camera(data: dict, where: str) -> Camera:
     if np.linalg.norm(view) < 1e-6:
         raise DermisError(f"{where}: camera.position and camera.target must be at least 1e-6 mm apart")
     up = np.asarray(camera.up)
-    if np.linalg.norm(np.cross(view / np.linalg.norm(view), up)) < 1e-6 * max(np.linalg.norm(up), 1e-300):
+    if np.linalg.norm(np.cross(view / np.linalg.norm(view), up)) < 1e-6 * max(float(np.linalg.norm(up)), 1e-300):
         raise DermisError(f"{where}: camera.up must be non-zero and not parallel to the view direction")
     return camera
 

@@ -26,10 +26,11 @@ RADII = (2.0, 5.0, 10.0, 25.0, 80.0)
 SIZE = 48
 ANGLE = 90.0
 
-# The matching camera's rays leave the orthographic ones by at most 1 / 1000 rad, which moves
-# N.L by at most 1e-3 (dermis.reference.view); the 512 x 256 tessellation adds about 1e-4 and
-# float32 shading less. Lambert's frame must therefore equal saturate(N.L) of the reference view to
-# 2e-3 in every pixel, and its RMSE and max error (1-Lipschitz in the image) to the same 2e-3.
+# The matching camera's rays leave the orthographic ones by at most 1e-4 rad, which moves N.L by at
+# most 1e-4 (dermis.reference.view); the 512 x 256 tessellation moves it by up to about 1e-3 in the
+# pixels next to the silhouette (interpolated normals across the last ring) and float32 shading by
+# less. Lambert's frame must therefore equal saturate(N.L) of the reference view to 2e-3 in every
+# pixel, and its RMSE and max error (1-Lipschitz in the image) to the same 2e-3.
 LAMBERT_PIXEL_TOLERANCE = 2e-3
 
 
@@ -107,7 +108,7 @@ def test_frame_sheet_shows_no_difference_for_an_exact_frame():
 def test_matching_camera_fits_the_sphere_and_rejects_bad_input():
     camera = matching_camera(5.0)
     distance = camera["position"][2]
-    assert distance == pytest.approx(5000.0)
+    assert distance == pytest.approx(50000.0)
     assert distance * math.tan(math.radians(camera["fov_y"]) / 2) == pytest.approx(5.0)
     assert camera["near"] < distance - 5.0 < distance + 5.0 < camera["far"]
     with pytest.raises(DermisError):

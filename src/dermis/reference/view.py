@@ -19,8 +19,9 @@ A renderer with a perspective camera reproduces this view from far away:
 with +y up, and narrows the field of view so that the plane z = 0 spans [-rho, rho]. Every
 pixel's ray then leaves the orthographic ray by at most an angle of about 1 / ``distance``
 radians, so the normal it sees, and N . L, differ from :func:`sphere_view`'s by at most about
-1 / ``distance`` (1e-3 at the default 1000), and the silhouette moves by about
-rho / (2 ``distance``^2).
+1 / ``distance`` (1e-4 at the default 10000), and the silhouette moves by about
+rho / (2 ``distance``^2). Float32 shading keeps that accuracy at such distances: the depth range
+is only 3 rho deep around the sphere.
 """
 
 from __future__ import annotations
@@ -99,7 +100,7 @@ def unit_light(light_dir) -> np.ndarray:
 
 
 #: Default distance of :func:`matching_camera`, sphere radii.
-MATCHING_CAMERA_DISTANCE = 1000.0
+MATCHING_CAMERA_DISTANCE = 10000.0
 
 
 def matching_camera(radius_mm, distance: float = MATCHING_CAMERA_DISTANCE) -> dict:

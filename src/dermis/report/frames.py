@@ -20,7 +20,7 @@ irradiance for a light of unit irradiance, :mod:`dermis.reference.ground_truth`)
 * specular 0 and no pore bump, so the frame is the diffuse term alone;
 * the camera of :func:`dermis.reference.view.matching_camera` (far away on +z, field of view
   fitted to the sphere), so pixel [j, i] of a square frame sees the normal of pixel [j, i] of
-  :func:`dermis.reference.view.sphere_view` to within about 1e-3;
+  :func:`dermis.reference.view.sphere_view` to within about 1e-4;
 * every other render setting (SSS taps, kernel, widths, LUT sizes) at the scene's defaults: the
   frame is what a user gets.
 

@@ -18,6 +18,7 @@ international programme exchange", items 1.3 (primaries) and 1.4 (white point D6
 from __future__ import annotations
 
 import contextlib
+import ctypes
 import io
 import os
 import struct
@@ -128,29 +129,49 @@ def check_exr_header(data: bytes) -> tuple[int, int]:
     return height, width
 
 
-@contextlib.contextmanager
-def _captured_stderr():
-    """Collect what C code writes to file descriptor 2 (the OpenEXR library reports errors there).
+def _flush_c_streams() -> None:
+    with contextlib.suppress(OSError, AttributeError, TypeError):
+        ctypes.CDLL(None).fflush(None)
 
-    Yields a function that returns the captured lines. The descriptor is process-wide: other
-    threads' stderr output during the call lands in the capture too.
+
+@contextlib.contextmanager
+def _captured_output():
+    """Collect what C code writes to file descriptors 1 and 2 during the block.
+
+    The OpenEXR library reports a damaged file on stderr and its Python binding adds a warning on
+    stdout; dermis reports the problem in its own one-line error instead. Yields a function that
+    returns the captured lines. The descriptors are process-wide: other threads' output during the
+    call lands in the capture too.
     """
     captured: list[str] = []
-    try:
-        saved = os.dup(2)
-    except OSError:  # no stderr at all: nothing to protect
-        yield lambda: captured
-        return
+    sys.stdout.flush()
     sys.stderr.flush()
-    with tempfile.TemporaryFile() as sink:
-        os.dup2(sink.fileno(), 2)
-        try:
-            yield lambda: captured
-        finally:
-            os.dup2(saved, 2)
-            os.close(saved)
-            sink.seek(0)
-            captured.extend(sink.read(4096).decode("utf-8", "replace").splitlines())
+    with contextlib.ExitStack() as stack:
+        for descriptor in (1, 2):
+            try:
+                saved = os.dup(descriptor)
+            except OSError:  # not open: nothing to protect
+                continue
+            sink = stack.enter_context(tempfile.TemporaryFile())
+            os.dup2(sink.fileno(), descriptor)
+            stack.callback(_restore, descriptor, saved, sink, captured)
+        # The binding prints its warnings through Python's sys.stdout, which may not be fd 1.
+        printed = io.StringIO()
+        stack.enter_context(contextlib.redirect_stdout(printed))
+        stack.enter_context(contextlib.redirect_stderr(printed))
+        stack.callback(lambda: captured.extend(printed.getvalue().splitlines()))
+        yield lambda: captured
+
+
+def _restore(descriptor: int, saved: int, sink, captured: list[str]) -> None:
+    # Python's and C's stdio buffer what the library printed: empty them into the sink first.
+    sys.stdout.flush()
+    sys.stderr.flush()
+    _flush_c_streams()
+    os.dup2(saved, descriptor)
+    os.close(saved)
+    sink.seek(0)
+    captured.extend(sink.read(4096).decode("utf-8", "replace").splitlines())
 
 
 def decode_exr(data: bytes) -> tuple[np.ndarray, dict]:
@@ -173,7 +194,7 @@ def decode_exr(data: bytes) -> tuple[np.ndarray, dict]:
         If the file is not OpenEXR or its channels are not one of the sets above.
     """
     check_exr_header(data)
-    with _captured_stderr() as messages:
+    with _captured_output() as messages:
         try:
             with OpenEXR.File(io.BytesIO(data), separate_channels=True) as exr_file:
                 planes = {name: channel.pixels.copy() for name, channel in exr_file.channels().items()}
@@ -182,6 +203,7 @@ def decode_exr(data: bytes) -> tuple[np.ndarray, dict]:
             failure = str(error)
     if failure is not None:
         said = [line.removeprefix("<python_buffer>: ") for line in messages() if line.strip()]
+        said.sort(key=lambda line: "EXR_ERR" not in line)  # the library's own diagnosis first
         raise DermisError(f"not a readable OpenEXR file: {said[0] if said else failure}")
     for names in (_CHANNEL_NAMES[4], _CHANNEL_NAMES[3], _CHANNEL_NAMES[1]):
         if set(names) == set(planes):

@@ -61,13 +61,17 @@ ENCODINGS = {
 
 def sidecar_path(path) -> Path:
     """Where the sidecar of texture ``path`` lives: the same name with ``.json`` appended."""
-    path = Path(path)
+    from dermis.io.atomic import as_path
+
+    path = as_path(path, "texture path")
     return path.with_name(path.name + ".json")
 
 
 def sidecar_of(path) -> Path:
     """The sidecar that describes the file ``path`` names: beside the file a symbolic link points to."""
-    return sidecar_path(os.path.realpath(path))
+    from dermis.io.atomic import as_path
+
+    return sidecar_path(os.path.realpath(as_path(path, "texture path")))
 
 
 def texture_axis(
@@ -111,6 +115,14 @@ def texture_axis(
         raise DermisError(f"axis {name!r}: along must be 'u' (columns) or 'v' (rows), not {along!r}")
     if not isinstance(size, (int, np.integer)) or size < 1:
         raise DermisError(f"axis {name!r}: size must be a positive integer, not {size!r}")
+    numbers = (int, float, np.integer, np.floating)
+    if (
+        isinstance(first, bool)
+        or isinstance(last, bool)
+        or not isinstance(first, numbers)
+        or not isinstance(last, numbers)
+    ):
+        raise DermisError(f"axis {name!r}: first and last must be numbers, not {first!r} and {last!r}")
     if not (math.isfinite(first) and math.isfinite(last)):
         raise DermisError(f"axis {name!r}: first and last must be finite numbers")
     if spacing != "linear" and not mapping:

@@ -309,6 +309,8 @@ def write_texture(
     fmt = _resolve(path, format)
     if fmt.kind != "texture":
         raise DermisError(f"format {fmt.name} is not a texture format; use write_output")
+    if not isinstance(sidecar, bool):
+        raise DermisError(f"sidecar must be True or False, not {sidecar!r}")
     _check_encoding(encoding)
     target = _target_path(path, fmt)
     image = as_image(array)

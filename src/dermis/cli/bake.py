@@ -89,14 +89,17 @@ def resolve_output(path, format_name: str | None, *, texels: int | None = None):
 
 
 def check_writable(path: Path) -> None:
-    """Raise :class:`DermisError` unless ``path`` can be created or replaced."""
-    folder = path.parent if str(path.parent) else Path(".")
+    """Raise :class:`DermisError` unless ``path`` can be created or replaced (or written through:
+    a device or FIFO needs no writable folder, see :func:`dermis.io.atomic.destination`)."""
+    from dermis.io.atomic import destination
+
     if path.is_dir():
         raise DermisError(f"-o {path} is a folder; give a file name")
-    if not folder.is_dir():
-        raise DermisError(f"cannot write {path}: folder {folder} does not exist")
-    if not os.access(folder, os.W_OK | os.X_OK):
-        raise DermisError(f"cannot write {path}: folder {folder} is not writable")
+    real, kind = destination(path)
+    if kind == "stream":
+        return
+    if not os.access(real.parent, os.W_OK | os.X_OK):
+        raise DermisError(f"cannot write {path}: folder {real.parent} is not writable")
 
 
 def write_baked(path: Path, fmt, array, metadata: dict) -> Path:

@@ -257,3 +257,23 @@ def test_a_full_disk_keeps_the_old_pair_or_writes_the_new_one(small_disk):
             outcomes.add("refused")
         assert not [p for p in small_disk.iterdir() if p.name.startswith(".")]
     assert outcomes == {"written", "refused"}
+
+
+def test_readers_during_a_writer_see_whole_pairs_only(tmp_path):
+    allowed = {0.25: (16, 16, 3), 0.75: (8, 8, 4)}
+    target = tmp_path / "lut.exr"
+    write_texture(target, np.full((16, 16, 3), 0.25, np.float32))
+    writer = python(LOOPING_WRITER, target, stdout=subprocess.PIPE)
+    try:
+        assert writer.stdout.readline().strip() == b"ready"
+        seen = set()
+        for _ in range(1000):  # read_texture holds a shared lock: never between a writer's two renames
+            data = read_texture(target)
+            seen.add(float(data.flat[0]))
+            assert data.shape == allowed[float(data.flat[0])]
+        assert writer.poll() is None  # the writer was still writing throughout
+    finally:
+        writer.kill()
+        writer.wait(timeout=60)
+        writer.stdout.close()
+    assert seen <= set(allowed)

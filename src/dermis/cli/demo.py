@@ -6,6 +6,8 @@ import time
 
 import click
 
+from dermis.cli.progress import job_progress
+
 
 @click.command("demo")
 @click.option(
@@ -31,6 +33,11 @@ def command(out_dir: str, profile: str, quick: bool) -> None:
     prepare_output(out_dir, settings)  # bad input fails here, before any progress bar is drawn
     console = Console(stderr=True)
     start = time.perf_counter()
+    if not console.is_terminal:  # a log or a CI job: one plain line per step, no bars
+        with job_progress("demo", long=True) as update:
+            run = run_demo(out_dir, settings, update)
+        _summary(run, start)
+        return
     with Progress(
         TextColumn("{task.description:<40}"),
         BarColumn(),
@@ -48,6 +55,10 @@ def command(out_dir: str, profile: str, quick: bool) -> None:
             bars.update(tasks[name], completed=done, total=max(total, 1), description=step[:40])
 
         run = run_demo(out_dir, settings, progress)
+    _summary(run, start)
+
+
+def _summary(run, start: float) -> None:
     click.echo(f"dermis demo finished in {time.perf_counter() - start:.1f} s")
     for line in run.summary:
         click.echo(f"  {line}")

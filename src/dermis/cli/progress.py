@@ -164,11 +164,12 @@ class _PlainLines:
 
 
 @contextmanager
-def job_progress(description: str, expected: Estimate | None = None):
+def job_progress(description: str, expected: Estimate | None = None, *, long: bool = False):
     """Progress display for the block; yields ``update(step_name, completed, total)``.
 
     On a terminal: a live rich display (bar over the steps, or a spinner) on stderr. Otherwise,
-    for a big job (``expected.big``): plain lines (see :class:`_PlainLines`); else nothing.
+    for a big job (``expected.big``, or ``long`` for jobs known to take minutes): plain lines
+    (see :class:`_PlainLines`); else nothing.
     """
     if sys.stderr is not None and sys.stderr.isatty():
         from rich.console import Console
@@ -183,7 +184,7 @@ def job_progress(description: str, expected: Estimate | None = None):
 
             yield update
         return
-    if expected is None or not expected.big:
+    if not long and (expected is None or not expected.big):
         yield lambda step, completed, total: None
         return
     lines = _PlainLines(description)

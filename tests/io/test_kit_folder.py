@@ -152,3 +152,14 @@ def test_concurrent_rebakes_leave_one_whole_kit(tmp_path):
         verify(kit)
         assert kind_of(kit) == "burley"  # each bakes dEon2007 then burley-hdrp; the last swap is a burley kit
         assert siblings(kit) == []
+
+
+def test_the_current_folder_is_not_replaced(tmp_path, monkeypatch):
+    kit = tmp_path / "kit"
+    bake_kit("dEon2007", kit, size=SIZE, steps=STEPS)
+    before = contents(kit)
+    monkeypatch.chdir(kit)
+    with pytest.raises(DermisError, match="current folder"):
+        bake_kit("burley-hdrp", ".", size=SIZE, steps=STEPS)
+    monkeypatch.chdir(tmp_path)
+    assert contents(kit) == before

@@ -470,13 +470,18 @@ def folder_destination(path) -> Path:
     Raises
     ------
     DermisError
-        If ``path`` is a file or special file, or its parent folder is missing.
+        If ``path`` is a file or special file, the current folder or one that holds it, or its
+        parent folder is missing.
     """
     given = as_path(path, "folder")
     _check_name(given)
     real = Path(os.path.realpath(given))
     if real.exists() and not real.is_dir():
         raise DermisError(f"cannot write into {given}: it is a file, not a folder")
+    here = Path.cwd()
+    if real == here or real in here.parents:
+        # Swapping it would leave this process (and the shell it runs in) inside the removed folder.
+        raise DermisError(f"cannot replace {given}: it is the current folder or holds it; run from outside it")
     if not real.parent.is_dir():
         raise DermisError(f"cannot write {given}: folder {real.parent} does not exist")
     return real

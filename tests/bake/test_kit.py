@@ -1,12 +1,12 @@
 """Tests of the skin kit (dermis.bake.kit.bake_kit)."""
 
 import json
-import shutil
 import subprocess
 
 import numpy as np
 import pytest
 
+from _tools import tool
 from dermis.bake.kit import KIT_SHADER_FUNCTIONS, KIT_STEPS, KitStep, bake_kit
 from dermis.errors import DermisError
 from dermis.io import read_sidecar, read_texture
@@ -176,13 +176,10 @@ def test_kit_refuses_an_unknown_profile(tmp_path):
     assert not (tmp_path / "kit").exists()
 
 
-GLSLANG = shutil.which("glslangValidator")
-
-
-@pytest.mark.skipif(GLSLANG is None, reason="glslangValidator is not installed")
 @pytest.mark.parametrize("stem", ["kernel_jimenez2015_17", "kernel_profile_25", "burley_disk_40_weights"])
 def test_kit_shader_snippets_compile_in_a_blur(kit, tmp_path, stem):
     folder, _, _ = kit
+    glslang = tool("glslangValidator")
     name = stem.upper()
     components = ".rgb" if "weights" not in stem else ""
     glsl = (
@@ -194,7 +191,7 @@ def test_kit_shader_snippets_compile_in_a_blur(kit, tmp_path, stem):
         "    result = vec4(sum, 1.0);\n}\n"
     )
     (tmp_path / "blur.frag").write_text(glsl)
-    done = subprocess.run([GLSLANG, str(tmp_path / "blur.frag")], capture_output=True, text=True, timeout=60)
+    done = subprocess.run([glslang, str(tmp_path / "blur.frag")], capture_output=True, text=True, timeout=60)
     assert done.returncode == 0, done.stdout + done.stderr
     hlsl = (
         "Texture2D colour : register(t0);\nSamplerState linearClamp : register(s0);\n"
@@ -208,7 +205,7 @@ def test_kit_shader_snippets_compile_in_a_blur(kit, tmp_path, stem):
     (tmp_path / "blur.hlsl").write_text(hlsl)
     done = subprocess.run(
         [
-            GLSLANG,
+            glslang,
             "-D",
             "-V",
             "-e",
@@ -226,20 +223,20 @@ def test_kit_shader_snippets_compile_in_a_blur(kit, tmp_path, stem):
     assert done.returncode == 0, done.stdout + done.stderr
 
 
-@pytest.mark.skipif(GLSLANG is None, reason="glslangValidator is not installed")
 @pytest.mark.parametrize("stem", KIT_SHADER_FUNCTIONS)
 def test_kit_shader_functions_compile_as_pasted(kit, tmp_path, stem):
     folder, _, _ = kit
+    glslang = tool("glslangValidator")
     glsl = "#version 330 core\n" + (folder / "shaders" / f"{stem}.glsl").read_text() + "\nvoid main() {}\n"
     assert "#include" not in glsl
     (tmp_path / "library.frag").write_text(glsl)
-    done = subprocess.run([GLSLANG, str(tmp_path / "library.frag")], capture_output=True, text=True, timeout=60)
+    done = subprocess.run([glslang, str(tmp_path / "library.frag")], capture_output=True, text=True, timeout=60)
     assert done.returncode == 0, done.stdout + done.stderr
     hlsl = (folder / "shaders" / "hlsl" / f"{stem}.hlsl").read_text() + "\nfloat4 main() : SV_Target { return 0; }\n"
     (tmp_path / "library.hlsl").write_text(hlsl)
     done = subprocess.run(
         [
-            GLSLANG,
+            glslang,
             "-D",
             "-V",
             "-e",

@@ -12,11 +12,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from _tools import shared_gl_context
 from dermis import profile
 from dermis.bake.kit import KIT_STEPS, bake_kit
 from dermis.bake.penumbra import evaluate_penumbra
 from dermis.bake.preintegrated import evaluate_preintegrated
-from dermis.errors import DermisError
 from dermis.io import read_sidecar, read_texture
 
 STEPS = {step.name: step for step in KIT_STEPS}
@@ -113,12 +113,7 @@ def test_kit_translucency_shader_reads_the_kit_table(sized_kit):
     """shaders/common_translucency.glsl with transmittance.exr bound as the README says."""
     import moderngl
 
-    from dermis.render.context import gl_context
-
-    try:
-        ctx = gl_context()
-    except DermisError as error:
-        pytest.skip(f"no OpenGL context: {error}")
+    ctx = shared_gl_context()
     samples = 64
     fragment = (
         "#version 330 core\n"

@@ -1,6 +1,5 @@
 """OpenEXR and PNG files as other readers see them (the OpenEXR library, pypng, ImageMagick)."""
 
-import shutil
 import struct
 import subprocess
 import time
@@ -10,10 +9,8 @@ import OpenEXR
 import png
 import pytest
 
+from _tools import tool
 from dermis.io import write_texture
-
-IDENTIFY = shutil.which("identify")
-CONVERT = shutil.which("convert")
 
 
 def iec_encode(value):
@@ -101,15 +98,14 @@ def test_png_samples_and_colour_tags(tmp_path, encoding, fmt, bits, channels, co
 
 
 def test_imagemagick_sees_the_tags_and_the_srgb_samples(tmp_path):
-    # scripts/setup.sh installs ImageMagick, so a missing one is a broken setup, not an optional test
-    assert IDENTIFY and CONVERT, "ImageMagick's identify and convert are not on PATH: run scripts/setup.sh"
+    identify, convert = tool("identify"), tool("convert")
     data = np.random.default_rng(2).random((3, 4, 3)).astype(np.float32)
     linear = write_texture(tmp_path / "linear.png", data, format="png16")
     srgb = write_texture(tmp_path / "srgb.png", data, format="png16", encoding="srgb")
-    described = subprocess.run([IDENTIFY, "-verbose", str(linear)], capture_output=True, text=True).stdout
+    described = subprocess.run([identify, "-verbose", str(linear)], capture_output=True, text=True).stdout
     assert "Gamma: 1\n" in described and "Depth: 16-bit" in described
-    described = subprocess.run([IDENTIFY, "-verbose", str(srgb)], capture_output=True, text=True).stdout
+    described = subprocess.run([identify, "-verbose", str(srgb)], capture_output=True, text=True).stdout
     assert "png:sRGB: intent=0" in described and "Gamma: 0.45455" in described
-    raw = subprocess.run([CONVERT, str(srgb), "-depth", "16", "-endian", "LSB", "rgb:-"], capture_output=True).stdout
+    raw = subprocess.run([convert, str(srgb), "-depth", "16", "-endian", "LSB", "rgb:-"], capture_output=True).stdout
     samples = np.frombuffer(raw, dtype="<u2").reshape(3, 4, 3)
     np.testing.assert_array_equal(samples, np.round(iec_encode(data) * 65535))

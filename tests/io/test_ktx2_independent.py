@@ -5,25 +5,22 @@ and Khronos Data Format 1.3 specifications; tests/js/read_ktx2.mjs only parses.
 """
 
 import json
-import shutil
 import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from _tools import tool
 from dermis.io import write_texture
 
 READER = Path(__file__).resolve().parents[1] / "js" / "read_ktx2.mjs"
-NODE = shutil.which("node")
-
-pytestmark = pytest.mark.skipif(NODE is None, reason="node is not installed (scripts/setup.sh installs it)")
 
 
 def ktx_parse(path) -> dict:
     modules = READER.parent / "node_modules" / "ktx-parse"
     assert modules.is_dir(), "ktx-parse missing: run `npm ci` in tests/js (scripts/setup.sh does)"
-    result = subprocess.run([NODE, str(READER), str(path)], capture_output=True, text=True, timeout=60)
+    result = subprocess.run([tool("node"), str(READER), str(path)], capture_output=True, text=True, timeout=60)
     assert result.returncode == 0, result.stderr
     return json.loads(result.stdout)
 

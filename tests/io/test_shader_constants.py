@@ -1,12 +1,12 @@
 """Generated GLSL/HLSL constants: exact literals, compile with glslangValidator, run on llvmpipe."""
 
 import re
-import shutil
 import subprocess
 
 import numpy as np
 import pytest
 
+from _tools import own_gl_context, tool
 from dermis.errors import DermisError
 from dermis.io import (
     glsl_constant,
@@ -17,9 +17,6 @@ from dermis.io import (
     write_output,
 )
 from dermis.io.shader_constants import texture_constants
-
-GLSLANG = shutil.which("glslangValidator")
-needs_glslang = pytest.mark.skipif(GLSLANG is None, reason="glslangValidator is not installed")
 
 NUMBER = re.compile(r"-?\d+\.\d*(?:e[+-]\d+)?|-?\d+e[+-]\d+")
 
@@ -42,14 +39,15 @@ def compile_glsl(tmp_path, body: str, version: str) -> subprocess.CompletedProce
     header = "#version 330 core\n" if version == "330" else "#version 300 es\nprecision highp float;\n"
     source = tmp_path / "shader.frag"
     source.write_text(header + body)
-    return subprocess.run([GLSLANG, str(source)], capture_output=True, text=True, timeout=60)
+    return subprocess.run([tool("glslangValidator"), str(source)], capture_output=True, text=True, timeout=60)
 
 
 def compile_hlsl(tmp_path, body: str) -> subprocess.CompletedProcess:
     source = tmp_path / "shader.hlsl"
     source.write_text(body)
+    glslang = tool("glslangValidator")
     return subprocess.run(
-        [GLSLANG, "-D", "-V", "-e", "main", "-S", "frag", "-o", str(tmp_path / "shader.spv"), str(source)],
+        [glslang, "-D", "-V", "-e", "main", "-S", "frag", "-o", str(tmp_path / "shader.spv"), str(source)],
         capture_output=True,
         text=True,
         timeout=60,
@@ -123,7 +121,6 @@ def snippet_set():
     )
 
 
-@needs_glslang
 @pytest.mark.parametrize("version", ["330", "300es"])
 def test_glsl_snippets_compile(tmp_path, version):
     body = snippet_set() + (
@@ -138,7 +135,6 @@ def test_glsl_snippets_compile(tmp_path, version):
     assert result.returncode == 0, result.stdout + result.stderr
 
 
-@needs_glslang
 def test_hlsl_snippets_compile(tmp_path):
     kernel = awkward_values((9, 4), seed=3)
     body = (
@@ -156,7 +152,6 @@ def test_hlsl_snippets_compile(tmp_path):
     assert result.returncode == 0, result.stdout + result.stderr
 
 
-@needs_glslang
 def test_a_typo_does_fail_to_compile(tmp_path):
     """The compile tests can fail: a broken snippet is reported as an error."""
     broken = glsl_constant_array("K", np.ones((2, 4))).replace("vec4[2]", "vec4[3]")
@@ -164,7 +159,6 @@ def test_a_typo_does_fail_to_compile(tmp_path):
     assert result.returncode != 0
 
 
-@needs_glslang
 @pytest.mark.parametrize("channels", [1, 3, 4])
 def test_texture_outputs_compile_and_hold_the_texels(tmp_path, channels):
     lut = np.random.default_rng(channels).random((2, 8, channels))
@@ -194,11 +188,9 @@ def test_texture_constants_limit():
 
 def test_gpu_reads_back_exactly_the_float32_values():
     """Render the constants on Mesa llvmpipe and read the float32 framebuffer back."""
-    moderngl = pytest.importorskip("moderngl")
-    try:
-        context = moderngl.create_context(standalone=True, backend="egl")
-    except Exception as error:  # no EGL driver on this machine
-        pytest.skip(f"no headless OpenGL context: {error}")
+    import moderngl
+
+    context = own_gl_context()
     values = awkward_values((16, 4), seed=7)
     try:
         program = context.program(

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import dermis
+from _tools import own_gl_context
 from dermis.errors import DermisError
 from dermis.io import (
     read_sidecar,
@@ -144,11 +145,9 @@ def test_sidecar_records_the_file_hash(tmp_path):
 
 def test_texel_mapping_statement_holds_in_opengl(tmp_path):
     """Upload a written texture's rows in stored order and sample at the documented centres."""
-    moderngl = pytest.importorskip("moderngl")
-    try:
-        context = moderngl.create_context(standalone=True, backend="egl")
-    except Exception as error:  # no EGL driver on this machine
-        pytest.skip(f"no headless OpenGL context: {error}")
+    import moderngl
+
+    context = own_gl_context()
     height, width = 3, 5
     data = np.random.default_rng(8).random((height, width, 4)).astype(np.float32)
     raw = write_texture(tmp_path / "t.dds", data, format="dds-float").read_bytes()

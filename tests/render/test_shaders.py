@@ -3,11 +3,11 @@ HLSL, with glslangValidator; the generated parts of the sources are checked as t
 
 from __future__ import annotations
 
-import shutil
 import subprocess
 
 import pytest
 
+from _tools import tool
 from dermis.errors import DermisError
 from dermis.render.pipeline import MODE_SURFACES
 from dermis.shaders.material import (
@@ -23,9 +23,6 @@ from dermis.shaders.source import (
     resolve_includes,
     shader_names,
 )
-
-#: glslangValidator comes with Debian's glslang-tools, which scripts/setup.sh installs.
-VALIDATOR = shutil.which("glslangValidator") or "glslangValidator"
 
 #: Slot fillings each program is compiled with (every value each slot takes in the pipeline).
 _PROGRAM_VARIANTS = {
@@ -48,7 +45,7 @@ _PROGRAM_VARIANTS = {
 def _validate(source: str, stage: str, tmp_path, hlsl: bool = False) -> None:
     path = tmp_path / f"shader.{stage}"
     path.write_text(source, encoding="utf-8")
-    command = [VALIDATOR, "-S", stage, str(path)]
+    command = [tool("glslangValidator"), "-S", stage, str(path)]
     if hlsl:
         command[1:1] = ["-D", "-V", "-e", "main", "-o", str(tmp_path / "shader.spv")]
     completed = subprocess.run(command, capture_output=True, text=True, timeout=60)

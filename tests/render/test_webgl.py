@@ -9,14 +9,12 @@ extra restrictions) are exercised too. Chromium comes from scripts/setup.sh.
 from __future__ import annotations
 
 import json
-import shutil
 
 import pytest
 
+from _tools import tool
 from dermis.render.pipeline import MODE_SURFACES
 from dermis.shaders.source import assemble, shader_names
-
-CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 
 _PROGRAMS = (
     [
@@ -86,7 +84,8 @@ def compile_in_webgl2():
 
     with sync_playwright() as playwright:
         browser = playwright.chromium.launch(
-            executable_path=CHROMIUM, args=["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--no-sandbox"]
+            executable_path=tool("chromium"),
+            args=["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--no-sandbox"],
         )
         page = browser.new_page()
         try:

@@ -4,15 +4,14 @@ headless Chromium (Debian's package, driven by Playwright with its executable pa
 from __future__ import annotations
 
 import csv
-from pathlib import Path
 
 import pytest
 
+from _tools import tool
 from dermis.cli.main import main
 from dermis.render import BUILTIN_SCENES, MODES
 from dermis.report import DemoSettings, run_demo
 
-CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_FLAGS = [
     "--headless",
     "--no-sandbox",
@@ -100,13 +99,13 @@ def test_report_shows_rendered_frames_and_the_face(quick_report):
         assert "no built-in face scene" in page
 
 
-@pytest.mark.skipif(not Path(CHROMIUM).exists(), reason="Debian's chromium package is not installed")
 def test_report_opens_in_chromium_without_errors_or_broken_images(quick_report):
     from playwright.sync_api import sync_playwright
 
+    chromium = tool("chromium")
     out, run, _ = quick_report
     with sync_playwright() as playwright:
-        browser = playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_FLAGS)
+        browser = playwright.chromium.launch(executable_path=chromium, args=CHROMIUM_FLAGS)
         try:
             page = browser.new_page()
             messages, failures = [], []

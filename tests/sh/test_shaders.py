@@ -2,7 +2,6 @@
 what dermis.sh computes (run on the EGL software rasteriser)."""
 
 import re
-import shutil
 import subprocess
 from pathlib import Path
 
@@ -10,6 +9,7 @@ import numpy as np
 import pytest
 
 import dermis.sh.basis as basis
+from _tools import tool
 from dermis.bake.zh import bake_zh, lut_curvatures, zh_lookup
 from dermis.sh import DATA_LAMBERT_ZH, sh_irradiance, sh_irradiance_zonal
 
@@ -56,17 +56,13 @@ def test_shader_constants_are_the_python_ones(text):
     assert [c[f"DERMIS_LAMBERT_ZH_{l}"] for l in range(3)] == DATA_LAMBERT_ZH.tolist()
 
 
-def _validator():
-    path = shutil.which("glslangValidator")
-    assert path, "glslangValidator is part of the dermis development setup"
-    return path
-
-
 @pytest.mark.parametrize("version", ["330 core", "300 es"])
 def test_glsl_compiles(tmp_path, version):
     source = f"#version {version}\n" + ("precision highp float;\n" if "es" in version else "") + GLSL + FRAGMENT_MAIN
     (tmp_path / "probe.frag").write_text(source)
-    result = subprocess.run([_validator(), "-S", "frag", str(tmp_path / "probe.frag")], capture_output=True, text=True)
+    result = subprocess.run(
+        [tool("glslangValidator"), "-S", "frag", str(tmp_path / "probe.frag")], capture_output=True, text=True
+    )
     assert result.returncode == 0, result.stdout + result.stderr
 
 
@@ -85,7 +81,7 @@ float4 main(float3 n : NORMAL) : SV_Target {
     (tmp_path / "probe.hlsl").write_text(HLSL + main)
     result = subprocess.run(
         [
-            _validator(),
+            tool("glslangValidator"),
             "-D",
             "-V",
             "-e",

@@ -151,6 +151,10 @@ def test_signal_stops_a_bake_cleanly(tmp_path, signum, code, word):
 
 
 # ------------------------------------------------------------- no writable place for Numba
+#: A bake that runs a Numba kernel (the seed-mc ZH transfer's sampling loop), small and quick.
+SEED_MC_BAKE = ["bake", "zh", "--method", "seed-mc", "--samples", "10", "--size", "4"]
+
+
 def _unprivileged() -> list[str] | None:
     if os.geteuid() != 0 or not os.path.exists("/usr/bin/setpriv"):
         return None
@@ -166,7 +170,7 @@ def test_unprivileged_user_without_home_runs_help_and_a_numba_bake():
     try:
         os.chmod(scratch, 0o777)
         env = environment(HOME="/nonexistent", NUMBA_CACHE_DIR=None, XDG_CACHE_HOME=None, TMPDIR=scratch)
-        for argv in (["--help"], ["bake", "preintegrated", "--profile", "burley-hdrp", "--size", "16x8"]):
+        for argv in (["--help"], SEED_MC_BAKE):
             extra = ["-o", str(scratch / "lut.exr")] if argv[0] == "bake" else []
             command = [*_unprivileged(), *dermis_command(*argv, *extra)]
             done = subprocess.run(command, capture_output=True, text=True, env=env, timeout=300)
@@ -180,15 +184,17 @@ def test_unprivileged_user_without_home_runs_help_and_a_numba_bake():
 
 def test_no_cache_location_at_all_compiles_in_memory(tmp_path):
     # Numba told to use only its user-wide locator, with no home: no folder can hold a cache and
-    # dermis compiles without one (the general-profile bake runs Numba kernels).
+    # dermis compiles without one.
+    home = tmp_path / "home"
+    home.write_text("a file: no folder can be made under it, not even by root")
     env = environment(
-        HOME="/nonexistent",
+        HOME=home,
         NUMBA_CACHE_DIR=None,
         XDG_CACHE_HOME=None,
         NUMBA_CACHE_LOCATOR_CLASSES="UserWideCacheLocator",
     )
     target = tmp_path / "lut.exr"
-    done = run_dermis("bake", "preintegrated", "--profile", "burley-hdrp", "--size", "16x8", "-o", target, env=env)
+    done = run_dermis(*SEED_MC_BAKE, "-o", target, env=env)
     assert done.returncode == 0, done.stderr
     assert done.stderr == ""
     assert target.is_file()

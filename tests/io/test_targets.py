@@ -4,6 +4,8 @@ nothing that is not a regular file is ever replaced by one."""
 import os
 import socket
 import stat
+import subprocess
+import sys
 import threading
 
 import numpy as np
@@ -63,20 +65,27 @@ def test_a_fifo_is_written_through_without_a_sidecar(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["pipe.npy"]
 
 
+def dev_entries():
+    """Names in /dev that are not device nodes: what a write that missed its device would create."""
+    return {entry.name for entry in os.scandir("/dev") if entry.is_file(follow_symlinks=False)}
+
+
 def test_dev_null_stays_a_device_and_gets_no_sidecar():
-    before = os.stat("/dev/null")
+    before, entries = os.stat("/dev/null"), dev_entries()
     assert stat.S_ISCHR(before.st_mode)
-    had_sidecar = os.path.exists("/dev/null.json")
     write_texture("/dev/null", image(), format="exr-half")
+    write_output("/dev/null", image(), "glsl")
     atomic_write_text("/dev/null", "text\n")
     after = os.stat("/dev/null")
     assert stat.S_ISCHR(after.st_mode) and after.st_rdev == before.st_rdev and after.st_ino == before.st_ino
-    assert os.path.exists("/dev/null.json") == had_sidecar
+    assert dev_entries() == entries
 
 
 def test_the_cli_writes_through_dev_null_and_a_symlink(tmp_path, capsys):
+    entries = dev_entries()
     assert main(["bake", "transmittance", "--size", "8", "--format", "exr", "-o", "/dev/null"]) == 0
     assert stat.S_ISCHR(os.stat("/dev/null").st_mode)
+    assert dev_entries() == entries
     real = tmp_path / "real.exr"
     real.write_bytes(b"old")
     link = tmp_path / "t.exr"
@@ -133,3 +142,33 @@ def test_a_name_just_within_the_limit_is_written(tmp_path):
     name = "y" * 246 + ".exr"  # the sidecar's name is 255 bytes; the temporary names are shorter
     write_texture(tmp_path / name, image())
     assert sorted(len(p.name) for p in tmp_path.iterdir()) == [250, 255]
+
+
+def test_dev_full_reports_a_full_device():
+    entries = dev_entries()
+    with pytest.raises(DermisError, match="No space left on device"):
+        write_texture("/dev/full", image(), format="exr-half")
+    assert stat.S_ISCHR(os.stat("/dev/full").st_mode)
+    assert dev_entries() == entries
+
+
+def test_dev_stdout_reaches_a_pipe():
+    code = (
+        "import numpy as np; from dermis.io import write_texture; "
+        "write_texture('/dev/stdout', np.ones((2, 2, 3)), format='npy')"
+    )
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    np.testing.assert_array_equal(load_npy(result.stdout), np.ones((2, 2, 3), np.float32))
+
+
+def test_other_character_devices_are_refused(tmp_path):
+    node = tmp_path / "random.exr"
+    try:
+        os.mknod(node, 0o600 | stat.S_IFCHR, os.makedev(1, 8))  # what /dev/random is
+    except OSError as error:
+        pytest.skip(f"cannot create a device node here: {error.strerror}")
+    with pytest.raises(DermisError, match=r"character device \(1, 8\) that dermis does not write to"):
+        write_texture(node, image())
+    assert stat.S_ISCHR(os.lstat(node).st_mode)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["random.exr"]

@@ -64,6 +64,7 @@ def resolve_output(path, format_name: str | None, *, texels: int | None = None):
         that is a folder.
     """
     from dermis.io import find_format
+    from dermis.io.atomic import is_stream
     from dermis.io.formats import format_for_path
     from dermis.io.shader_constants import MAX_ARRAY_ELEMENTS
 
@@ -77,7 +78,7 @@ def resolve_output(path, format_name: str | None, *, texels: int | None = None):
                 f"--format {format_name} writes {fmt.extension} files but -o is {path}; "
                 f"change one of them (e.g. -o {path.with_suffix(fmt.extension)})"
             )
-        if not path.suffix:
+        if not path.suffix and not is_stream(path):  # -o /dev/null stays /dev/null
             path = path.with_name(path.name + fmt.extension)
     if fmt.kind == "shader" and texels is not None and texels > MAX_ARRAY_ELEMENTS:
         raise DermisError(

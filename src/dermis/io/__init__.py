@@ -18,9 +18,9 @@ Guarantees about files (details in :mod:`dermis.io.atomic` and :mod:`dermis.io.r
   refused by :func:`read_texture` and :func:`verify` as a stale pair.
 - A kit folder is one unit: built aside and exchanged with the old one in one step, with a
   ``SHA256SUMS`` list that :func:`verify` (or ``sha256sum -c``) checks.
-- Symbolic links are written through (the linked file and its sidecar are replaced); character
-  devices and FIFOs are streamed to, without a sidecar; folders, block devices and sockets are
-  refused. Nothing that is not a regular file is ever replaced by one.
+- Symbolic links are written through (the linked file and its sidecar are replaced); FIFOs,
+  terminals and /dev/null are streamed to, without a sidecar; other devices, folders and sockets
+  are refused. Nothing that is not a regular file is ever replaced by one.
 - Input files are checked before parsing: at most 64 MiB of text, 1 GiB of binary data, 64 levels
   of JSON/TOML nesting and 8192 x 8192 declared texels, with headers checked against the file's
   length; every problem is one :class:`dermis.DermisError`.

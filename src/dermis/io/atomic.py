@@ -21,10 +21,11 @@ What dermis promises about every file it writes (on a local POSIX file system):
 - **Symbolic links are written through**: the file the link points to is replaced (its temporary
   file lives in that file's folder) and the link stays a link. A link to a missing file creates
   that file, as a shell redirection does.
-- **Character devices and FIFOs are written through** (``/dev/null``, ``/dev/stdout``, a named
-  pipe): the bytes are written to the open device, which is never replaced. Such writes are streams,
-  not atomic, and a texture written to one gets no sidecar (a device has no folder of its own to
-  hold one). Folders, block devices and sockets are refused.
+- **FIFOs, terminals and /dev/null are written through** (``/dev/null``, ``/dev/stdout``, a named
+  pipe; the devices of :data:`STREAM_DEVICES`): the bytes are written to the open device, which is
+  never replaced. Such writes are streams, not atomic, and a texture written to one gets no sidecar
+  (a device has no folder of its own to hold one). Other character devices, folders, block devices
+  and sockets are refused.
 - **Readers see whole groups**: :func:`folder_lock` with ``shared=True`` is what
   :func:`dermis.io.read_texture` holds while it reads a texture and its sidecar.
 
@@ -114,17 +115,30 @@ def destination(path) -> tuple[Path, str]:
     """Where a write to ``path`` lands, and how: ``(real path, "file" | "stream")``.
 
     Symbolic links are followed to the file they name. ``"file"`` is a regular file or a name that
-    does not exist yet (replaced atomically); ``"stream"`` a character device or FIFO (written
-    through).
+    does not exist yet (replaced atomically; the real path is returned); ``"stream"`` a FIFO or
+    one of :data:`STREAM_DEVICES` (written through by the name given, so that ``/dev/stdout``
+    reaches a pipe).
 
     Raises
     ------
     DermisError
-        For a folder, a block device, a socket, a symbolic-link loop, a missing folder or a name
-        longer than the file system allows.
+        For a folder, another character device, a block device, a socket, a symbolic-link loop, a
+        missing folder or a name longer than the file system allows.
     """
     path = as_path(path)
     _check_name(path)
+    try:
+        followed = os.stat(path)
+    except FileNotFoundError:
+        followed = None  # a new name, or a link to one
+    except OSError as error:
+        if error.errno == errno.ELOOP:
+            raise DermisError(f"cannot write {path}: the symbolic link loops; point it at a file") from None
+        raise _fail(path, error) from None
+    if followed is not None and (stat.S_ISCHR(followed.st_mode) or stat.S_ISFIFO(followed.st_mode)):
+        # Opened by its own name: /dev/stdout names a pipe that no real path reaches.
+        _check_stream(path, followed)
+        return path, "stream"
     real = Path(os.path.realpath(path))
     _check_name(real)
     try:
@@ -140,14 +154,42 @@ def destination(path) -> tuple[Path, str]:
     mode = status.st_mode
     if stat.S_ISREG(mode):
         return real, "file"
-    if stat.S_ISCHR(mode) or stat.S_ISFIFO(mode):
-        return real, "stream"
     if stat.S_ISDIR(mode):
         raise DermisError(f"cannot write {path}: it is a folder; give a file name")
     if stat.S_ISLNK(mode):
         raise DermisError(f"cannot write {path}: the symbolic link loops; point it at a file")
     kind = "block device" if stat.S_ISBLK(mode) else "socket" if stat.S_ISSOCK(mode) else "special file"
     raise DermisError(f"cannot write {path}: it is a {kind}; dermis writes files, character devices and FIFOs")
+
+
+#: Character devices (Linux major, minor; None: any minor) that dermis writes through: /dev/null,
+#: /dev/zero and /dev/full (major 1), virtual consoles and serial lines (4), /dev/tty and
+#: /dev/console (5), pseudo-terminals (136-143). Other devices (memory, watchdogs, sound...) react
+#: to bytes in ways an output file must not trigger, and are refused.
+STREAM_DEVICES = {(1, 3), (1, 5), (1, 7), (4, None), (5, 0), (5, 1)} | {(major, None) for major in range(136, 144)}
+
+
+def _check_stream(path: Path, status: os.stat_result) -> None:
+    if stat.S_ISFIFO(status.st_mode):
+        return
+    major, minor = os.major(status.st_rdev), os.minor(status.st_rdev)
+    if (major, minor) not in STREAM_DEVICES and (major, None) not in STREAM_DEVICES:
+        raise DermisError(
+            f"cannot write {path}: it is a character device ({major}, {minor}) that dermis does not write to; "
+            "give a file name, a pipe, a terminal or /dev/null"
+        )
+
+
+def is_stream(path) -> bool:
+    """Whether ``path`` names a FIFO or character device (through links), written through, not replaced.
+
+    A stream keeps its name as given: writers do not append a format's extension to it.
+    """
+    try:
+        mode = os.stat(as_path(path)).st_mode
+    except (OSError, DermisError):
+        return False
+    return stat.S_ISCHR(mode) or stat.S_ISFIFO(mode)
 
 
 def _umask() -> int:

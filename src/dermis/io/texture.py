@@ -36,6 +36,7 @@ from dermis.io.atomic import (
     atomic_write_group,
     atomic_write_text,
     destination,
+    is_stream,
     shared_folder_locks,
 )
 from dermis.io.dds import DXGI_FORMAT_NAMES, decode_dds, encode_dds
@@ -244,6 +245,8 @@ def encode_texture(image: np.ndarray, fmt: FileFormat, encoding: str) -> tuple[b
 
 def _target_path(path, fmt: FileFormat) -> Path:
     path = as_path(path, "texture path")
+    if is_stream(path):  # /dev/null stays /dev/null, a pipe keeps its name
+        return path
     if path.suffix == "":
         return path.with_name(path.name + fmt.extension)
     if path.suffix.lower() != fmt.extension:

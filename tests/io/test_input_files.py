@@ -6,7 +6,12 @@ The oversized files are sparse (``truncate``), so they cost no disk space.
 
 import base64
 import json
+import os
 import struct
+import subprocess
+import sys
+import threading
+import time
 import zlib
 
 import numpy as np
@@ -241,3 +246,23 @@ def test_the_profile_name_resolver_reports_a_deep_file_in_one_line(tmp_path, cap
     path.write_text("{" * 0 + "[" * 50_000)
     with pytest.raises(DermisError):
         dermis.profile(str(path))
+
+
+def test_a_fifo_without_a_writer_reads_as_empty_instead_of_hanging(tmp_path):
+    fifo = tmp_path / "p.json"
+    os.mkfifo(fifo)
+    code = f"from dermis.profiles import load_profile; load_profile({str(fifo)!r})"
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 1 and "DermisError" in result.stderr and "malformed" in result.stderr
+
+
+def test_a_pipe_with_a_writer_is_read_whole(tmp_path):
+    fifo = tmp_path / "p.json"
+    os.mkfifo(fifo)
+    document = json.dumps(dermis.profile("burley-hdrp").to_dict())
+    writer = threading.Thread(target=lambda: fifo.write_text(document))
+    writer.start()
+    time.sleep(1.0)  # let the writer block in open() (a writer counts from then on, so no EOF)
+    profile = load_profile(fifo)
+    writer.join(timeout=30)
+    np.testing.assert_array_equal(profile.reflectance([1.0]), dermis.profile("burley-hdrp").reflectance([1.0]))

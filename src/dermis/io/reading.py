@@ -59,7 +59,8 @@ def read_input_bytes(path, what: str, limit: int = MAX_BINARY_FILE_BYTES) -> byt
 
     path = as_path(path, f"{what} path")
     try:
-        descriptor = os.open(path, os.O_RDONLY | os.O_NOCTTY)
+        # Non-blocking open: a FIFO without a writer reads as empty instead of waiting forever.
+        descriptor = os.open(path, os.O_RDONLY | os.O_NOCTTY | os.O_NONBLOCK)
     except FileNotFoundError:
         raise DermisError(f"{what} not found: {path}") from None
     except IsADirectoryError:
@@ -70,6 +71,7 @@ def read_input_bytes(path, what: str, limit: int = MAX_BINARY_FILE_BYTES) -> byt
         status = os.fstat(descriptor)
         if stat.S_ISDIR(status.st_mode):
             raise DermisError(f"{path} is a folder, not a {what}")
+        os.set_blocking(descriptor, True)  # a connected writer's data is then awaited
         if stat.S_ISREG(status.st_mode) and status.st_size > limit:
             raise DermisError(
                 f"{path} is {_size_text(status.st_size)}, more than a {what} may be ({_size_text(limit)}); "

@@ -2,8 +2,14 @@
 
 Each row is the median wall time of ``--repeats`` fresh processes (after one warm-up run that fills
 the Numba and bytecode caches), timed in the same run as the bare interpreter, so the ratio
-column is comparable across machines. Targets: ``dermis --help`` <= 0.2 s and a warm
-``dermis bake preintegrated --size 256x256`` <= 0.5 s.
+column is comparable across machines. The CPU column (user + system time of the process,
+median) is what the command costs when the machine is busy and wall time is inflated. Targets:
+``dermis --help`` <= 0.2 s and a warm ``dermis bake preintegrated --size 256x256`` <= 0.5 s.
+
+"Warm" is what an installed dermis sees from its second run on: Numba's cache filled and every
+module's bytecode compiled. The commands run with their bytecode in a temporary folder
+(``PYTHONPYCACHEPREFIX``) and with ``PYTHONDONTWRITEBYTECODE`` removed, so that a development
+shell that sets it does not time the compilation of every module on every run.
 
 Run: ``.venv/bin/python benchmarks/cli.py [--repeats 7]``.
 """
@@ -11,6 +17,8 @@ Run: ``.venv/bin/python benchmarks/cli.py [--repeats 7]``.
 from __future__ import annotations
 
 import argparse
+import os
+import resource
 import shutil
 import statistics
 import subprocess
@@ -31,14 +39,22 @@ def _dermis() -> list[str]:
     return [sys.executable, "-m", "dermis.cli.main"]
 
 
-def _median_wall(command: list[str], repeats: int) -> float:
-    def once() -> float:
-        start = time.perf_counter()
-        subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True)
-        return time.perf_counter() - start
+def _children_cpu() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def _median_times(command: list[str], repeats: int, env: dict) -> tuple[float, float]:
+    """Median wall and CPU seconds of ``command`` as a fresh process."""
+
+    def once() -> tuple[float, float]:
+        cpu, start = _children_cpu(), time.perf_counter()
+        subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True, env=env)
+        return time.perf_counter() - start, _children_cpu() - cpu
 
     once()  # warm-up: caches filled, files in the page cache
-    return statistics.median(once() for _ in range(repeats))
+    runs = [once() for _ in range(repeats)]
+    return statistics.median(wall for wall, _ in runs), statistics.median(cpu for _, cpu in runs)
 
 
 def main() -> None:
@@ -46,6 +62,8 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=7, help="processes per row (median), >= 5")
     repeats = max(5, parser.parse_args().repeats)
     folder = Path(tempfile.mkdtemp(prefix="dermis-bench-cli-"))
+    env = {name: value for name, value in os.environ.items() if name != "PYTHONDONTWRITEBYTECODE"}
+    env["PYTHONPYCACHEPREFIX"] = str(folder / "bytecode")
     try:
         rows = [
             ("python -c pass", None, [sys.executable, "-c", "pass"]),
@@ -60,14 +78,14 @@ def main() -> None:
         ]
         baseline = None
         print(f"whole-process wall time, median of {repeats} runs after one warm-up ({sys.platform})")
-        print(f"{'command':<54} {'median s':>9} {'x python':>9} {'target s':>9}  met")
+        print(f"{'command':<54} {'median s':>9} {'x python':>9} {'cpu s':>7} {'target s':>9}  met")
         for label, target_key, command in rows:
-            seconds = _median_wall(command, repeats)
+            seconds, cpu = _median_times(command, repeats, env)
             baseline = seconds if baseline is None else baseline
             target = TARGETS.get(target_key)
             verdict = "" if target is None else ("yes" if seconds <= target else "NO")
             target_text = "" if target is None else f"{target:.2f}"
-            print(f"{label:<54} {seconds:>9.3f} {seconds / baseline:>9.1f} {target_text:>9}  {verdict}")
+            print(f"{label:<54} {seconds:>9.3f} {seconds / baseline:>9.1f} {cpu:>7.3f} {target_text:>9}  {verdict}")
     finally:
         shutil.rmtree(folder, ignore_errors=True)
 

@@ -26,8 +26,11 @@ What dermis promises about every file it writes (on a local POSIX file system):
   never replaced. Such writes are streams, not atomic, and a texture written to one gets no sidecar
   (a device has no folder of its own to hold one). Other character devices, folders, block devices
   and sockets are refused.
-- **Readers see whole groups**: :func:`folder_lock` with ``shared=True`` is what
+- **Readers see whole groups**: :func:`shared_folder_locks` is what
   :func:`dermis.io.read_texture` holds while it reads a texture and its sidecar.
+- **Leftovers are swept.** A writer holds a ``flock`` on its temporary file (or folder) while it
+  works; the next write of the same name removes hidden temporaries that are older than a minute
+  and that nobody holds, which is what a killed writer leaves.
 
 Permissions: a replaced file keeps its mode; a new file gets ``0o666`` less the umask, as
 ``open()`` would give it.

@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 
 from cli._run import dermis_command, environment, run_dermis
+from dermis.cli.progress import available_memory
 
 
 def _one_line(text: str) -> str:
@@ -135,6 +136,9 @@ def test_runtime_warnings_are_not_printed():
 )
 def test_signal_stops_a_bake_cleanly(tmp_path, signum, code, word):
     # A 4096 x 4096 bake announces itself on stderr (a big job) just before it starts working.
+    available = available_memory()
+    if available is not None and available < 3 * 2**30:
+        pytest.skip("the 4096 x 4096 bake needs about 1.5 GiB")
     process = subprocess.Popen(
         dermis_command("bake", "penumbra", "--size", "4096x4096", "-o", tmp_path / "lut.exr"),
         stdout=subprocess.PIPE,

@@ -14,7 +14,8 @@ tests check against the kernels themselves.
 from __future__ import annotations
 
 import numpy as np
-from scipy.special import erf
+
+from dermis.bake._special import erf
 
 
 # ------------------------------------------------------------ dermis.bake._quadrature_series

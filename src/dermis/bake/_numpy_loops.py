@@ -7,8 +7,8 @@ of the same name computes, with whole-array operations in the same order of arit
 :func:`dermis._jit.jit` calls it instead of the kernel when the job's work is at most
 :data:`dermis._jit.SMALL_WORK` (a choice made from the sizes of the arguments alone, so a given
 bake always takes the same path). The results agree with the kernels' to rounding (the
-exponential and error functions come from NumPy and SciPy instead of the C library), which the
-tests check against the kernels themselves.
+exponential comes from NumPy instead of the C library), which the tests check against the
+kernels themselves.
 """
 
 from __future__ import annotations

@@ -36,6 +36,7 @@ COMMANDS = {
     "profile": "dermis.cli.profile:command",
     "render": "dermis.cli.render:command",
     "sh": "dermis.cli.sh:command",
+    "view": "dermis.cli.view:command",
 }
 
 #: OSError numbers that describe the user's files or machine (one line, exit 2), not a bug.
@@ -156,7 +157,7 @@ def main(argv: list[str] | None = None) -> int:
     """
     try:
         with signals_as_exceptions(), warnings.catch_warnings():
-            if not sys.warnoptions:  # -W or PYTHONWARNINGS asked for them
+            if not sys.warnoptions:  # unless -W or PYTHONWARNINGS asks for them
                 # NumPy's floating-point RuntimeWarnings and the like are not messages for a user.
                 warnings.simplefilter("ignore")
             return _run(argv)

@@ -19,7 +19,6 @@ from __future__ import annotations
 import json
 import os
 import stat
-from pathlib import Path
 
 from dermis.errors import DermisError
 
@@ -161,12 +160,18 @@ def parse_toml(text: str, source: str) -> dict:
 
 def read_json_file(path, what: str):
     """The JSON document in ``path`` (checked as :func:`read_input_text` and :func:`parse_json` do)."""
-    return parse_json(read_input_text(path, what), f"{what} {Path(path)}")
+    from dermis.io.atomic import as_path
+
+    path = as_path(path, f"{what} path")
+    return parse_json(read_input_text(path, what), f"{what} {path}")
 
 
 def read_toml_file(path, what: str) -> dict:
     """The TOML document in ``path`` (checked as :func:`read_input_text` and :func:`parse_toml` do)."""
-    return parse_toml(read_input_text(path, what), f"{what} {Path(path)}")
+    from dermis.io.atomic import as_path
+
+    path = as_path(path, f"{what} path")
+    return parse_toml(read_input_text(path, what), f"{what} {path}")
 
 
 def check_image_size(height: int, width: int, source: str, *, texel_bytes: float = 0.0, available: int = 0) -> None:

@@ -88,7 +88,7 @@ def load_profile(path) -> Profile:
     from dermis.io.reading import read_json_file
 
     # Size, binary data and nesting depth are checked before and while parsing (dermis.io.reading).
-    return from_dict(read_json_file(Path(path), "profile file"))
+    return from_dict(read_json_file(path, "profile file"))
 
 
 def save_profile(profile_: Profile, path) -> Path:

@@ -75,52 +75,65 @@ class Screen:
         return array[::-1]
 
 
-def disk(screen: Screen, tables, sss_width=1.0, max_samples=64, min_samples=4, min_cosine=0.1):
+def _unit(x):
+    return x / np.maximum(np.linalg.norm(x, axis=-1, keepdims=True), 1e-30)
+
+
+def disk(screen: Screen, tables, sss_width=1.0, max_samples=64, symmetry=4, min_cosine=0.1):
     """post_sss_disk.frag on every pixel; returns (H, W, 3), row 0 at the top."""
     u, v = screen.u, screen.v
-    centre = bilinear(screen.color, u, v)
+    centre = nearest(screen.color, u, v)
     depth = screen.linear_depth(u, v)
     pc = screen.position(u, v, depth)
     radius_max = tables.radius_max * sss_width
-    pixel_mm = screen.mm_per_pixel(depth)
-    footprint = tables.footprint_radius * sss_width / pixel_mm
-    samples = np.clip(np.ceil(np.pi * footprint**2), min_samples, max_samples).astype(int)
+    nc = _unit(nearest(screen.normals, u, v))
+    cosine_c = np.maximum(np.abs((nc * _unit(-pc)).sum(-1)), min_cosine)
+    inner = screen.mm_per_pixel(depth) / np.sqrt(np.pi * cosine_c)
+    profile_u = lambda r: np.sqrt(np.clip(r / radius_max, 0, 1))  # noqa: E731
+    total = table(tables.area_cdf, profile_u(inner))
+    acc = total * centre
+    lower = total.mean(-1) / tables.mixture_total
+    annulus = np.maximum(1.0 - lower, 0.0)
+    footprint = tables.footprint_radius * sss_width / inner
+    radii = np.clip(np.ceil((footprint**2 - 1.0) / symmetry), 1, max(max_samples // symmetry, 1)).astype(int)
+    share = annulus / (radii * symmetry)
     fx, fy = np.meshgrid(np.arange(screen.width) + 0.5, np.arange(screen.height) + 0.5)
     noise = np.mod(52.9829189 * np.mod(0.06711056 * fx + 0.00583715 * fy, 1.0), 1.0)
-    rotation = 2 * np.pi * noise
-    to_uv = screen.uv_per_mm(depth)
-    total = np.zeros(centre.shape)
-    acc = np.zeros(centre.shape)
-    profile_u = lambda r: np.sqrt(np.clip(r / radius_max, 0, 1))  # noqa: E731
-    for i in range(max_samples):
-        active = i < samples
-        r = table(tables.inverse_cdf[:, None], (i + 0.5) / samples)[..., 0] * sss_width
-        phi = i * GOLDEN_ANGLE + rotation
-        su = u + r * np.cos(phi) * to_uv[..., 0]
-        sv = v + r * np.sin(phi) * to_uv[..., 1]
-        inside = (su >= 0) & (su <= 1) & (sv >= 0) & (sv <= 1)
-        tap_ok, z, rgb = surface_tap(
-            screen, screen.color, np.clip(su, 0, 1), np.clip(sv, 0, 1), tables.radius_max * sss_width
-        )
-        ok = active & inside & tap_ok
-        p = screen.position(su, sv, z)
-        d = np.linalg.norm(p - pc, axis=-1)
-        ok &= d <= radius_max
-        d = np.where(ok, d, 0.0)
-        n = nearest(screen.normals, su, sv)
-        n = n / np.maximum(np.linalg.norm(n, axis=-1, keepdims=True), 1e-30)
-        view = -p / np.maximum(np.linalg.norm(p, axis=-1, keepdims=True), 1e-30)
-        cosine = np.maximum(np.abs((n * view).sum(-1)), min_cosine)
-        density = table(tables.profile, profile_u(r))
-        pdf = density.mean(-1)
-        w = table(tables.profile, profile_u(d)) / np.maximum(pdf, 1e-30)[..., None]
-        w *= ((z / depth) ** 2 / cosine)[..., None]
-        w = np.where(ok[..., None], w, 0.0)
-        acc += w * rgb
-        total += w
-    good = np.all(total > 0, axis=-1, keepdims=True)
-    out = np.where(good, acc / np.where(total > 0, total, 1.0), centre)
-    out = np.where(screen.is_skin(u, v)[..., None], out, centre)
+    rotation = 2 * np.pi / symmetry * noise
+    # the tangent frame GLSL builds: t1 = N x (1, 0, 0), or N x (0, 1, 0) when N is near the x axis
+    other = np.where((np.abs(nc[..., 0]) < 0.9)[..., None], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])
+    t1 = _unit(np.cross(nc, other))
+    t2 = np.cross(nc, t1)
+    for k in range(max(max_samples // symmetry, 1)):
+        active = k < radii
+        r = table(tables.inverse_cdf[:, None], lower + annulus * (k + 0.5) / radii)[..., 0] * sss_width
+        pdf = table(tables.profile, profile_u(r)).mean(-1) / tables.mixture_total
+        for j in range(symmetry):
+            phi = k * GOLDEN_ANGLE + rotation + j * (2 * np.pi / symmetry)
+            q = pc + r[..., None] * (np.cos(phi)[..., None] * t1 + np.sin(phi)[..., None] * t2)
+            behind = q[..., 2] >= 0
+            z_q = np.where(behind, 1.0, -q[..., 2])
+            su = 0.5 + 0.5 * q[..., 0] / (screen.aspect * screen.tan * z_q)
+            sv = 0.5 + 0.5 * q[..., 1] / (screen.tan * z_q)
+            inside = ~behind & (su >= 0) & (su <= 1) & (sv >= 0) & (sv <= 1)
+            su, sv = np.clip(su, 0, 1), np.clip(sv, 0, 1)
+            tap_ok, z, rgb = surface_tap(screen, screen.color, su, sv, radius_max)
+            ok = active & inside & tap_ok
+            p = screen.position(su, sv, z)
+            d = np.linalg.norm(p - pc, axis=-1)
+            ok &= d <= radius_max
+            d = np.where(ok, d, 0.0)
+            n = _unit(nearest(screen.normals, su, sv))
+            cosine = np.maximum(np.abs((n * _unit(-p)).sum(-1)), min_cosine)
+            plane_cosine = np.maximum(np.abs((nc * _unit(q)).sum(-1)), min_cosine)
+            area = (p * p).sum(-1) / np.maximum((q * q).sum(-1), 1e-30) * plane_cosine / cosine
+            w = table(tables.profile, profile_u(d)) * (share / np.maximum(pdf, 1e-30) * area)[..., None]
+            w = np.where(ok[..., None], w, 0.0)
+            acc += w * rgb
+            total += w
+    out = acc / np.maximum(total, 1e-30)
+    skip = ~screen.is_skin(u, v) | (radius_max <= inner)
+    out = np.where(skip[..., None], centre, out)
     return screen.gl_to_image(out)
 
 

@@ -4,7 +4,9 @@ The exact answer for the sphere (albedo x light x the sphere's surface integral 
 N . L, dermis.reference.sphere_quadrature) against each mode's linear frame with specular off
 (dermis.render.accuracy). RMSE as a fraction of Lambert's, and the red/green ratio just before the
 terminator as a multiple of Lambert's. Small frames (128 px) keep llvmpipe quick; the numbers move
-by ~0.01-0.03 between 128 and 192 px (benchmarks/render_accuracy.py prints the full table).
+by ~0.01-0.03 between 128 and 192 px (benchmarks/render_accuracy.py prints the full table beside
+issue 9's targets). The target of 0.3 for the best screen-space mode is not met (ssss ~0.49,
+ssss_disk ~0.45): only what is met is asserted here.
 """
 
 from __future__ import annotations
@@ -43,10 +45,17 @@ def test_red_past_the_terminator(errors, mode):
 
 
 def test_disk_mode_beats_lambert_clearly(errors):
-    """At its default budget (64 samples) the disk's noise keeps it near 0.57 (0.33 at 1024)."""
-    assert _fraction(errors, "ssss_disk") <= 0.65
+    """At its default budget (64 taps) the disk measures ~0.45 at 128 px (its own limit, at 1024
+    taps, ~0.37; the exact integral over the visible pixels ~0.30)."""
+    assert _fraction(errors, "ssss_disk") <= 0.5
 
 
-@pytest.mark.xfail(strict=True, reason="not met yet: the best screen-space mode reaches ~0.48 (ssss)")
-def test_best_screen_space_mode_within_three_tenths(errors):
-    assert min(_fraction(errors, "ssss"), _fraction(errors, "ssss_disk")) <= 0.3
+@pytest.mark.parametrize("radius", [25.0, 80.0])
+def test_disk_mode_no_worse_than_lambert_on_large_spheres(renderer, radius):
+    """Where the profile covers a few pixels the disk must converge to Lambert, not add noise."""
+    from dermis.reference.view import light_direction
+    from dermis.report.frames import sphere_scene
+
+    scene = sphere_scene(radius, light_dir=light_direction(45.0))
+    errors = sphere_frame_errors(["ssss_disk"], size=96, scene=scene, renderer=renderer)
+    assert _fraction(errors, "ssss_disk") <= 0.8

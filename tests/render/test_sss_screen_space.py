@@ -120,3 +120,26 @@ def test_silhouette_stops_the_walk(renderer):
     assert np.all(blurred[:, :50] == 0.0)
     # the far surface keeps its own light (its walk towards the edge stops too)
     np.testing.assert_allclose(blurred[:, 52:], 1.0, atol=1e-5)
+
+
+def test_disk_pass_keeps_a_pixel_the_profile_fits_inside(renderer):
+    """A profile narrower than a pixel leaves every pixel its own light: the Lambert limit, no noise."""
+    image, depth, skin, normals = _scene()
+    gpu = disk_blur_image(renderer, image, depth, skin, normals, profile("dEon2007"), FOV_Y, sss_width=0.02)
+    np.testing.assert_array_equal(gpu, image)
+
+
+def test_disk_pass_keeps_linear_light_on_a_plane_facing_the_camera(renderer):
+    """On a plane at one depth each group of taps is point-symmetric with equal weights, so light
+    that changes linearly across the plane is its own blur, whatever the per-pixel rotation."""
+    size, depth_mm = 96, 100.0
+    y, x = np.mgrid[0:size, 0:size].astype(np.float64)
+    ramp = np.stack([1.0 + 0.02 * x + 0.01 * y, 2.0 - 0.01 * x, 0.5 + 0.015 * y], axis=-1).astype(np.float32)
+    depth = np.full((size, size), depth_mm, np.float32)
+    normals = np.broadcast_to(np.float32([0.0, 0.0, 1.0]), (size, size, 3))
+    deon = profile("dEon2007")
+    gpu = disk_blur_image(renderer, ramp, depth, np.ones((size, size), bool), normals, deon, FOV_Y)
+    reach = math.ceil(sss_tables(deon).radius_max * size / (2.0 * depth_mm * math.tan(math.radians(FOV_Y) / 2.0)))
+    inner = (slice(reach + 1, size - reach - 1),) * 2
+    assert reach < size // 3, "the test needs pixels whose taps all stay on screen"
+    np.testing.assert_allclose(gpu[inner], ramp[inner], rtol=2e-5)

@@ -8,7 +8,8 @@
 * The screen-space SSS tables (:func:`sss_tables`): the normalised profile R_c(r) / A_c and the
   normalised cumulative line integral C_c(x) = Int_0^x K_c / Int_0^inf K_c (K the profile's 1-D
   marginal, :meth:`dermis.profiles.Profile.line_integrated`) on texel centres at
-  r = r_max ((i + 0.5) / texels)^2 (read at u = sqrt(r / r_max)), and the inverse CDF of the
+  r = r_max ((i + 0.5) / texels)^2 (read at u = sqrt(r / r_max)), the normalised area CDF
+  F_c(r) = Int_0^r R_c 2 pi s ds / A_c on the same texel centres, and the inverse CDF of the
   disk's sampling density on texel centres u = (j + 0.5) / texels.
 """
 
@@ -99,8 +100,14 @@ class SSSTables:
         R_c(r) / A_c at r_i = r_max ((i + 0.5) / texels)^2, 1/mm^2.
     line_cdf : ndarray, shape (texels, 3)
         C_c(x_i) at the same x_i = r_i, in [0, 1].
+    area_cdf : ndarray, shape (texels, 3)
+        F_c(r_i), the share of channel c's reflectance inside radius r_i, in [0, 1].
     inverse_cdf : ndarray, shape (texels,)
-        Radius (mm) at which the disk density's CDF reaches (j + 0.5) / texels.
+        Radius (mm) at which the disk density's CDF M(r) = mean_c F_c(r) / mean_c F_c(r_max)
+        reaches (j + 0.5) / texels.
+    mixture_total : float
+        mean_c F_c(r_max): the disk density is p(r) = mean_c (R_c(r) / A_c) / mixture_total on
+        r <= r_max, 1/mm^2.
     footprint_radius : float
         Radius (mm) of the disk holding :data:`CONSTANT_DISK_FOOTPRINT_ENERGY` of the disk
         density: the disk pass takes one sample per pixel of it, up to its budget.
@@ -109,7 +116,9 @@ class SSSTables:
     radius_max: float
     profile: np.ndarray
     line_cdf: np.ndarray
+    area_cdf: np.ndarray
     inverse_cdf: np.ndarray
+    mixture_total: float
     footprint_radius: float
 
 
@@ -139,20 +148,23 @@ def sss_tables(profile_: Profile, texels: int = CONSTANT_SSS_TABLE_TEXELS) -> SS
 
     dense = radius_max * np.linspace(0.0, 1.0, 8193) ** 2
     mixture = profile_.cdf(dense).mean(axis=1)
-    mixture = mixture / mixture[-1]
+    mixture_total = float(mixture[-1])
+    mixture = mixture / mixture_total
     inverse = np.interp(u, mixture, dense)
     footprint = float(np.interp(CONSTANT_DISK_FOOTPRINT_ENERGY, mixture, dense))
     return SSSTables(
         radius_max=float(radius_max),
         profile=profile_table.astype(np.float32),
         line_cdf=line_cdf.astype(np.float32),
+        area_cdf=np.asarray(profile_.cdf(r), dtype=np.float32),
         inverse_cdf=inverse.astype(np.float32),
+        mixture_total=mixture_total,
         footprint_radius=footprint,
     )
 
 
 def sss_textures(renderer, profile_: Profile):
-    """(tables, profile texture, line-CDF texture, inverse-CDF texture), cached per profile."""
+    """(tables, profile texture, line-CDF texture, inverse-CDF texture, area-CDF texture), cached per profile."""
 
     def build():
         tables = sss_tables(profile_)
@@ -161,6 +173,7 @@ def sss_textures(renderer, profile_: Profile):
             renderer.float_texture(tables.profile[None]),
             renderer.float_texture(tables.line_cdf[None]),
             renderer.float_texture(tables.inverse_cdf[None, :, None]),
+            renderer.float_texture(tables.area_cdf[None]),
         )
 
     return renderer.cached(("sss", profile_key(profile_)), build)

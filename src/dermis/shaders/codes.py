@@ -36,6 +36,7 @@ TEXTURE_UNITS = {
     "albedo_map": 12,
     "normal_map": 13,
     "penumbra_lut": 14,
+    "disk_cdf": 15,
 }
 
 

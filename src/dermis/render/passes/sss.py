@@ -130,7 +130,7 @@ def separable_reference(renderer, targets, view: ScreenView, kernel, sss_width: 
 
 def separable_surface(renderer, targets, view: ScreenView, profile_, taps: int, sss_width: float):
     """The surface-following separable pass with ``profile_``'s marginal; returns the blurred texture."""
-    tables, _, line_cdf, _ = sss_textures(renderer, profile_)
+    tables, _, line_cdf, _, _ = sss_textures(renderer, profile_)
     program = renderer.program("fullscreen.vert", "post_sss_separable.frag", {"SSSS_SURFACE_WEIGHTS": 1})
     _bind_screen(program, targets, view)
     unit = TEXTURE_UNITS["profile_table"]
@@ -145,19 +145,21 @@ def separable_surface(renderer, targets, view: ScreenView, profile_, taps: int, 
 
 def disk(renderer, targets, view: ScreenView, profile_, sss_width: float, max_samples: int = CONSTANT_DISK_MAX_SAMPLES):
     """The one-pass disk SSS of ``targets["diffuse"]`` into ``targets["blurred_diffuse"]``."""
-    tables, profile_table, _, inverse_cdf = sss_textures(renderer, profile_)
+    tables, profile_table, _, inverse_cdf, area_cdf = sss_textures(renderer, profile_)
     program = renderer.program("fullscreen.vert", "post_sss_disk.frag")
     _bind_screen(program, targets, view, ("albedo", "position", "blurred"))
     for name, texture in (
         ("color", targets["diffuse"]),
         ("profile_table", profile_table),
         ("inverse_cdf", inverse_cdf),
+        ("disk_cdf", area_cdf),
     ):
         texture.use(location=TEXTURE_UNITS[name])
         program.set(f"u_{name}", TEXTURE_UNITS[name])
     program.set("u_view_rotation", np.ascontiguousarray(view.view_rotation.T, dtype=np.float32).tobytes())
     program.set("u_radius_max", tables.radius_max * sss_width)
     program.set("u_footprint_radius", tables.footprint_radius * sss_width)
+    program.set("u_mixture_total", tables.mixture_total)
     program.set("u_sss_width", float(sss_width))
     program.set("u_max_samples", int(max_samples))
     framebuffer = targets["fb_blurred"]

@@ -234,7 +234,9 @@ def command(scene, mode, output, **options):
 @click.command("compare")
 @click.argument("scene")
 @click.option(
-    "--modes", default="lambert,preintegrated,ssss", show_default=True, help="Comma-separated modes, in sheet order."
+    "--modes",
+    default=None,
+    help="Comma-separated modes, in sheet order.  [default: every mode of --mode, in its order]",
 )
 @_scene_options
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False), help="Sheet .png.")
@@ -243,10 +245,11 @@ def compare_command(scene, modes, output, **options):
     from pathlib import Path
 
     from dermis.render.compare import compare, parse_modes, write_sheet
+    from dermis.render.pipeline import MODES
 
     if Path(output).suffix.lower() != ".png":
         raise DermisError(f"-o must be a .png file, got {output}")
-    modes = parse_modes(modes)
+    modes = parse_modes(MODES if modes is None else modes)
     loaded, keywords = _prepare(scene, options, "256")
     sheet = compare(loaded, modes, **keywords)
     path = write_sheet(sheet, output)

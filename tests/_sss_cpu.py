@@ -92,7 +92,7 @@ def disk(screen: Screen, tables, sss_width=1.0, max_samples=64, symmetry=4, min_
     profile_u = lambda r: np.sqrt(np.clip(r / radius_max, 0, 1))  # noqa: E731
     total = table(tables.area_cdf, profile_u(inner))
     acc = total * centre
-    lower = total.mean(-1) / tables.mixture_total
+    lower = total @ tables.mixture_weights / tables.mixture_total
     annulus = np.maximum(1.0 - lower, 0.0)
     footprint = tables.footprint_radius * sss_width / inner
     radii = np.clip(np.ceil((footprint**2 - 1.0) / symmetry), 1, max(max_samples // symmetry, 1)).astype(int)
@@ -107,7 +107,7 @@ def disk(screen: Screen, tables, sss_width=1.0, max_samples=64, symmetry=4, min_
     for k in range(max(max_samples // symmetry, 1)):
         active = k < radii
         r = table(tables.inverse_cdf[:, None], lower + annulus * (k + 0.5) / radii)[..., 0] * sss_width
-        pdf = table(tables.profile, profile_u(r)).mean(-1) / tables.mixture_total
+        pdf = table(tables.profile, profile_u(r)) @ tables.mixture_weights / tables.mixture_total
         for j in range(symmetry):
             phi = k * GOLDEN_ANGLE + rotation + j * (2 * np.pi / symmetry)
             q = pc + r[..., None] * (np.cos(phi)[..., None] * t1 + np.sin(phi)[..., None] * t2)

@@ -6,7 +6,7 @@ N . L, dermis.reference.sphere_quadrature) against each mode's linear frame with
 terminator as a multiple of Lambert's. Small frames (128 px) keep llvmpipe quick; the numbers move
 by ~0.01-0.03 between 128 and 192 px (benchmarks/render_accuracy.py prints the full table beside
 issue 9's targets). The target of 0.3 for the best screen-space mode is not met (ssss ~0.49,
-ssss_disk ~0.45): only what is met is asserted here.
+ssss_disk ~0.39): only what is met is asserted here.
 """
 
 from __future__ import annotations
@@ -45,9 +45,9 @@ def test_red_past_the_terminator(errors, mode):
 
 
 def test_disk_mode_beats_lambert_clearly(errors):
-    """At its default budget (64 taps) the disk measures ~0.45 at 128 px (its own limit, at 1024
-    taps, ~0.37; the exact integral over the visible pixels ~0.30)."""
-    assert _fraction(errors, "ssss_disk") <= 0.5
+    """At its default budget (64 taps) the disk measures ~0.39 at 128 px (the exact integral over
+    the visible pixels, the limit of any screen-space pass, ~0.30)."""
+    assert _fraction(errors, "ssss_disk") <= 0.45
 
 
 @pytest.mark.parametrize("radius", [25.0, 80.0])

@@ -32,6 +32,8 @@ CONSTANT_CURVATURE_MAX = 0.5
 CONSTANT_TRANSMITTANCE_TEXELS = 2048
 #: Share of the disk density inside the radius whose pixels the disk pass counts for its samples.
 CONSTANT_DISK_FOOTPRINT_ENERGY = 0.9
+#: Share of the disk density drawn from the widest channel's profile (the other two share the rest).
+CONSTANT_DISK_WIDEST_SHARE = 0.8
 #: Texels of each screen-space SSS table.
 CONSTANT_SSS_TABLE_TEXELS = 512
 
@@ -102,11 +104,13 @@ class SSSTables:
         C_c(x_i) at the same x_i = r_i, in [0, 1].
     area_cdf : ndarray, shape (texels, 3)
         F_c(r_i), the share of channel c's reflectance inside radius r_i, in [0, 1].
+    mixture_weights : ndarray, shape (3,)
+        Weights b_c (summing to 1) of the channels in the disk density.
     inverse_cdf : ndarray, shape (texels,)
-        Radius (mm) at which the disk density's CDF M(r) = mean_c F_c(r) / mean_c F_c(r_max)
+        Radius (mm) at which the disk density's CDF M(r) = sum_c b_c F_c(r) / sum_c b_c F_c(r_max)
         reaches (j + 0.5) / texels.
     mixture_total : float
-        mean_c F_c(r_max): the disk density is p(r) = mean_c (R_c(r) / A_c) / mixture_total on
+        sum_c b_c F_c(r_max): the disk density is p(r) = sum_c b_c R_c(r) / A_c / mixture_total on
         r <= r_max, 1/mm^2.
     footprint_radius : float
         Radius (mm) of the disk holding :data:`CONSTANT_DISK_FOOTPRINT_ENERGY` of the disk
@@ -117,6 +121,7 @@ class SSSTables:
     profile: np.ndarray
     line_cdf: np.ndarray
     area_cdf: np.ndarray
+    mixture_weights: np.ndarray
     inverse_cdf: np.ndarray
     mixture_total: float
     footprint_radius: float
@@ -125,12 +130,14 @@ class SSSTables:
 def sss_tables(profile_: Profile, texels: int = CONSTANT_SSS_TABLE_TEXELS) -> SSSTables:
     """Bake :class:`SSSTables` for any profile.
 
-    The disk density is the mixture of the three channels' normalised area densities,
-    p(r) = (1/3) sum_c R_c(r) / A_c, restricted to r <= r_max: drawing radii from it keeps every
-    channel's weight R_c / (A_c p) <= 3, so no channel's estimate has unbounded variance (a
-    defensive mixture; Hesterberg 1995, "Weighted average importance sampling and defensive
-    mixture distributions"), whereas radii drawn for the widest channel alone (Golubev 2018 uses
-    one) leave the narrow blue profile to a few central samples.
+    The disk density is a mixture of the three channels' normalised area densities,
+    p(r) = sum_c b_c R_c(r) / A_c restricted to r <= r_max, with b = 0.8 for the widest channel
+    (largest median radius) and 0.1 for each other: most taps follow the profile that moves the
+    most light (Golubev 2018 draws from the widest alone), while every channel's weight stays
+    R_c / (A_c p) <= 10, so no channel's estimate has unbounded variance (a defensive mixture;
+    Hesterberg 1995, "Weighted average importance sampling and defensive mixture
+    distributions"). On the sphere scene this halves the red channel's noise of an even mixture
+    and lowers green's and blue's too.
     """
     from dermis.bake.kernel import _cell_integrals, default_radius
 
@@ -147,7 +154,9 @@ def sss_tables(profile_: Profile, texels: int = CONSTANT_SSS_TABLE_TEXELS) -> SS
     line_cdf = line_cdf[:-1] / line_cdf[-1]
 
     dense = radius_max * np.linspace(0.0, 1.0, 8193) ** 2
-    mixture = profile_.cdf(dense).mean(axis=1)
+    weights = np.full(3, (1.0 - CONSTANT_DISK_WIDEST_SHARE) / 2.0)
+    weights[int(np.argmax(profile_.inverse_cdf(0.5)))] = CONSTANT_DISK_WIDEST_SHARE
+    mixture = profile_.cdf(dense) @ weights
     mixture_total = float(mixture[-1])
     mixture = mixture / mixture_total
     inverse = np.interp(u, mixture, dense)
@@ -157,6 +166,7 @@ def sss_tables(profile_: Profile, texels: int = CONSTANT_SSS_TABLE_TEXELS) -> SS
         profile=profile_table.astype(np.float32),
         line_cdf=line_cdf.astype(np.float32),
         area_cdf=np.asarray(profile_.cdf(r), dtype=np.float32),
+        mixture_weights=weights,
         inverse_cdf=inverse.astype(np.float32),
         mixture_total=mixture_total,
         footprint_radius=footprint,

@@ -13,9 +13,9 @@
 //     it exactly, m_c = F_c(rho) (the area CDF, u_disk_cdf). When the whole profile fits in a
 //     pixel, m_c -> 1 and the pixel keeps its own light: the pass converges to Lambert, no noise.
 //   * the annulus rho < r <= r_max, by taps drawn from the disk density
-//     p(r) = mean_c (R_c(r) / A_c) / mixture_total (the three channels' normalised profiles
-//     mixed, so every channel's weight stays bounded; dermis.render.tables.sss_tables) restricted
-//     to the annulus, whose share of p is a = 1 - M(rho) (M the CDF of p). K radii stratified in
+//     p(r) = sum_c b_c R_c(r) / A_c / mixture_total (the channels' normalised profiles mixed,
+//     b = 0.8 for the widest, 0.1 for the others, so every channel's weight stays bounded;
+//     dermis.render.tables.sss_tables) restricted to the annulus, whose share of p is a = 1 - M(rho) (M the CDF of p). K radii stratified in
 //     the annulus's share of the CDF, r_k = M^-1(M(rho) + a (k + 0.5) / K) (u_inverse_cdf, texel
 //     centres at (j + 0.5) / n), each taken at SSSS_SYMMETRY azimuths evenly spaced,
 //     phi_kj = k * golden angle + rotation + j 2 pi / SSSS_SYMMETRY: a sunflower spiral (Vogel
@@ -65,7 +65,8 @@ uniform mat3 u_view_rotation;         // world -> view rotation, for the normals
 uniform float u_radius_max;           // r_max, mm (times u_sss_width)
 uniform float u_footprint_radius;     // r_90, mm (times u_sss_width)
 uniform float u_sss_width;            // scale of every radius, 1 = the profile's own mm
-uniform float u_mixture_total;        // mean_c F_c(r_max)
+uniform vec3 u_mixture_weights;       // b_c, summing to 1
+uniform float u_mixture_total;        // sum_c b_c F_c(r_max)
 uniform int u_max_samples;
 
 in vec2 v_uv;
@@ -115,7 +116,7 @@ void main() {
     }
     vec3 total = area_cdf(inner);
     vec3 sum = total * centre.rgb;
-    float lower = dot(total, vec3(1.0 / 3.0)) / u_mixture_total;
+    float lower = dot(total, u_mixture_weights) / u_mixture_total;
     float annulus = max(1.0 - lower, 0.0);
     float footprint = u_footprint_radius / inner;
     int radii = int(clamp(ceil((footprint * footprint - 1.0) / float(SSSS_SYMMETRY)), 1.0,
@@ -127,8 +128,7 @@ void main() {
     for (int k = 0; k < radii; ++k) {
         float u = lower + annulus * (float(k) + 0.5) / float(radii);
         float r = texture(u_inverse_cdf, vec2(u, 0.5)).r * u_sss_width;
-        vec3 density = profile_at(r);
-        float pdf = (density.r + density.g + density.b) / (3.0 * u_mixture_total);
+        float pdf = dot(profile_at(r), u_mixture_weights) / u_mixture_total;
         for (int j = 0; j < SSSS_SYMMETRY; ++j) {
             float phi = float(k) * SSSS_GOLDEN_ANGLE + rotation + float(j) * (2.0 * SSSS_PI / float(SSSS_SYMMETRY));
             vec3 t = pc + r * (cos(phi) * t1 + sin(phi) * t2);

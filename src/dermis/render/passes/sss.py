@@ -160,6 +160,7 @@ def disk(renderer, targets, view: ScreenView, profile_, sss_width: float, max_sa
     program.set("u_radius_max", tables.radius_max * sss_width)
     program.set("u_footprint_radius", tables.footprint_radius * sss_width)
     program.set("u_mixture_total", tables.mixture_total)
+    program.set("u_mixture_weights", tuple(float(b) for b in tables.mixture_weights))
     program.set("u_sss_width", float(sss_width))
     program.set("u_max_samples", int(max_samples))
     framebuffer = targets["fb_blurred"]

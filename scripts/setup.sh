@@ -12,7 +12,7 @@ missing=()
 for package in "${system_packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
 done
-# Node.js and npm (for the independent KTX2 reader in the tests) may come from elsewhere than
+# Node.js and npm (the KTX2 reader of the tests, lil-gui for dermis view) may come from elsewhere than
 # Debian; a working npm on the PATH is enough.
 command -v node >/dev/null 2>&1 || missing+=(nodejs)
 command -v npm >/dev/null 2>&1 || missing+=(npm)
@@ -39,6 +39,9 @@ if [[ ! -f $stamp || requirements.lock -nt $stamp || pyproject.toml -nt $stamp ]
   touch "$stamp"
 fi
 
-if [[ -f tests/js/package.json && ! -d tests/js/node_modules ]]; then
-  (cd tests/js && npm ci --silent --no-audit --no-fund)
-fi
+# tests/js: the texture tests' reader; src/dermis/view/js: lil-gui for the `dermis view` page.
+for folder in tests/js src/dermis/view/js; do
+  if [[ -f $folder/package.json && ! -d $folder/node_modules ]]; then
+    (cd "$folder" && npm ci --silent --no-audit --no-fund)
+  fi
+done

@@ -1,0 +1,62 @@
+"""``dermis view``: the skin pipeline live in the browser (a local Starlette + Uvicorn server).
+
+Thin: the server and the page are :mod:`dermis.view`.
+"""
+
+from __future__ import annotations
+
+import click
+
+from dermis.errors import DermisError
+
+#: Hosts that only this machine can reach.
+_LOOPBACK = ("127.0.0.1", "localhost", "::1")
+
+
+@click.command("view")
+@click.argument("scene", default="sphere")
+@click.option(
+    "--port", type=click.IntRange(0, 65535), default=8765, show_default=True, help="TCP port (0: any free one)."
+)
+@click.option(
+    "--host",
+    default="127.0.0.1",
+    show_default=True,
+    help="Address to listen on; anything but loopback makes the viewer reachable from other machines.",
+)
+@click.option("--no-browser", is_flag=True, help="Only print the URL; do not open a browser.")
+def command(scene: str, port: int, host: str, no_browser: bool) -> None:
+    """Serve SCENE (built-in name, .toml scene or .gltf/.glb/.obj mesh) to a WebGL 2 page.
+
+    The page runs the renderer's own shaders and re-bakes the textures when a profile control
+    changes. Ctrl-C stops the server.
+    """
+    import socket
+
+    from dermis.view.server import create_app, serve
+
+    app = create_app(scene)  # a bad scene fails here, before anything listens
+    try:
+        listener = socket.create_server((host, port))
+    except OSError as error:
+        raise DermisError(
+            f"cannot listen on {host}:{port}: {error.strerror or error}; choose another --port or --host"
+        ) from None
+    except (UnicodeError, ValueError) as error:
+        raise DermisError(f"--host {host!r} is not an address: {error}") from None
+    bound_port = listener.getsockname()[1]
+    shown = f"[{host}]" if ":" in host else host
+    url = f"http://{shown}:{bound_port}/"
+    if host not in _LOOPBACK:
+        click.echo(
+            f"dermis view: listening on {host}, reachable from other machines on that network (--host)", err=True
+        )
+    click.echo(f"dermis view: {url} (Ctrl-C stops)")
+    if not no_browser:
+        import webbrowser
+
+        try:
+            webbrowser.open(url)
+        except webbrowser.Error:
+            click.echo("dermis view: no browser found; open the URL above", err=True)
+    serve(app, listener)

@@ -1,0 +1,252 @@
+// dermis view: controls, URL state, re-bakes and the orbit camera around the replayed pipeline.
+//
+// Two kinds of state: what the server bakes (profile, LUT geometry, translucency, probe, frame
+// size, SSS width and taps: a change fetches a new bundle) and what the page applies itself
+// (mode, exposure, key light, camera: no request). Every control is a query parameter; the page
+// writes only the ones the user changed, so a bare URL renders the scene exactly as
+// `dermis render` does.
+
+import GUI from "/lib/lil-gui.js";
+import { Replayer, normalize, parseBundle } from "/assets/replay.js";
+
+const BAKE_KEYS = ["profile", "lut_geometry", "translucency", "probe", "size", "sss_width", "sss_taps"];
+const PAGE_KEYS = ["mode", "exposure", "intensity", "light_az", "light_el", "orbit"];
+
+const canvas = document.getElementById("frame");
+const statsBox = document.getElementById("stats");
+const errorBox = document.getElementById("error");
+
+const view = {
+  ready: false, // first frame drawn
+  frames: 0,
+  bakesApplied: 0,
+  bakesRequested: 0,
+  bakesDropped: 0,
+  lastBakeMs: NaN,
+  lastFrameMs: NaN,
+  error: null,
+};
+window.dermisView = view;
+
+function fail(error) {
+  view.error = String(error && error.message ? error.message : error);
+  errorBox.hidden = false;
+  errorBox.textContent = view.error;
+  console.error(error);
+}
+
+function degrees(radians) { return (radians * 180) / Math.PI; }
+function radians(deg) { return (deg * Math.PI) / 180; }
+
+// Direction towards the light from azimuth (about +y, from +z) and elevation, degrees.
+function towards(az, el) {
+  const a = radians(az);
+  const e = radians(el);
+  return [Math.cos(e) * Math.sin(a), Math.sin(e), Math.cos(e) * Math.cos(a)];
+}
+
+function angles(vector) {
+  const v = normalize(vector);
+  return [degrees(Math.atan2(v[0], v[2])), degrees(Math.asin(Math.max(-1, Math.min(1, v[1]))))];
+}
+
+function readQuery(scene) {
+  const query = new URLSearchParams(location.search);
+  const state = { ...scene.defaults, mode: "preintegrated", changed: new Set() };
+  const light = scene.lights[0];
+  if (light) {
+    [state.light_az, state.light_el] = angles(light.direction.map((c) => -c));
+    state.intensity = light.intensity;
+  }
+  state.exposure = scene.exposure;
+  const offset = [0, 1, 2].map((i) => scene.camera.position[i] - scene.camera.target[i]);
+  const [az, el] = angles(offset);
+  state.orbit = [az, el, Math.hypot(...offset)];
+  for (const key of [...BAKE_KEYS, ...PAGE_KEYS]) {
+    if (!query.has(key)) continue;
+    const text = query.get(key);
+    state.changed.add(key);
+    if (key === "orbit") state.orbit = text.split(",").map(Number);
+    else if (key === "translucency") state.translucency = text === "1" || text === "true";
+    else if (["size", "sss_taps"].includes(key)) state[key] = parseInt(text, 10);
+    else if (["exposure", "intensity", "light_az", "light_el", "sss_width"].includes(key)) state[key] = Number(text);
+    else state[key] = text;
+  }
+  if (!scene.modes.includes(state.mode)) throw new Error(`unknown mode ${state.mode}; use one of ${scene.modes.join(", ")}`);
+  return state;
+}
+
+function writeQuery(state) {
+  const query = new URLSearchParams();
+  for (const key of [...PAGE_KEYS, ...BAKE_KEYS]) {
+    if (!state.changed.has(key) && key !== "mode") continue;
+    let value = state[key];
+    if (key === "orbit") value = value.map((v) => Number(v.toFixed(3))).join(",");
+    else if (key === "translucency") value = value ? "1" : "0";
+    else if (typeof value === "number") value = String(Number(value.toFixed(4)));
+    query.set(key, value);
+  }
+  history.replaceState(null, "", `${location.pathname}?${query}`);
+}
+
+function bakeQuery(state) {
+  const query = new URLSearchParams();
+  for (const key of BAKE_KEYS) {
+    const value = state[key];
+    query.set(key, key === "translucency" ? (value ? "1" : "0") : String(value));
+  }
+  return query.toString();
+}
+
+async function main() {
+  const scene = await fetch("/api/scene").then((r) => r.json());
+  const state = readQuery(scene);
+  canvas.width = canvas.height = state.size;
+  const replayer = new Replayer(canvas);
+  view.replayer = replayer;
+  view.state = state;
+  await replayer.loadMeshes(scene.meshes);
+
+  let latest = 0;
+  let controller = null;
+  let pending = false;
+
+  function applyPageState() {
+    const light = scene.lights[0];
+    const lightChanged = ["intensity", "light_az", "light_el"].some((k) => state.changed.has(k));
+    const moved = state.changed.has("light_az") || state.changed.has("light_el");
+    replayer.setKeyLight(
+      light && lightChanged ? light : null,
+      moved ? towards(state.light_az, state.light_el).map((c) => -c) : null,
+      state.intensity,
+      scene.centre,
+      scene.radius,
+    );
+    replayer.setExposure(state.changed.has("exposure") ? state.exposure : null);
+    if (state.changed.has("orbit")) {
+      const [az, el, distance] = state.orbit;
+      const direction = towards(az, el);
+      const target = scene.camera.target;
+      replayer.setCamera({
+        ...scene.camera,
+        position: [0, 1, 2].map((i) => target[i] + direction[i] * distance),
+      });
+    } else replayer.setCamera(null);
+  }
+
+  function draw() {
+    if (!replayer.plan) return;
+    pending = false;
+    applyPageState();
+    try {
+      view.lastFrameMs = replayer.render(state.mode);
+    } catch (error) {
+      fail(error);
+      return;
+    }
+    view.frames += 1;
+    view.ready = true;
+    statsBox.textContent =
+      `frame ${view.lastFrameMs.toFixed(1)} ms (wall time, read-back included)   ` +
+      `re-bake ${Number.isNaN(view.lastBakeMs) ? "-" : view.lastBakeMs.toFixed(0) + " ms"}   ` +
+      `bakes ${view.bakesApplied}`;
+  }
+
+  function redraw() {
+    if (!pending) {
+      pending = true;
+      requestAnimationFrame(draw);
+    }
+  }
+  view.redraw = draw;
+
+  async function rebake() {
+    const id = ++latest;
+    if (controller) controller.abort();
+    controller = new AbortController();
+    const started = performance.now();
+    view.bakesRequested += 1;
+    try {
+      const response = await fetch(`/api/bake?${bakeQuery(state)}`, { signal: controller.signal });
+      if (!response.ok) throw new Error((await response.json()).error);
+      const buffer = await response.arrayBuffer();
+      if (id !== latest) { view.bakesDropped += 1; return; }
+      const plan = parseBundle(buffer);
+      if (canvas.width !== state.size) canvas.width = canvas.height = state.size;
+      replayer.load(plan);
+      view.lastBakeMs = performance.now() - started;
+      view.bakesApplied += 1;
+      errorBox.hidden = true;
+      draw();
+    } catch (error) {
+      if (error.name === "AbortError") { view.bakesDropped += 1; return; }
+      fail(error);
+    }
+  }
+  view.rebake = rebake;
+
+  function changed(key, needsBake) {
+    state.changed.add(key);
+    writeQuery(state);
+    if (needsBake) rebake();
+    else redraw();
+  }
+
+  const gui = new GUI({ title: `dermis view: ${scene.name}` });
+  const shading = gui.addFolder("Shading");
+  shading.add(state, "mode", scene.modes).name("mode").onChange(() => changed("mode", false));
+  shading.add(state, "exposure", -8, 8, 0.1).name("exposure (EV)").onChange(() => changed("exposure", false));
+  const profile = gui.addFolder("Profile (re-bakes)");
+  profile.add(state, "profile", scene.profiles).name("profile").onChange(() => changed("profile", true));
+  profile.add(state, "lut_geometry", scene.lut_geometries).name("LUT geometry").onChange(() => changed("lut_geometry", true));
+  profile.add(state, "translucency").name("translucency").onChange(() => changed("translucency", true));
+  if (scene.probes.length > 1) profile.add(state, "probe", scene.probes).name("probe").onChange(() => changed("probe", true));
+  profile.add(state, "sss_width", scene.ranges.sss_width[0], scene.ranges.sss_width[1], 0.05).name("SSS width").onFinishChange(() => changed("sss_width", true));
+  profile.add(state, "sss_taps", scene.sss_taps).name("SSS taps").onChange(() => changed("sss_taps", true));
+  if (scene.lights.length) {
+    const light = gui.addFolder(`Key light (${scene.lights[0].type})`);
+    light.add(state, "intensity", 0, 20, 0.05).name("intensity").onChange(() => changed("intensity", false));
+    if (scene.lights[0].type !== "point") {
+      light.add(state, "light_az", -180, 180, 1).name("azimuth (deg)").onChange(() => changed("light_az", false)).listen();
+      light.add(state, "light_el", -89, 89, 1).name("elevation (deg)").onChange(() => changed("light_el", false)).listen();
+    }
+  }
+  gui.add({ reset: () => { location.search = ""; } }, "reset").name("reset view");
+
+  // Orbit (drag), key light (shift + drag), zoom (wheel).
+  let drag = null;
+  canvas.addEventListener("pointerdown", (event) => {
+    drag = { x: event.clientX, y: event.clientY, light: event.shiftKey };
+    canvas.setPointerCapture(event.pointerId);
+  });
+  canvas.addEventListener("pointermove", (event) => {
+    if (!drag) return;
+    const dx = event.clientX - drag.x;
+    const dy = event.clientY - drag.y;
+    drag.x = event.clientX;
+    drag.y = event.clientY;
+    if (drag.light && scene.lights.length && scene.lights[0].type !== "point") {
+      state.light_az -= dx * 0.5;
+      state.light_el = Math.max(-89, Math.min(89, state.light_el + dy * 0.5));
+      state.changed.add("light_az");
+      changed("light_el", false);
+    } else {
+      state.orbit[0] -= dx * 0.4;
+      state.orbit[1] = Math.max(-85, Math.min(85, state.orbit[1] + dy * 0.4));
+      changed("orbit", false);
+    }
+  });
+  canvas.addEventListener("pointerup", () => { drag = null; });
+  canvas.addEventListener("wheel", (event) => {
+    event.preventDefault();
+    const near = scene.camera.near * 1.5;
+    const far = scene.camera.far * 0.6;
+    state.orbit[2] = Math.max(near, Math.min(far, state.orbit[2] * Math.exp(event.deltaY * 0.001)));
+    changed("orbit", false);
+  }, { passive: false });
+
+  writeQuery(state);
+  await rebake();
+}
+
+main().catch(fail);

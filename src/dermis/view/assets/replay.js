@@ -1,0 +1,411 @@
+// Replays the frame plans of dermis.view.plan in WebGL 2.
+//
+// The server records what the headless renderer's passes do (program, texture on a unit, uniform,
+// framebuffer, draw) and sends the list with the programs' GLSL ES 3.00 sources and the baked
+// textures as half floats. This file only carries the list out; the shading is in those sources.
+// It replaces a few uniforms with the page's own values: the camera's (orbit), the key light's
+// direction and intensity (computing its shadow matrices as dermis.render.passes.shadow does) and
+// the exposure.
+
+const CAPABILITIES = { BLEND: "BLEND", DEPTH_TEST: "DEPTH_TEST", CULL_FACE: "CULL_FACE" };
+// Interleaved vertex rows of dermis.render.meshes.Mesh.interleaved: 9 float32, 36 bytes.
+const VERTEX_LAYOUT = { in_position: [3, 0], in_normal: [3, 12], in_uv: [2, 24], in_curvature: [1, 32] };
+const STRIDE = 36;
+const TEXTURE_UNIT_COUNT = 16;
+
+// ------------------------------------------------------------------ matrices (row-major, float64)
+function sub(a, b) { return [a[0] - b[0], a[1] - b[1], a[2] - b[2]]; }
+function add(a, b) { return [a[0] + b[0], a[1] + b[1], a[2] + b[2]]; }
+function scale(a, s) { return [a[0] * s, a[1] * s, a[2] * s]; }
+function cross(a, b) { return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]; }
+function norm(a) { return Math.hypot(a[0], a[1], a[2]); }
+export function normalize(a) { const n = norm(a); return [a[0] / n, a[1] / n, a[2] / n]; }
+
+function identity() { return [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]; }
+
+function multiply(a, b) {
+  const out = identity();
+  for (let i = 0; i < 4; i++) {
+    for (let j = 0; j < 4; j++) {
+      let s = 0;
+      for (let k = 0; k < 4; k++) s += a[i][k] * b[k][j];
+      out[i][j] = s;
+    }
+  }
+  return out;
+}
+
+// dermis.render.transforms.look_at
+export function lookAt(eye, target, up) {
+  const forward = normalize(sub(target, eye));
+  let side = cross(forward, up);
+  if (norm(side) < 1e-9) side = cross(forward, Math.abs(forward[0]) < 0.9 ? [1, 0, 0] : [0, 0, 1]);
+  side = normalize(side);
+  const trueUp = cross(side, forward);
+  const view = identity();
+  const rows = [side, trueUp, scale(forward, -1)];
+  for (let i = 0; i < 3; i++) {
+    for (let j = 0; j < 3; j++) view[i][j] = rows[i][j];
+    view[i][3] = -(rows[i][0] * eye[0] + rows[i][1] * eye[1] + rows[i][2] * eye[2]);
+  }
+  return view;
+}
+
+// dermis.render.transforms.perspective
+export function perspective(fovYDegrees, aspect, near, far) {
+  const f = 1 / Math.tan((fovYDegrees * Math.PI) / 360);
+  const m = [[f / aspect, 0, 0, 0], [0, f, 0, 0], [0, 0, (far + near) / (near - far), (2 * far * near) / (near - far)], [0, 0, -1, 0]];
+  return m;
+}
+
+// dermis.render.transforms.orthographic
+function orthographic(halfWidth, halfHeight, near, far) {
+  const m = identity();
+  m[0][0] = 1 / halfWidth;
+  m[1][1] = 1 / halfHeight;
+  m[2][2] = -2 / (far - near);
+  m[2][3] = -(far + near) / (far - near);
+  return m;
+}
+
+// Column-major floats, as dermis.render.transforms.gl_bytes writes them.
+function columnMajor(m, size = 4) {
+  const out = [];
+  for (let j = 0; j < size; j++) for (let i = 0; i < size; i++) out.push(m[i][j]);
+  return out;
+}
+
+// dermis.render.passes.shadow.light_matrices for directional and spot lights.
+function lightMatrices(light, axis, centre, radius) {
+  if (light.type === "directional") {
+    const origin = sub(centre, scale(axis, radius * 1.5));
+    const view = lookAt(origin, add(origin, axis), [0, 1, 0]);
+    return { matrix: multiply(orthographic(radius, radius, 0, radius * 3), view), origin };
+  }
+  const position = light.position;
+  const far = norm(sub(position, centre)) + radius * 1.5;
+  const near = Math.max(far * 1e-4, 0.01);
+  const view = lookAt(position, add(position, axis), [0, 1, 0]);
+  return { matrix: multiply(perspective(2 * light.cone[1], 1, near, far), view), origin: position };
+}
+
+// ------------------------------------------------------------------ the bundle
+export function parseBundle(buffer) {
+  const length = new DataView(buffer).getUint32(0, true);
+  const header = JSON.parse(new TextDecoder().decode(new Uint8Array(buffer, 4, length)));
+  header.data = buffer.slice(4 + length);
+  return header;
+}
+
+export class Replayer {
+  constructor(canvas) {
+    const gl = canvas.getContext("webgl2", { antialias: false, preserveDrawingBuffer: true, premultipliedAlpha: false });
+    if (!gl) throw new Error("this browser has no WebGL 2");
+    if (!gl.getExtension("EXT_color_buffer_float")) throw new Error("WebGL 2 without EXT_color_buffer_float: float targets cannot be drawn");
+    this.floatLinear = Boolean(gl.getExtension("OES_texture_float_linear"));
+    this.timer = gl.getExtension("EXT_disjoint_timer_query_webgl2");
+    this.gl = gl;
+    this.canvas = canvas;
+    this.programCache = new Map(); // vertex + fragment source -> {program, uniforms, attributes}
+    this.meshes = [];
+    this.vaos = new Map();
+    this.plan = null;
+    this.emptyVao = gl.createVertexArray();
+    this.onePixel = new Uint8Array(4);
+    this.overrides = { camera: null, light: null, exposure: null };
+  }
+
+  async loadMeshes(count) {
+    const gl = this.gl;
+    for (let i = 0; i < count; i++) {
+      const [vertices, indices] = await Promise.all(
+        ["vertices", "indices"].map((part) => fetch(`/api/mesh/${i}/${part}`).then((r) => {
+          if (!r.ok) throw new Error(`mesh ${i} ${part}: HTTP ${r.status}`);
+          return r.arrayBuffer();
+        })),
+      );
+      const vbo = gl.createBuffer();
+      gl.bindBuffer(gl.ARRAY_BUFFER, vbo);
+      gl.bufferData(gl.ARRAY_BUFFER, vertices, gl.STATIC_DRAW);
+      const ibo = gl.createBuffer();
+      gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, ibo);
+      gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, indices, gl.STATIC_DRAW);
+      gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, null);
+      this.meshes.push({ vbo, ibo, count: indices.byteLength / 4 });
+    }
+  }
+
+  compile(type, source, name) {
+    const gl = this.gl;
+    const shader = gl.createShader(type);
+    gl.shaderSource(shader, source);
+    gl.compileShader(shader);
+    if (!gl.getShaderParameter(shader, gl.COMPILE_STATUS)) {
+      throw new Error(`${name}: ${gl.getShaderInfoLog(shader)}`);
+    }
+    return shader;
+  }
+
+  program(description) {
+    const key = description.vertex + "\u0000" + description.fragment;
+    if (this.programCache.has(key)) return this.programCache.get(key);
+    const gl = this.gl;
+    const program = gl.createProgram();
+    gl.attachShader(program, this.compile(gl.VERTEX_SHADER, description.vertex, description.name));
+    gl.attachShader(program, this.compile(gl.FRAGMENT_SHADER, description.fragment, description.name));
+    gl.linkProgram(program);
+    if (!gl.getProgramParameter(program, gl.LINK_STATUS)) throw new Error(`${description.name}: ${gl.getProgramInfoLog(program)}`);
+    const uniforms = new Map();
+    const active = gl.getProgramParameter(program, gl.ACTIVE_UNIFORMS);
+    for (let i = 0; i < active; i++) {
+      const info = gl.getActiveUniform(program, i);
+      const name = info.name.replace(/\[0\]$/, "");
+      uniforms.set(name, { type: info.type, location: gl.getUniformLocation(program, name) });
+    }
+    const attributes = {};
+    for (const name of Object.keys(VERTEX_LAYOUT)) attributes[name] = gl.getAttribLocation(program, name);
+    const record = { program, uniforms, attributes, name: description.name, uid: this.programCache.size };
+    this.programCache.set(key, record);
+    return record;
+  }
+
+  // A new bundle replaces every texture and framebuffer; compiled programs and meshes stay.
+  load(plan) {
+    const gl = this.gl;
+    this.release();
+    const halves = new Uint16Array(plan.data);
+    this.textures = plan.textures.map((t) => this.texture(t, halves));
+    this.framebuffers = plan.framebuffers.map((f) => this.framebuffer(f));
+    this.programs = plan.programs.map((p) => this.program(p));
+    this.plan = plan;
+    gl.pixelStorei(gl.UNPACK_ALIGNMENT, 4);
+  }
+
+  release() {
+    const gl = this.gl;
+    for (const t of this.textures || []) gl.deleteTexture(t.texture);
+    for (const f of this.framebuffers || []) {
+      gl.deleteFramebuffer(f.framebuffer);
+      if (f.depth) gl.deleteRenderbuffer(f.depth);
+    }
+    this.textures = [];
+    this.framebuffers = [];
+  }
+
+  texture(t, halves) {
+    const gl = this.gl;
+    const texture = gl.createTexture();
+    gl.bindTexture(gl.TEXTURE_2D, texture);
+    const formats = {
+      1: [gl.R16F, gl.RED, gl.R32F],
+      2: [gl.RG16F, gl.RG, gl.RG32F],
+      3: [gl.RGB16F, gl.RGB, gl.RGB32F],
+      4: [gl.RGBA16F, gl.RGBA, gl.RGBA32F],
+    }[t.channels];
+    let linear = t.linear;
+    if (t.data) {
+      gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
+      const texels = halves.subarray(t.offset / 2, (t.offset + t.bytes) / 2);
+      gl.texImage2D(gl.TEXTURE_2D, 0, formats[0], t.width, t.height, 0, formats[1], gl.HALF_FLOAT, texels);
+    } else if (t.dtype === "f1") {
+      gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA8, t.width, t.height, 0, gl.RGBA, gl.UNSIGNED_BYTE, null);
+    } else {
+      gl.texImage2D(gl.TEXTURE_2D, 0, formats[2], t.width, t.height, 0, formats[1], gl.FLOAT, null);
+      linear = linear && this.floatLinear;
+    }
+    const filter = linear ? gl.LINEAR : gl.NEAREST;
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, filter);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, filter);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
+    return { texture, description: t };
+  }
+
+  framebuffer(f) {
+    const gl = this.gl;
+    const framebuffer = gl.createFramebuffer();
+    gl.bindFramebuffer(gl.FRAMEBUFFER, framebuffer);
+    f.colors.forEach((id, i) => {
+      gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0 + i, gl.TEXTURE_2D, this.textures[id].texture, 0);
+    });
+    gl.drawBuffers(f.colors.map((_, i) => gl.COLOR_ATTACHMENT0 + i));
+    let depth = null;
+    if (f.depth) {
+      const first = this.textures[f.colors[0]].description;
+      depth = gl.createRenderbuffer();
+      gl.bindRenderbuffer(gl.RENDERBUFFER, depth);
+      gl.renderbufferStorage(gl.RENDERBUFFER, gl.DEPTH_COMPONENT24, first.width, first.height);
+      gl.framebufferRenderbuffer(gl.FRAMEBUFFER, gl.DEPTH_ATTACHMENT, gl.RENDERBUFFER, depth);
+    }
+    const status = gl.checkFramebufferStatus(gl.FRAMEBUFFER);
+    if (status !== gl.FRAMEBUFFER_COMPLETE) throw new Error(`framebuffer ${f.id} incomplete (0x${status.toString(16)})`);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    return { framebuffer, depth, colors: f.colors };
+  }
+
+  // ---------------------------------------------------------------- the page's own values
+  overridden(name, value, light) {
+    const o = this.overrides;
+    if (o.camera && o.camera.values[name] !== undefined) return o.camera.values[name];
+    if (o.exposure !== null && name === "u_exposure") return 2 ** o.exposure;
+    if (o.light && light === 0 && o.light.values[name] !== undefined) return o.light.values[name];
+    return value;
+  }
+
+  setCamera(camera) {
+    // camera: {position, target, up, fov_y, near, far} in mm and degrees, or null for the plan's own.
+    if (!camera) { this.overrides.camera = null; return; }
+    const size = this.plan ? this.textures[this.plan.framebuffers[0].colors[0]].description : { width: 1, height: 1 };
+    const view = lookAt(camera.position, camera.target, camera.up);
+    const projection = perspective(camera.fov_y, size.width / size.height, camera.near, camera.far);
+    const rotation = columnMajor(view, 4);
+    this.overrides.camera = {
+      values: {
+        u_view_projection: columnMajor(multiply(projection, view)),
+        u_camera_position: camera.position.slice(),
+        u_camera_forward: normalize(sub(camera.target, camera.position)),
+        u_view_rotation: [rotation[0], rotation[1], rotation[2], rotation[4], rotation[5], rotation[6], rotation[8], rotation[9], rotation[10]],
+      },
+    };
+  }
+
+  setKeyLight(light, direction, intensity, centre, radius) {
+    // light: the scene's first light (its JSON from /api/scene); direction: unit vector it points along.
+    if (!light) { this.overrides.light = null; return; }
+    const values = { u_light_radiance: light.color.map((c) => c * intensity) };
+    if (direction && light.type !== "point") {
+      const axis = normalize(direction);
+      const { matrix, origin } = lightMatrices(light, axis, centre, radius);
+      const flat = columnMajor(matrix);
+      const padded = flat.slice();
+      for (let i = 1; i < 6; i++) padded.push(...columnMajor(identity()));
+      values.u_light_axis = axis;
+      values.u_light_view_projection = flat;
+      if (light.shadows) {
+        values.u_light_position = origin;
+        values.u_light_matrix = padded;
+      }
+    }
+    this.overrides.light = { values };
+  }
+
+  setExposure(ev) { this.overrides.exposure = ev; }
+
+  // ---------------------------------------------------------------- replay
+  uniform(record, name, value) {
+    const u = record.uniforms.get(name);
+    if (!u) return; // declared but optimised away by the compiler, as dermis.render.gpu.Program skips it
+    const gl = this.gl;
+    const v = typeof value === "boolean" ? Number(value) : value;
+    const list = Array.isArray(v) ? v : [v];
+    switch (u.type) {
+      case gl.FLOAT: gl.uniform1fv(u.location, list); break;
+      case gl.FLOAT_VEC2: gl.uniform2fv(u.location, list); break;
+      case gl.FLOAT_VEC3: gl.uniform3fv(u.location, list); break;
+      case gl.FLOAT_VEC4: gl.uniform4fv(u.location, list); break;
+      case gl.FLOAT_MAT3: gl.uniformMatrix3fv(u.location, false, list); break;
+      case gl.FLOAT_MAT4: gl.uniformMatrix4fv(u.location, false, list); break;
+      case gl.INT: case gl.BOOL: case gl.SAMPLER_2D: case gl.SAMPLER_CUBE: gl.uniform1iv(u.location, list.map(Math.round)); break;
+      case gl.INT_VEC2: gl.uniform2iv(u.location, list.map(Math.round)); break;
+      default: throw new Error(`uniform ${name}: type 0x${u.type.toString(16)} not handled`);
+    }
+  }
+
+  capability(name) {
+    const gl = this.gl;
+    return { BLEND: gl.BLEND, DEPTH_TEST: gl.DEPTH_TEST, CULL_FACE: gl.CULL_FACE }[CAPABILITIES[name]];
+  }
+
+  vao(record, meshId, attributes) {
+    const key = `${record.uid}:${meshId}:${attributes.join(",")}`;
+    if (this.vaos.has(key)) return this.vaos.get(key);
+    const gl = this.gl;
+    const mesh = this.meshes[meshId];
+    const vao = gl.createVertexArray();
+    gl.bindVertexArray(vao);
+    gl.bindBuffer(gl.ARRAY_BUFFER, mesh.vbo);
+    for (const name of attributes) {
+      const location = record.attributes[name];
+      if (location < 0) continue;
+      const [size, offset] = VERTEX_LAYOUT[name];
+      gl.enableVertexAttribArray(location);
+      gl.vertexAttribPointer(location, size, gl.FLOAT, false, STRIDE, offset);
+    }
+    gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, mesh.ibo);
+    gl.bindVertexArray(null);
+    this.vaos.set(key, vao);
+    return vao;
+  }
+
+  // Run one mode's commands; the display frame ends on the canvas. Returns wall milliseconds
+  // up to a one-pixel read-back of the canvas, so the GPU work is inside.
+  render(mode) {
+    const gl = this.gl;
+    const commands = this.plan.modes[mode];
+    if (!commands) throw new Error(`no plan for mode ${mode}`);
+    const started = performance.now();
+    for (let unit = 0; unit < TEXTURE_UNIT_COUNT; unit++) {
+      gl.activeTexture(gl.TEXTURE0 + unit);
+      gl.bindTexture(gl.TEXTURE_2D, null);
+    }
+    gl.disable(gl.SCISSOR_TEST);
+    gl.depthMask(true);
+    gl.depthFunc(gl.LESS);
+    let current = null;
+    let framebuffer = null;
+    for (const command of commands) {
+      const op = command[0];
+      if (op === "pass") continue;
+      else if (op === "enable") for (const name of command.slice(1)) gl.enable(this.capability(name));
+      else if (op === "disable") for (const name of command.slice(1)) gl.disable(this.capability(name));
+      else if (op === "blend_add") gl.blendFunc(gl.ONE, gl.ONE);
+      else if (op === "program") { current = this.programs[command[1]]; gl.useProgram(current.program); }
+      else if (op === "framebuffer") {
+        framebuffer = this.framebuffers[command[1]];
+        gl.bindFramebuffer(gl.FRAMEBUFFER, framebuffer.framebuffer);
+      }
+      else if (op === "viewport") gl.viewport(command[1], command[2], command[3], command[4]);
+      else if (op === "clear") {
+        const [, r, g, b, a, depth] = command;
+        framebuffer.colors.forEach((_, i) => gl.clearBufferfv(gl.COLOR, i, [r, g, b, a]));
+        if (framebuffer.depth) gl.clearBufferfv(gl.DEPTH, 0, [depth]);
+      } else if (op === "uniform") this.uniform(current, command[1], this.overridden(command[1], command[2], command[3]));
+      else if (op === "bind") {
+        gl.activeTexture(gl.TEXTURE0 + command[1]);
+        gl.bindTexture(gl.TEXTURE_2D, this.textures[command[2]].texture);
+      } else if (op === "fullscreen") {
+        gl.bindVertexArray(this.emptyVao);
+        gl.drawArrays(gl.TRIANGLES, 0, 3);
+      } else if (op === "mesh") {
+        gl.bindVertexArray(this.vao(current, command[1], command[2]));
+        gl.drawElements(gl.TRIANGLES, this.meshes[command[1]].count, gl.UNSIGNED_INT, 0);
+        gl.bindVertexArray(null);
+      } else if (op === "present") {
+        const source = this.framebuffers[command[1]];
+        const attachment = source.colors.indexOf(command[2]);
+        const size = this.textures[command[2]].description;
+        gl.bindFramebuffer(gl.READ_FRAMEBUFFER, source.framebuffer);
+        gl.readBuffer(gl.COLOR_ATTACHMENT0 + attachment);
+        gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, null);
+        gl.blitFramebuffer(0, 0, size.width, size.height, 0, 0, this.canvas.width, this.canvas.height, gl.COLOR_BUFFER_BIT, gl.NEAREST);
+        gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+      } else throw new Error(`unknown plan command ${op}`);
+    }
+    // Reading one pixel waits for the GPU work (gl.finish need not, in Chromium's GPU process).
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, this.onePixel);
+    return performance.now() - started;
+  }
+
+  // The canvas as RGBA bytes, row 0 at the top (for tests and screenshots).
+  pixels() {
+    const gl = this.gl;
+    const { width, height } = this.canvas;
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    const data = new Uint8Array(width * height * 4);
+    gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, data);
+    const flipped = new Uint8Array(data.length);
+    for (let y = 0; y < height; y++) flipped.set(data.subarray((height - 1 - y) * width * 4, (height - y) * width * 4), y * width * 4);
+    return flipped;
+  }
+}

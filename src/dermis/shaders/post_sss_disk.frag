@@ -19,9 +19,9 @@
 //     the annulus's share of the CDF, r_k = M^-1(M(rho) + a (k + 0.5) / K) (u_inverse_cdf, texel
 //     centres at (j + 0.5) / n), each taken at SSSS_SYMMETRY azimuths evenly spaced,
 //     phi_kj = k * golden angle + rotation + j 2 pi / SSSS_SYMMETRY: a sunflower spiral (Vogel
-//     1979) of point-symmetric groups. On a plane a group's taps balance any linear and quadratic
-//     change of light exactly, so the per-pixel rotation (interleaved gradient noise, Jimenez
-//     2014, over one group's sector) leaves only the light's finer detail to noise.
+//     1979) of point-symmetric groups. On a plane a group's taps cancel a linear change of light
+//     and see a quadratic one the same at any rotation, so the per-pixel rotation (interleaved
+//     gradient noise, Jimenez 2014, over one group's sector) leaves only finer detail to noise.
 //   A tap at the tangent-plane point Q is looked up where the eye ray through Q meets the
 //   surface, P (rebuilt from linear depth, common_screen_space.glsl), and weighted by the profile
 //   at the 3-D distance over the density it was drawn with, times the surface area per area of
@@ -51,7 +51,7 @@
 #define SSSS_PI 3.14159265358979
 // Smallest |N . V| of the area factors: surfaces seen at grazing angles count as if at 84 degrees.
 #define SSSS_MIN_COSINE 0.1
-// Taps per radius, evenly spaced in azimuth (4: linear and quadratic light balanced in each group).
+// Taps per radius, evenly spaced in azimuth (4: linear light cancels, quadratic light is rotation-free).
 #define SSSS_SYMMETRY 4
 
 #include "common_screen_space.glsl"

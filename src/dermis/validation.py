@@ -321,6 +321,16 @@ def direction(value, what: str) -> np.ndarray:
     return array / length
 
 
+def path(value, what: str):
+    """A file path: a non-empty ``str`` or ``os.PathLike`` without NUL characters, as a Path."""
+    import os
+    from pathlib import Path
+
+    if not isinstance(value, (str, os.PathLike)) or not str(os.fspath(value)) or "\0" in str(os.fspath(value)):
+        raise DermisError(f"{what} must be a file path (a non-empty str or Path), got {describe(value)}")
+    return Path(value)
+
+
 def texel_count(value, what: str, maximum: int = CONSTANT_MAXIMUM_TEXTURE_SIZE) -> int:
     """A texture side length: an integer in 1..``maximum`` texels.
 

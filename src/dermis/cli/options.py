@@ -20,7 +20,7 @@ from dermis.errors import DermisError
 #: written out here for the help texts; a test keeps the two equal).
 TEXTURE_SIZE_LIMIT = 8192
 
-_SIZE = re.compile(r"^\s*(\d+)\s*(?:[xX]\s*(\d+)\s*)?$")
+_SIZE = re.compile(r"^ *([0-9]+) *(?:[xX] *([0-9]+) *)?$")
 
 
 class LazyChoice(click.Choice):
@@ -117,6 +117,9 @@ class _LazyRangeMixin:
     max_open = property(lambda self: self._resolve()[3], lambda self, value: None)
 
     def convert(self, value, param, ctx):
+        # A number is typed in ASCII on one line: float() would also take "\uff11" or "0.5\n".
+        if isinstance(value, str) and (not value.isascii() or not value.isprintable()):
+            self.fail(f"{value!r} is not a number written in ASCII digits.", param, ctx)
         number = super().convert(value, param, ctx)
         if isinstance(number, float) and not math.isfinite(number):
             self.fail(f"{number} is not a finite number.", param, ctx)

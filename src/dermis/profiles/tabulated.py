@@ -23,13 +23,13 @@ from __future__ import annotations
 
 import csv
 import io
-from pathlib import Path
 
 import numpy as np
 
 from dermis.errors import DermisError
 from dermis.profiles.base import Profile, as_radius, as_values, check_tolerance, profile_name
 from dermis.validation import TABLE_RADIUS_MM, TABLE_SPACING_MIN_MM, Range, reals, total_reflectance
+from dermis.validation import path as as_path
 
 #: Fewest rows a table may have.
 MIN_ROWS = 4
@@ -130,7 +130,7 @@ class Tabulated(Profile):
         """Read a ``radius_mm,r,g,b`` CSV (see the module docstring); ``name`` defaults to the stem."""
         from dermis.io.reading import read_input_text
 
-        path = Path(path)
+        path = as_path(path, "profile CSV path")
         text = read_input_text(path, "profile CSV")  # size-checked; tolerates the BOM spreadsheets write
         radius, values = parse_csv(text, source=str(path))
         return cls(radius, values, name=path.stem if name is None else name)

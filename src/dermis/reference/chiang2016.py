@@ -39,6 +39,10 @@ from dermis.errors import DermisError
 from dermis.profiles import Burley
 from dermis.profiles import profile as _resolve_profile
 from dermis.profiles.base import Profile
+from dermis.validation import ALBEDO, ETA, LENGTH_SCALE_MM, REFLECTANCE, Range, real, reals, rgb
+
+#: Scattering and absorption coefficients of a random-walk medium, 1/mm (either may be 0).
+MEDIUM_COEFFICIENT_PER_MM = Range(0.0, 1e4, "1/mm")
 
 #: Polynomial coefficients of Chiang et al.'s (2016) albedo inversion, exponent c1 A + c2 A^2 + c3 A^3 [1]_.
 DATA_CHIANG2016_ALBEDO_EXPONENT = (-5.09406, 2.61188, -4.31805)
@@ -63,14 +67,14 @@ def single_scattering_albedo_Chiang2016(surface_albedo) -> np.ndarray:
     ndarray, shape (...), float64
         Single-scattering albedo sigma_s / sigma_t in [0, 1).
     """
-    a = np.asarray(surface_albedo, dtype=np.float64)
+    a = reals(surface_albedo, "surface_albedo", REFLECTANCE, min_size=0)
     c1, c2, c3 = DATA_CHIANG2016_ALBEDO_EXPONENT
     return 1.0 - np.exp(a * (c1 + a * (c2 + a * c3)))
 
 
 def scaling_Chiang2016(surface_albedo) -> np.ndarray:
     """s(A) = 1.9 - A + 3.5 (A - 0.8)^2: the diffuse-transmission fit that Chiang et al. use [2]_."""
-    a = np.asarray(surface_albedo, dtype=np.float64)
+    a = reals(surface_albedo, "surface_albedo", REFLECTANCE, min_size=0)
     return 1.9 - a + 3.5 * (a - 0.8) ** 2
 
 
@@ -93,17 +97,14 @@ class Medium:
     eta: float = CONSTANT_SKIN_ETA
 
     def __post_init__(self):
-        sigma_s = np.broadcast_to(np.asarray(self.sigma_s, dtype=np.float64), (3,)).copy()
-        sigma_a = np.broadcast_to(np.asarray(self.sigma_a, dtype=np.float64), (3,)).copy()
-        if not (np.all(np.isfinite(sigma_s)) and np.all(np.isfinite(sigma_a))):
-            raise DermisError("medium coefficients must be finite")
-        if np.any(sigma_s < 0) or np.any(sigma_a < 0) or np.any(sigma_s + sigma_a <= 0):
-            raise DermisError("medium needs sigma_s >= 0, sigma_a >= 0 and sigma_s + sigma_a > 0 (1/mm)")
-        if not np.isfinite(self.eta) or self.eta < 1.0:
-            raise DermisError(f"relative refractive index eta must be >= 1, got {self.eta}")
+        sigma_s = rgb(self.sigma_s, "medium sigma_s", MEDIUM_COEFFICIENT_PER_MM)
+        sigma_a = rgb(self.sigma_a, "medium sigma_a", MEDIUM_COEFFICIENT_PER_MM)
+        if np.any(sigma_s + sigma_a < 1e-3):
+            raise DermisError("medium needs sigma_s + sigma_a >= 1e-3 per mm (a mean free path of at most 1 m)")
+        eta = real(self.eta, "medium eta", ETA)
         object.__setattr__(self, "sigma_s", sigma_s)
         object.__setattr__(self, "sigma_a", sigma_a)
-        object.__setattr__(self, "eta", float(self.eta))
+        object.__setattr__(self, "eta", eta)
 
     @property
     def sigma_t(self) -> np.ndarray:
@@ -122,23 +123,20 @@ def medium_from_burley_Chiang2016(surface_albedo, shape_distance_mm, eta: float 
     Parameters
     ----------
     surface_albedo : array_like, shape (3,)
-        Burley's A per channel, in (0, 1].
+        Burley's A per channel, in [1e-6, 1].
     shape_distance_mm : array_like, shape (3,)
-        Burley's shape distance d (mm, > 0), as stored by :class:`~dermis.profiles.Burley`.
+        Burley's shape distance d (mm, in [1e-3, 100]), as stored by :class:`~dermis.profiles.Burley`.
     eta : float
-        Relative refractive index of the boundary.
+        Relative refractive index of the boundary, in [1, 2].
 
     Returns
     -------
     Medium
         sigma_t = 1 / (d s(A)); sigma_s = alpha(A) sigma_t; sigma_a = sigma_t - sigma_s.
     """
-    albedo = np.broadcast_to(np.asarray(surface_albedo, dtype=np.float64), (3,))
-    shape = np.broadcast_to(np.asarray(shape_distance_mm, dtype=np.float64), (3,))
-    if np.any(~np.isfinite(albedo)) or np.any(albedo <= 0) or np.any(albedo > 1):
-        raise DermisError(f"surface albedo must lie in (0, 1], got {albedo.tolist()}")
-    if np.any(~np.isfinite(shape)) or np.any(shape <= 0):
-        raise DermisError(f"shape distance must be > 0 mm, got {shape.tolist()}")
+    albedo = rgb(surface_albedo, "surface albedo", ALBEDO)
+    shape = rgb(shape_distance_mm, "shape distance", LENGTH_SCALE_MM)
+    eta = real(eta, "eta", ETA)
     sigma_t = 1.0 / (shape * scaling_Chiang2016(albedo))
     sigma_s = single_scattering_albedo_Chiang2016(albedo) * sigma_t
     return Medium(sigma_s=sigma_s, sigma_a=sigma_t - sigma_s, eta=eta)

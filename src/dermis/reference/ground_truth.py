@@ -37,6 +37,8 @@ from dermis.reference.sphere_quadrature import (
     sphere_table,
 )
 from dermis.reference.view import check_size, sphere_view, unit_light
+from dermis.validation import SAMPLES_MAX, choice, count
+from dermis.validation import seed as check_seed
 
 #: Lights the reference images understand.
 LIGHTS = ("directional", "sh")
@@ -51,9 +53,7 @@ REFERENCES = ("diffusion", "random_walk")
 
 def check_light(light: str) -> str:
     """Return ``light`` if it is one of :data:`LIGHTS`, else raise a DermisError."""
-    if light not in LIGHTS:
-        raise DermisError(f"unknown light {light!r}; choose one of {', '.join(LIGHTS)}")
-    return light
+    return choice(light, "light", LIGHTS)
 
 
 def _masked(values: np.ndarray, mask: np.ndarray) -> np.ndarray:
@@ -138,8 +138,10 @@ def diffusion_probe_image(profile, radius_mm, sh, size: int) -> np.ndarray:
     ndarray, shape (size, size, 3), float32
         sum_lm s_l A_l L_lm Y_lm(N): the probe's Lambert irradiance with band l scaled by s_l.
     """
+    from dermis.sh.basis import as_coefficients
     from dermis.sh.irradiance import DATA_LAMBERT_ZH, sh_irradiance_zonal
 
+    sh = as_coefficients(sh)
     factors = sphere_band_factors(profile, radius_mm)
     normals, mask = sphere_view(size)
     safe_normals = np.where(mask[..., None], normals, np.array([0.0, 0.0, 1.0]))
@@ -219,6 +221,9 @@ def reference_image(
     """
     check_size(size)
     light = check_light(light)
+    reference = choice(reference, "reference", REFERENCES)
+    count(photons, "photons", 1, SAMPLES_MAX)
+    check_seed(seed)
     profile = _resolve_profile(profile)
     if reference == "diffusion":
         if light == "sh":

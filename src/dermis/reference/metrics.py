@@ -28,6 +28,11 @@ import numpy as np
 
 from dermis.errors import DermisError
 from dermis.io.srgb import srgb_encode
+from dermis.validation import REFLECTANCE, Range, real, reals, rgb
+
+#: Accepted exposure (a linear scale) and linear image values.
+EXPOSURE = Range(0.0, 1e6, low_open=True)
+IMAGE_VALUE = Range(-1e30, 1e30)
 
 #: Exposure used by :func:`tone_map` unless told otherwise.
 DEFAULT_EXPOSURE = 1.0
@@ -41,17 +46,18 @@ def tone_map(image, exposure: float = DEFAULT_EXPOSURE) -> np.ndarray:
     image : array_like, shape (..., 3)
         Linear RGB (Rec.709 primaries).
     exposure : float
-        Linear scale applied first, > 0.
+        Linear scale applied first, in (0, 1e6].
 
     Returns
     -------
     ndarray, shape (..., 3), float64
         sRGB-encoded values in [0, 1]; multiply by 255 (or 65535) and round for an image file.
     """
-    exposure = float(exposure)
-    if not np.isfinite(exposure) or exposure <= 0:
-        raise DermisError(f"exposure must be a finite number > 0, got {exposure}")
-    return srgb_encode(np.clip(np.asarray(image, dtype=np.float64) * exposure, 0.0, 1.0))
+    exposure = real(exposure, "exposure", EXPOSURE)
+    image = reals(image, "image", IMAGE_VALUE, min_size=0)
+    if image.ndim == 0 or image.shape[-1] != 3:
+        raise DermisError(f"image must have shape (..., 3) (RGB last), got {image.shape}")
+    return srgb_encode(np.clip(image * exposure, 0.0, 1.0))
 
 
 def lab_from_display(encoded) -> np.ndarray:
@@ -80,9 +86,13 @@ def delta_e2000(image, reference, albedo=(1.0, 1.0, 1.0), exposure: float = DEFA
     """
     import colour
 
-    albedo = np.asarray(albedo, dtype=np.float64)
-    first = lab_from_display(tone_map(np.asarray(image, dtype=np.float64) * albedo, exposure))
-    second = lab_from_display(tone_map(np.asarray(reference, dtype=np.float64) * albedo, exposure))
+    albedo = rgb(albedo, "albedo", REFLECTANCE)
+    image = reals(image, "image", IMAGE_VALUE, min_size=0)
+    reference = reals(reference, "reference", IMAGE_VALUE, min_size=0)
+    if image.shape != reference.shape:
+        raise DermisError(f"image and reference must have the same shape, got {image.shape} and {reference.shape}")
+    first = lab_from_display(tone_map(image * albedo, exposure))
+    second = lab_from_display(tone_map(reference * albedo, exposure))
     return np.asarray(colour.delta_E(first, second, method="CIE 2000"), dtype=np.float64)
 
 
@@ -103,9 +113,11 @@ def compare_images(image, reference, mask, albedo=(1.0, 1.0, 1.0), exposure: flo
     dict
         ``rmse``, ``max_abs`` (linear units, 1 = unit irradiance) and ``mean_de2000``, as floats.
     """
-    image = np.asarray(image, dtype=np.float64)
-    reference = np.asarray(reference, dtype=np.float64)
-    mask = np.asarray(mask, dtype=bool)
+    image = reals(image, "image", IMAGE_VALUE)
+    reference = reals(reference, "reference", IMAGE_VALUE)
+    mask = np.asarray(mask)
+    if mask.dtype != bool:
+        raise DermisError(f"mask must be a boolean array, got dtype {mask.dtype}")
     if image.shape != reference.shape or image.shape[:-1] != mask.shape or image.shape[-1] != 3:
         raise DermisError(
             f"images must share a shape (height, width, 3) matching the mask, got {image.shape}, "

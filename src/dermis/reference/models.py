@@ -46,9 +46,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dermis.errors import DermisError
 from dermis.profiles import profile as _resolve_profile
-from dermis.reference.view import check_size, sphere_view, unit_light
+from dermis.reference.view import check_size, sphere_radius, sphere_view, unit_light
+from dermis.validation import REFLECTANCE, choice, largest_curvature, rgb, texel_count
 
 
 @dataclass(frozen=True)
@@ -92,9 +92,7 @@ _ZH_METHOD = {"sh_skin_zh": "sphere", "sh_skin_zh_ring": "ring"}
 
 def check_model(model: str) -> str:
     """Return ``model`` if it names a model of :data:`MODELS`, else raise a DermisError."""
-    if model not in MODELS:
-        raise DermisError(f"unknown model {model!r}; choose from {', '.join(MODELS)}")
-    return model
+    return choice(model, "model", MODELS)
 
 
 def sample_bilinear(texture: np.ndarray, u, v) -> np.ndarray:
@@ -146,15 +144,10 @@ class SphereModels:
         subsurface_color=(1.0, 1.0, 1.0),
     ):
         self.profile = _resolve_profile(profile)
-        self.lut_size = int(lut_size)
-        self.kappa_max = float(kappa_max)
-        self.zh_width = int(zh_width)
-        color = np.broadcast_to(np.asarray(subsurface_color, dtype=np.float64), (3,))
-        if not np.all(np.isfinite(color)) or np.any(color < 0):
-            raise DermisError(f"subsurface colour must be finite and >= 0, got {color.tolist()}")
-        if not np.isfinite(self.kappa_max) or self.kappa_max <= 0:
-            raise DermisError(f"kappa_max must be > 0 (1/mm), got {kappa_max}")
-        self.subsurface_color = color
+        self.lut_size = texel_count(lut_size, "lut_size")
+        self.kappa_max = largest_curvature(kappa_max)
+        self.zh_width = texel_count(zh_width, "zh_width")
+        self.subsurface_color = rgb(subsurface_color, "subsurface colour", REFLECTANCE)
         self._textures: dict = {}
 
     def texture(self, model: str) -> np.ndarray:
@@ -199,9 +192,7 @@ class SphereModels:
         ndarray, shape (size, size, 3), float32
         """
         model = check_model(model)
-        radius = float(radius_mm)
-        if not np.isfinite(radius) or radius <= 0:
-            raise DermisError(f"sphere radius must be a finite number of mm > 0, got {radius_mm!r}")
+        radius = sphere_radius(radius_mm)
         light = unit_light(light_dir)
         normals, mask = sphere_view(check_size(size))
         n_dot_l = normals @ light

@@ -65,6 +65,9 @@ from dermis._jit import jit
 from dermis.errors import DermisError
 from dermis.profiles.base import Profile
 from dermis.reference.chiang2016 import Medium, medium_from_profile
+from dermis.reference.view import sphere_radius
+from dermis.validation import ETA, SAMPLES_MAX, count, flag, real
+from dermis.validation import seed as check_seed
 
 #: Photons per independently seeded batch (a result depends on the seed and photon count only).
 BATCH_PHOTONS = 65536
@@ -464,17 +467,12 @@ def random_walk_sphere(
     ``benchmarks/reference.py`` for timings. The first call in a fresh environment compiles the
     walk (a few seconds; cached on disk afterwards) and records the jump tables (about a second).
     """
-    medium = _medium(medium, eta)
-    radius = float(radius_mm)
-    if not np.isfinite(radius) or radius <= 0:
-        raise DermisError(f"sphere radius must be a finite number of mm > 0, got {radius_mm!r}")
-    photons, bins, seed = int(photons), int(bins), int(seed)
-    if photons < 1000:
-        raise DermisError(f"use at least 1000 photons per channel, got {photons}")
-    if not 8 <= bins <= 65536:
-        raise DermisError(f"bins must lie in 8 .. 65536, got {bins}")
-    if seed < 0:
-        raise DermisError(f"seed must be >= 0, got {seed}")
+    medium = _medium(medium, real(eta, "eta", ETA))
+    radius = sphere_radius(radius_mm)
+    photons = count(photons, "photons per channel", 1000, SAMPLES_MAX)
+    bins = count(bins, "bins", 8, 65536)
+    seed = check_seed(seed)
+    accelerate = flag(accelerate, "accelerate")
     jumps = jump_tables() if accelerate else (np.zeros(0), np.zeros((0, 1)), np.zeros((0, 1)))
     batches = -(-photons // BATCH_PHOTONS)
     sizes = np.minimum(BATCH_PHOTONS, photons - BATCH_PHOTONS * np.arange(batches)).astype(np.int64)

@@ -46,9 +46,10 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from dermis.errors import DermisError
 from dermis.profiles import profile as _resolve_profile
 from dermis.profiles.base import Profile
+from dermis.reference.view import sphere_radius
+from dermis.validation import Range, count, real, reals
 
 #: Gauss-Legendre nodes per panel used by default.
 DEFAULT_ORDER = 16
@@ -64,15 +65,12 @@ _THETA_CHUNK = 128
 
 
 def _check_radius(radius_mm) -> float:
-    radius = float(radius_mm)
-    if not np.isfinite(radius) or radius <= 0:
-        raise DermisError(f"sphere radius must be a finite number of mm > 0, got {radius_mm!r}")
-    return radius
+    return sphere_radius(radius_mm)
 
 
 def _check_quadrature(order: int, panels: int) -> None:
-    if int(order) < 2 or int(panels) < 4:
-        raise DermisError(f"quadrature needs order >= 2 and panels >= 4, got order={order}, panels={panels}")
+    count(order, "quadrature order", 2, 200)
+    count(panels, "quadrature panels", 4, 10_000)
 
 
 def _gauss_legendre_unit(order: int) -> tuple[np.ndarray, np.ndarray]:
@@ -194,9 +192,7 @@ def scattered_irradiance_sphere(
     profile = _resolve_profile(profile)
     radius = _check_radius(radius_mm)
     _check_quadrature(order, panels)
-    theta = np.asarray(theta, dtype=np.float64)
-    if not np.all(np.isfinite(theta)):
-        raise DermisError("theta must be finite (radians in [0, pi])")
+    theta = reals(theta, "theta", Range(0.0, np.pi, "rad"), min_size=0)
     flat = np.clip(theta.reshape(-1), 0.0, np.pi)
     a_max = angle_limit(profile, radius)
     base_edges = _base_angle_edges(a_max, panels)
@@ -236,8 +232,7 @@ def sphere_band_factors(
     profile = _resolve_profile(profile)
     radius = _check_radius(radius_mm)
     _check_quadrature(order, panels)
-    if int(max_band) < 0:
-        raise DermisError(f"max_band must be >= 0, got {max_band}")
+    max_band = count(max_band, "max_band", 0, 64)
     base_edges = _base_angle_edges(angle_limit(profile, radius), panels)
     nodes, weights = _gauss_legendre_unit(order)
     lo, width = base_edges[:-1], np.diff(base_edges)
@@ -307,8 +302,7 @@ def sphere_table(
     """
     profile = _resolve_profile(profile)
     radius = _check_radius(radius_mm)
-    if not 0 < float(step) <= 0.2:
-        raise DermisError(f"table step must lie in (0, 0.2], got {step}")
+    step = real(step, "table step", Range(0.0, 0.2, "rad", low_open=True))
     width = _terminator_width(profile, radius)
     u_end = np.arcsinh(0.5 * np.pi / width)
     u = np.linspace(-u_end, u_end, int(np.ceil(2.0 * u_end / step)) + 1)

@@ -28,21 +28,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from dermis.errors import DermisError
+from dermis.validation import RADIUS_MM, Range, count, direction, real
 
 #: Smallest and largest image size accepted, pixels.
 MINIMUM_SIZE, MAXIMUM_SIZE = 2, 4096
 
 
 def check_size(size) -> int:
-    """Validate an image size in pixels (2 .. 4096)."""
-    try:
-        value = int(size)
-    except (TypeError, ValueError):
-        raise DermisError(f"image size must be an integer number of pixels, got {size!r}") from None
-    if value != size or not MINIMUM_SIZE <= value <= MAXIMUM_SIZE:
-        raise DermisError(f"image size must be an integer in {MINIMUM_SIZE} .. {MAXIMUM_SIZE}, got {size!r}")
-    return value
+    """Validate an image size in pixels (an integer, 2 .. 4096)."""
+    return count(size, "image size", MINIMUM_SIZE, MAXIMUM_SIZE, "pixels")
+
+
+def sphere_radius(radius_mm) -> float:
+    """Validate a sphere radius in mm: a real number in [1e-3, 1e4] (:data:`dermis.validation.RADIUS_MM`)."""
+    return real(radius_mm, "sphere radius radius_mm", RADIUS_MM)
 
 
 def sphere_view(size: int) -> tuple[np.ndarray, np.ndarray]:
@@ -84,19 +83,13 @@ def light_direction(angle_deg: float) -> np.ndarray:
     ndarray, shape (3,), float64
         (sin a, 0, cos a).
     """
-    angle = float(angle_deg)
-    if not np.isfinite(angle):
-        raise DermisError(f"light angle must be a finite number of degrees, got {angle_deg!r}")
-    a = np.radians(angle)
+    a = np.radians(real(angle_deg, "light angle", Range(-360.0, 360.0, "degrees")))
     return np.array([np.sin(a), 0.0, np.cos(a)])
 
 
 def unit_light(light_dir) -> np.ndarray:
     """Normalise a direction towards the light, shape (3,); a zero or non-finite vector is an error."""
-    light = np.asarray(light_dir, dtype=np.float64).reshape(-1)
-    if light.shape != (3,) or not np.all(np.isfinite(light)) or np.linalg.norm(light) == 0:
-        raise DermisError(f"light direction must be a finite non-zero 3-vector, got {light_dir!r}")
-    return light / np.linalg.norm(light)
+    return direction(light_dir, "light direction")
 
 
 #: Default distance of :func:`matching_camera`, sphere radii.
@@ -121,12 +114,8 @@ def matching_camera(radius_mm, distance: float = MATCHING_CAMERA_DISTANCE) -> di
         image), ``near`` and ``far`` (mm, 1.5 rho in front of and behind the centre): the fields of
         :class:`dermis.render.scene.Camera`.
     """
-    radius = float(radius_mm)
-    if not np.isfinite(radius) or radius <= 0:
-        raise DermisError(f"sphere radius must be a finite number of mm > 0, got {radius_mm!r}")
-    factor = float(distance)
-    if not np.isfinite(factor) or factor <= 1.5:
-        raise DermisError(f"camera distance must be a finite number of sphere radii > 1.5, got {distance!r}")
+    radius = sphere_radius(radius_mm)
+    factor = real(distance, "camera distance (sphere radii)", Range(1.5, 1e6, low_open=True))
     span = factor * radius
     return {
         "position": (0.0, 0.0, span),
@@ -140,4 +129,4 @@ def matching_camera(radius_mm, distance: float = MATCHING_CAMERA_DISTANCE) -> di
 
 def pixel_size_mm(radius_mm: float, size: int) -> float:
     """Width of one pixel on the image plane, 2 rho / size, mm."""
-    return 2.0 * float(radius_mm) / check_size(size)
+    return 2.0 * sphere_radius(radius_mm) / check_size(size)

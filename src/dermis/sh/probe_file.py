@@ -16,6 +16,7 @@ import numpy as np
 from dermis.errors import DermisError
 from dermis.sh.basis import as_coefficients
 from dermis.validation import choice, count, describe
+from dermis.validation import path as as_path
 
 #: ``"format"`` and ``"version"`` of the probe files ``project`` writes.
 PROBE_FILE_FORMAT = "dermis-sh-probe"
@@ -112,7 +113,7 @@ def read_probe(path) -> np.ndarray:
     """The radiance coefficients (9, 3), float64, of a probe file written by :func:`write_probe`."""
     from dermis.io.reading import read_json_file
 
-    path = Path(path)
+    path = as_path(path, "probe file path")
     document = read_json_file(path, "probe file")
     if not isinstance(document, dict) or document.get("format") != PROBE_FILE_FORMAT:
         raise DermisError(f'{path} is not a dermis SH probe file (no "format": "{PROBE_FILE_FORMAT}")')

@@ -173,6 +173,10 @@ def cubemap_solid_angles(size: int) -> np.ndarray:
 def _as_radiance(env) -> np.ndarray:
     """Environment as float64 with RGB last: (..., 3); a single channel is repeated, alpha dropped."""
     env = reals(env, "the environment map", min_size=0)
+    if env.ndim not in (2, 3, 4):
+        raise DermisError(
+            f"an environment must be an equirect image (H, W, 3) or a cubemap (6, N, N, 3), got shape {env.shape}"
+        )
     if env.ndim in (2, 3) and (env.ndim == 2 or env.shape[-1] not in (1, 3, 4)):
         env = env[..., None]
     if env.shape[-1] == 1:

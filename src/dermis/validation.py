@@ -192,11 +192,6 @@ def real(value, what: str, bounds: Range | None = None) -> float:
     return number
 
 
-def optional_real(value, what: str, bounds: Range | None = None) -> float | None:
-    """:func:`real`, or ``None`` when ``value`` is ``None`` (an omitted optional parameter)."""
-    return None if value is None else real(value, what, bounds)
-
-
 def count(value, what: str, low: int, high: int, unit: str = "") -> int:
     """A count (see the module notes) in ``low``..``high``.
 
@@ -307,11 +302,6 @@ def rgb(value, what: str, bounds: Range | None = None) -> np.ndarray:
     return np.broadcast_to(array.reshape(-1), (3,)).copy()
 
 
-def vector3(value, what: str, bounds: Range | None = COORDINATE_MM) -> np.ndarray:
-    """Three real numbers (a position or a vector), float64 shape (3,)."""
-    return reals(value, what, bounds, shape=(3,))
-
-
 def direction(value, what: str) -> np.ndarray:
     """A non-zero vector of three real numbers, returned normalised, float64 shape (3,)."""
     array = reals(value, what, shape=(3,))
@@ -340,17 +330,6 @@ def texel_count(value, what: str, maximum: int = CONSTANT_MAXIMUM_TEXTURE_SIZE) 
         For a non-integer (booleans and floats included) or a count out of range.
     """
     return count(value, what, 1, maximum, "texels")
-
-
-def positive_number(value, what: str, unit: str, maximum: float = math.inf) -> float:
-    """A finite number > 0 (and <= ``maximum``); ``what`` and ``unit`` name it in messages.
-
-    Raises
-    ------
-    DermisError
-        For anything that is not a real number in (0, ``maximum``].
-    """
-    return real(value, what, Range(0.0, maximum, unit, low_open=True))
 
 
 def largest_curvature(kappa_max) -> float:

@@ -28,6 +28,15 @@ from dermis.shaders.source import assemble
 _CAPABILITIES = {1: "BLEND", 2: "DEPTH_TEST", 4: "CULL_FACE"}
 
 
+def cache_label(key) -> str:
+    """A texture's name from the renderer's cache key: its kind and its short text parts (the
+    profile's JSON left out), e.g. ``"lut:ue4"``, ``"transmittance"``, ``"map:albedo_map"``."""
+    if not isinstance(key, tuple):
+        return str(key)
+    parts = [str(key[0])] + [k for k in key[1:] if isinstance(k, str) and not k.startswith("{") and len(k) < 40]
+    return ":".join(parts)
+
+
 @dataclass
 class TextureRecord:
     """A texture a pass uses: baked data (``array``) or a render target (``array`` None)."""
@@ -223,7 +232,7 @@ class Recorder:
 
     def cached(self, key, factory):
         if key not in self._cache:
-            self._labels.append(str(key[0]) if isinstance(key, tuple) else str(key))
+            self._labels.append(cache_label(key))
             try:
                 self._cache[key] = factory()
             finally:

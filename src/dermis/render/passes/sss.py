@@ -29,7 +29,7 @@ from dermis.errors import DermisError
 from dermis.render.tables import sss_textures
 from dermis.shaders.codes import TEXTURE_UNITS
 
-#: Most disk samples per pixel (Golubev 2018's budgets are 20 / 40 / 80).
+#: Most disk taps per pixel, a multiple of the shader's groups of four (Golubev 2018's budgets are 20 / 40 / 80).
 CONSTANT_DISK_MAX_SAMPLES = 64
 
 #: SeparableSSS.h's follow-surface factor is 300 dpw sssWidth per unit of depth difference, in the
@@ -144,7 +144,11 @@ def separable_surface(renderer, targets, view: ScreenView, profile_, taps: int, 
 
 
 def disk(renderer, targets, view: ScreenView, profile_, sss_width: float, max_samples: int = CONSTANT_DISK_MAX_SAMPLES):
-    """The one-pass disk SSS of ``targets["diffuse"]`` into ``targets["blurred_diffuse"]``."""
+    """The one-pass disk SSS of ``targets["diffuse"]`` into ``targets["blurred_diffuse"]``.
+
+    ``max_samples`` is the most taps per pixel, used in groups of four (rounded down to a
+    multiple of four, at least one group); fewer where the profile covers fewer pixels.
+    """
     tables, profile_table, _, inverse_cdf, area_cdf = sss_textures(renderer, profile_)
     program = renderer.program("fullscreen.vert", "post_sss_disk.frag")
     _bind_screen(program, targets, view, ("albedo", "position", "blurred"))

@@ -45,7 +45,9 @@ def test_erf_and_gammaln_match_the_c_library_and_scipy():
     np.testing.assert_allclose(_special.gammaln(z), scipy.special.gammaln(z), rtol=1e-13, atol=1e-14)
 
 
-def test_refuses_negative_or_non_finite_arguments():
-    for bad in (-1.0, np.nan, np.inf):
-        with pytest.raises(ValueError):
-            _special.i0e(np.array([bad]))
+@pytest.mark.parametrize("name", ["i0e", "i1e"])
+def test_negative_and_non_finite_arguments_behave_like_scipy(name):
+    # I0 is even and I1 odd; NaN propagates and e^-x I(x) -> 0 at infinity.
+    x = np.array([-30.0, -2.5, -1e-9, np.nan, np.inf, -np.inf])
+    ours, theirs = getattr(_special, name)(x), getattr(scipy.special, name)(x)
+    np.testing.assert_allclose(ours, theirs, rtol=4e-15, atol=0, equal_nan=True)

@@ -60,26 +60,27 @@ def _horner(coefficients: np.ndarray, t: np.ndarray) -> np.ndarray:
 
 
 def _scaled_bessel(order: int, x) -> np.ndarray:
+    """e^-|x| I_order(x): I_0 is even and I_1 odd; NaN gives NaN and infinity 0, as in SciPy."""
     x = np.asarray(x, dtype=np.float64)
-    if np.any(x < 0.0) or not np.all(np.isfinite(x)):
-        raise ValueError("the scaled Bessel functions here take finite x >= 0")
-    flat = x.reshape(-1)
+    sign = np.sign(x) if order % 2 else 1.0
+    flat = np.abs(x).reshape(-1)
     out = np.empty_like(flat)
     small = flat < SERIES_BELOW
     xs = flat[small]
     out[small] = (0.5 * xs) ** order * _horner(_SERIES[order], 0.25 * xs * xs) * np.exp(-xs)
     xl = flat[~small]
-    out[~small] = _horner(_ASYMPTOTIC[order], 1.0 / xl) / np.sqrt(2.0 * np.pi * xl)
-    return out.reshape(x.shape)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out[~small] = _horner(_ASYMPTOTIC[order], 1.0 / xl) / np.sqrt(2.0 * np.pi * xl)
+    return sign * out.reshape(x.shape)
 
 
 def i0e(x) -> np.ndarray:
-    """e^-x I_0(x) for x >= 0, elementwise (like ``scipy.special.i0e``)."""
+    """e^-|x| I_0(x), elementwise (like ``scipy.special.i0e``)."""
     return _scaled_bessel(0, x)
 
 
 def i1e(x) -> np.ndarray:
-    """e^-x I_1(x) for x >= 0, elementwise (like ``scipy.special.i1e``)."""
+    """e^-|x| I_1(x), elementwise (like ``scipy.special.i1e``)."""
     return _scaled_bessel(1, x)
 
 

@@ -48,8 +48,8 @@ class TextureRecord:
     dtype: str  # "f4" float, "f1" unsigned byte
     linear: bool
     label: str
-    array: np.ndarray | None = None
-    recorder: Recorder | None = None
+    array: np.ndarray | None
+    recorder: Recorder
 
     @property
     def size(self) -> tuple[int, int]:
@@ -76,7 +76,7 @@ class FramebufferRecord:
     id: int
     colors: list
     depth: bool
-    recorder: Recorder | None = None
+    recorder: Recorder
 
     def use(self) -> None:
         self.recorder.emit("framebuffer", self.id)

@@ -171,10 +171,14 @@ async function main() {
       if (!response.ok) throw new Error((await response.json()).error);
       const buffer = await response.arrayBuffer();
       if (id !== latest) { view.bakesDropped += 1; return; }
+      const received = performance.now();
       const plan = parseBundle(buffer);
       if (canvas.width !== state.size) canvas.width = canvas.height = state.size;
       replayer.load(plan);
-      view.lastBakeMs = performance.now() - started;
+      replayer.gl.readPixels(0, 0, 1, 1, replayer.gl.RGBA, replayer.gl.UNSIGNED_BYTE, replayer.onePixel);
+      const loaded = performance.now();
+      view.lastBakeMs = loaded - started; // parameter change to every new texture on the GPU
+      view.lastBake = { requestMs: received - started, uploadMs: loaded - received, bytes: buffer.byteLength };
       view.bakesApplied += 1;
       errorBox.hidden = true;
       draw();

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dermis.render.face import FACE_LICENSE, FACE_NOTICE, _read_obj, face_data_file, face_mesh, loop_subdivide
+from dermis.render.face import FACE_LICENSE, FACE_NOTICE, face_data_file, face_mesh
 from dermis.render.pipeline import MODES
 from dermis.render.scene import load_scene
 
@@ -74,21 +74,92 @@ def test_face_curvature_is_high_on_the_nose_tip_and_low_on_the_cheeks(face):
     assert np.median(face.curvature) < 0.06
 
 
-def test_loop_subdivision_matches_trimesh():
-    from trimesh.remesh import subdivide_loop
+def _base_obj():
+    """(positions (n, 3) cm, triangles (m, 3)) of the packaged OBJ, read here without trimesh."""
+    points, triangles = [], []
+    for line in face_data_file().read_text(encoding="utf-8").splitlines():
+        fields = line.split()
+        if fields and fields[0] == "v":
+            points.append([float(value) for value in fields[1:4]])
+        elif fields and fields[0] == "f":
+            triangles.append([int(corner.split("/")[0]) - 1 for corner in fields[1:]])
+    return np.asarray(points), np.asarray(triangles, dtype=np.int64)
 
-    positions, _, triangles = _read_obj(face_data_file().read_text(encoding="utf-8"))
-    ours, ours_triangles = loop_subdivide(positions, triangles)
-    theirs, theirs_triangles = subdivide_loop(positions, triangles, iterations=1)
-    assert ours.shape == theirs.shape and ours_triangles.shape == theirs_triangles.shape
-    # The same vertices, possibly in another order: a one-to-one nearest-neighbour match.
+
+def _edges_and_boundary_loops(triangles):
+    """(undirected edge count, number of boundary loops) of a triangle list."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    directed = np.concatenate([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]])
+    undirected, uses = np.unique(np.sort(directed, axis=1), axis=0, return_counts=True)
+    boundary = undirected[uses == 1]
+    on_loop, local = np.unique(boundary, return_inverse=True)
+    local = local.reshape(-1, 2)
+    graph = coo_matrix((np.ones(len(local)), (local[:, 0], local[:, 1])), shape=(len(on_loop),) * 2)
+    return len(undirected), connected_components(graph, directed=False)[0]
+
+
+def test_subdivision_keeps_the_base_mesh_s_topology(face):
+    points, triangles = _base_obj()
+    v0, f0 = len(points), len(triangles)
+    e0, loops0 = _edges_and_boundary_loops(triangles)
+    # One Loop step adds a vertex per edge, splits each edge in two and adds three edges per
+    # triangle, and splits each triangle in four.
+    v1, e1, f1 = v0 + e0, 2 * e0 + 3 * f0, 4 * f0
+    v2, e2, f2 = v1 + e1, 2 * e1 + 3 * f1, 4 * f1
+    fine = face.indices.astype(np.int64)
+    edges, loops = _edges_and_boundary_loops(fine)
+    assert (len(face.positions), edges, len(fine)) == (v2, e2, f2) == (7257, 21624, 14368)
+    assert v2 - e2 + f2 == v0 - e0 + f0 == 1, "Euler characteristic of a disk, kept"
+    assert loops == loops0 == 1, "one boundary loop, behind the face"
+    # The UVs went through the same stencils as the positions: no triangle flips over in UV space.
+    uv = face.uvs[fine].astype(np.float64)
+    uv_area = (uv[:, 1, 0] - uv[:, 0, 0]) * (uv[:, 2, 1] - uv[:, 0, 1]) - (uv[:, 1, 1] - uv[:, 0, 1]) * (
+        uv[:, 2, 0] - uv[:, 0, 0]
+    )
+    assert np.all(uv_area > 0) and face.uvs.min() >= 0.0 and face.uvs.max() <= 1.0
+
+
+def test_subdivision_and_smoothing_keep_the_face_s_size(face):
+    points, triangles = _base_obj()
+    points = points * 10.0  # cm -> mm
+    base_extent = np.ptp(points, axis=0)
+    extent = np.ptp(face.positions.astype(np.float64), axis=0)
+    # Loop's stencils average (the limit surface lies inside the control mesh) and Taubin's mu
+    # step undoes most of its lambda step's shrinkage: measured 0.8 %, 1.1 % and 2.4 %.
+    assert np.all(extent < base_extent)
+    assert np.all(extent > 0.97 * base_extent), (extent, base_extent)
+
+    def area(p, t):
+        q = p[t]
+        return 0.5 * np.linalg.norm(np.cross(q[:, 1] - q[:, 0], q[:, 2] - q[:, 0]), axis=1).sum()
+
+    assert area(face.positions.astype(np.float64), face.indices.astype(np.int64)) > 0.95 * area(points, triangles)
+
+
+def test_face_is_mirror_symmetric_about_x_0_rim_included(face):
     from scipy.spatial import cKDTree
 
-    distance, match = cKDTree(np.asarray(theirs)).query(ours)
-    assert distance.max() < 1e-12
-    assert np.unique(match).size == len(ours)
-    # The original vertices come first, moved by the even stencil.
-    assert np.abs(ours[: len(positions)] - positions).max() > 1e-3
+    # The base mesh is symmetric, and so is every step, as long as each vertex averages all its
+    # neighbours (a one-sided Laplacian on the open rim drags it along itself by 2 mm).
+    positions = face.positions.astype(np.float64)
+    distance, mirror = cKDTree(positions).query(positions * [-1.0, 1.0, 1.0])
+    assert distance.max() < 1e-3
+    np.testing.assert_allclose(face.normals[mirror] * [-1.0, 1.0, 1.0], face.normals, atol=1e-4)
+    np.testing.assert_allclose(face.curvature[mirror], face.curvature, rtol=1e-3, atol=1e-6)
+
+
+def test_face_vertex_normals_are_area_weighted_face_normals(face):
+    triangles = face.indices.astype(np.int64)
+    p = face.positions[triangles].astype(np.float64)
+    cross = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])  # twice the area times the unit normal
+    summed = np.zeros((len(face.positions), 3))
+    for corner in range(3):
+        np.add.at(summed, triangles[:, corner], cross)
+    expected = summed / np.linalg.norm(summed, axis=1, keepdims=True)
+    np.testing.assert_allclose(face.normals, expected, atol=1e-5)
+    np.testing.assert_allclose(np.linalg.norm(face.normals, axis=1), 1.0, atol=1e-6)
 
 
 def test_the_licence_and_notice_ship_beside_the_mesh():

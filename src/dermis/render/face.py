@@ -58,8 +58,20 @@ def face_data_file(name: str = FACE_FILE):
 
 
 def _umbrella_operator(mesh):
-    """Uniform Laplacian averaging matrix (n, n): row i holds 1/k_i for each of vertex i's k_i edge neighbours.
+    """The uniform ("umbrella") neighbour-averaging operator of a mesh, for Taubin smoothing.
 
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+        n vertices.
+
+    Returns
+    -------
+    scipy.sparse.csr_matrix, shape (n, n)
+        Row i holds 1/k_i at each of vertex i's k_i edge neighbours.
+
+    Notes
+    -----
     trimesh's default operator for :func:`trimesh.smoothing.filter_taubin` is built from the
     directed face edges, so a boundary vertex sees only one of its two boundary neighbours and
     the open rim drifts along itself (2 mm here, and the face is no longer mirror-symmetric);

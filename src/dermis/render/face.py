@@ -98,9 +98,11 @@ def _face_arrays() -> tuple[np.ndarray, ...]:
             base = trimesh.load(file, file_type="obj", process=False, maintain_order=True)
     except OSError as error:
         raise DermisError(f"the packaged face mesh cannot be read ({error}); reinstall dermis") from None
+    if not isinstance(base, trimesh.Trimesh):
+        raise DermisError("the packaged face mesh is not a triangle mesh; reinstall dermis")
     uv = getattr(base.visual, "uv", None)
-    if not isinstance(base, trimesh.Trimesh) or uv is None or len(uv) != len(base.vertices):
-        raise DermisError("the packaged face mesh is not a textured triangle mesh; reinstall dermis")
+    if uv is None or len(uv) != len(base.vertices):
+        raise DermisError("the packaged face mesh has no UV per vertex; reinstall dermis")
     # subdivide_loop takes (n, 3) points: UVs ride along as (u, v, 0); the triangles depend only
     # on the input triangles, so both calls return the same ones.
     positions, triangles = subdivide_loop(base.vertices, base.faces, iterations=CONSTANT_FACE_SUBDIVISIONS)

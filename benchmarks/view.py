@@ -7,7 +7,7 @@ so the clients here do not share its interpreter. Rows:
 - **re-bake, server + transfer**: ``GET /api/bake`` with a parameter set not asked for before
   (profile and SSS width changed each time): the bake, the recording of every mode's plan, the
   half-float bundle and its transfer. Target p50 <= 100 ms, p95 <= 250 ms.
-- **re-bake, cached**: the same parameters again (the server's LRU cache).
+- **re-bake, cached**: recent parameters again (the server's LRU cache).
 - **re-bake in the page** (Chromium, SwiftShader): parameter change to every new texture on the
   GPU (fetch, parse, upload, a one-pixel read-back), and its request and upload parts.
 - **frame** at ``--frame-size`` (512 by default) in the page, Lambert as the baseline, ``ssss``
@@ -180,11 +180,8 @@ def main() -> None:
     try:
         line = process.stdout.readline()
         port = int(line.split()[2].rstrip("/").rsplit(":", 1)[1])
-        # Warm-up: imports, Numba, the first plan. Its connection, opened before Uvicorn had started
-        # accepting, answered every later request about 40 ms late on this machine; the timed
-        # requests use a connection of their own, opened afterwards, as a page's are.
-        Client(port).get("/api/bake?size=128")
         client = Client(port)
+        client.get("/api/bake?size=128")  # warm-up: imports, Numba, the first plan
         for _ in range(5):
             client.get("/api/scene")
         baseline = [client.get("/api/scene")[1] * 1e3 for _ in range(args.changes)]
@@ -197,7 +194,9 @@ def main() -> None:
         _row(
             "re-bake, server + transfer (new parameters)", [s * 1e3 for _, s, _ in fresh], baseline_ms, "<=100 / <=250"
         )
-        cached = [client.get(_unique_query(i, 128))[1] * 1e3 for i in range(args.changes)]
+        # The last 8 parameter sets again, in turn: all inside the server's LRU cache.
+        recent = [_unique_query(i, 128) for i in range(max(0, args.changes - 8), args.changes)]
+        cached = [client.get(recent[i % len(recent)])[1] * 1e3 for i in range(args.changes)]
         _row("re-bake, cached parameters", cached, baseline_ms)
         print(f"bundle size at 128 px: {statistics.median(b for _, _, b in fresh) / 1024:.0f} KiB (median)")
         if not args.no_browser:

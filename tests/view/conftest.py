@@ -3,7 +3,6 @@ Chromium page factory for the viewer tests."""
 
 from __future__ import annotations
 
-import socket
 import threading
 import time
 
@@ -19,10 +18,10 @@ class LiveServer:
     def __init__(self, scene: str):
         import uvicorn
 
-        from dermis.view.server import create_app
+        from dermis.view.server import create_app, listen
 
         self.app = create_app(scene)
-        self.listener = socket.create_server(("127.0.0.1", 0))
+        self.listener = listen("127.0.0.1", 0)
         self.port = self.listener.getsockname()[1]
         self.url = f"http://127.0.0.1:{self.port}"
         self.server = uvicorn.Server(uvicorn.Config(self.app, log_level="warning", access_log=False))

@@ -141,3 +141,15 @@ def test_pixels_match_the_headless_renderer(open_page, mode):
     assert np.percentile(away, 99.9) <= 4
     assert away.max() <= 16
     assert difference.mean() <= 0.5
+
+
+def test_the_split_view_shows_two_modes_side_by_side(open_page):
+    lambert = open_page(f"?size={SIZE}&mode=lambert").pixels().astype(int)
+    ssss = open_page(f"?size={SIZE}&mode=ssss").pixels().astype(int)
+    page = open_page(f"?size={SIZE}&mode=lambert&split=ssss&divider=0.5")
+    split = page.pixels().astype(int)
+    half = SIZE // 2
+    np.testing.assert_array_equal(split[:, : half - 1], lambert[:, : half - 1])
+    np.testing.assert_array_equal(split[:, half + 1 :], ssss[:, half + 1 :])
+    assert (split[:, half] == 255).all()  # the divider
+    assert len(page.bake_requests) == 1

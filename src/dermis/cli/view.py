@@ -31,13 +31,11 @@ def command(scene: str, port: int, host: str, no_browser: bool) -> None:
     The page runs the renderer's own shaders and re-bakes the textures when a profile control
     changes. Ctrl-C stops the server.
     """
-    import socket
-
-    from dermis.view.server import create_app, serve
+    from dermis.view.server import create_app, listen, serve
 
     app = create_app(scene)  # a bad scene fails here, before anything listens
     try:
-        listener = socket.create_server((host, port))
+        listener = listen(host, port)
     except OSError as error:
         raise DermisError(
             f"cannot listen on {host}:{port}: {error.strerror or error}; choose another --port or --host"

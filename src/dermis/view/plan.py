@@ -16,6 +16,7 @@ exposure control (see ``assets/replay.js``).
 from __future__ import annotations
 
 import json
+from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
@@ -23,6 +24,9 @@ import numpy as np
 from dermis.render.gpu import FRAME_TARGETS, GBUFFER_TARGETS, Renderer, build_meshes, declared_uniforms
 from dermis.render.transforms import translation
 from dermis.shaders.source import assemble
+
+#: Baked textures kept between recordings by a caller's shared cache (LUTs are 0.4 MB each).
+CONSTANT_SHARED_ENTRIES = 64
 
 #: moderngl's capability flags, by the names the page's replay uses.
 _CAPABILITIES = {1: "BLEND", 2: "DEPTH_TEST", 4: "CULL_FACE"}
@@ -168,7 +172,7 @@ class Recorder:
         In the order of the ``mesh`` commands' ids.
     """
 
-    def __init__(self, mesh_cache: dict | None = None):
+    def __init__(self, mesh_cache: dict | None = None, shared_cache: OrderedDict | None = None):
         self.ctx = _Context(self)
         self.commands: list = []
         self.programs: list[ProgramRecord] = []
@@ -183,6 +187,8 @@ class Recorder:
         # Object index -> [(mesh id, Mesh)]; a caller may keep it between recordings of one scene.
         self._scene_meshes: dict = {} if mesh_cache is None else mesh_cache
         self._mesh_ids: dict = {}
+        # The renderer's cache key -> what its factory made, kept between recordings (bounded).
+        self._shared = shared_cache
         self.lighting_light = -1
         self._shadow_light: int | None = None
         self._current_fragment = ""
@@ -232,12 +238,31 @@ class Recorder:
 
     def cached(self, key, factory):
         if key not in self._cache:
-            self._labels.append(cache_label(key))
-            try:
-                self._cache[key] = factory()
-            finally:
-                self._labels.pop()
+            shared = self._shared
+            if shared is not None and key in shared:
+                shared.move_to_end(key)
+                self._cache[key] = self._adopt(shared[key])
+            else:
+                self._labels.append(cache_label(key))
+                try:
+                    self._cache[key] = factory()
+                finally:
+                    self._labels.pop()
+                if shared is not None:
+                    shared[key] = self._cache[key]
+                    while len(shared) > CONSTANT_SHARED_ENTRIES:
+                        shared.popitem(last=False)
         return self._cache[key]
+
+    def _adopt(self, value):
+        """A value another recording's factory made, its texture records re-made in this one."""
+        if isinstance(value, TextureRecord):
+            return self._texture(
+                value.width, value.height, value.channels, value.dtype, value.linear, value.label, value.array
+            )
+        if isinstance(value, tuple):
+            return tuple(self._adopt(item) for item in value)
+        return value
 
     def float_texture(self, array: np.ndarray, linear: bool = True) -> TextureRecord:
         array = np.ascontiguousarray(array, dtype=np.float32)
@@ -287,7 +312,16 @@ class Recorder:
 
 
 def frame_plan(
-    scene, width: int, height: int, profile_, modes, translucency: bool, probe: str, lut_geometry: str, mesh_cache=None
+    scene,
+    width: int,
+    height: int,
+    profile_,
+    modes,
+    translucency: bool,
+    probe: str,
+    lut_geometry: str,
+    mesh_cache=None,
+    shared_cache=None,
 ):
     """Record every mode's frame of ``scene`` at ``width`` x ``height`` pixels.
 
@@ -305,6 +339,9 @@ def frame_plan(
         One of :data:`dermis.render.pipeline.LUT_GEOMETRIES`.
     mesh_cache : dict, optional
         Kept by the caller between calls for one scene so meshes are built once.
+    shared_cache : collections.OrderedDict, optional
+        Kept by the caller between calls so textures whose renderer cache key (kind, profile,
+        geometry) is unchanged are not baked again: an SSS width change bakes nothing.
 
     Returns
     -------
@@ -324,7 +361,7 @@ def frame_plan(
     from dermis.render.passes import PASSES
     from dermis.render.pipeline import _check_options
 
-    recorder = Recorder(mesh_cache)
+    recorder = Recorder(mesh_cache, shared_cache)
     plans = {}
     centre, radius = np.zeros(3), 1.0
     for mode in modes:

@@ -19,7 +19,10 @@ Routes (everything else is 404; nothing is read from a path the browser gives):
     binary bundle: a little-endian uint32 n, n bytes of UTF-8 JSON (the plan; each baked
     texture's ``offset`` and ``bytes`` in the data part), padding to a multiple of 4, then the
     baked textures as little-endian IEEE half floats, rows from v = 0, channels interleaved, in
-    the units and layouts :mod:`dermis.render.tables` gives the headless renderer.
+    the units and layouts :mod:`dermis.render.tables` gives the headless renderer: the
+    pre-integrated LUTs (``lut:<geometry>``), the penumbra LUT, the transmittance T(d), the
+    screen-space SSS tables and, with a probe, the skin ZH table. The separable kernel's rows
+    travel as the plan's ``u_kernel`` uniform, as the renderer sets them.
 
 A bad parameter gets HTTP 400 with ``{"error": "..."}``; request bodies are refused past
 :data:`CONSTANT_MAX_BODY_BYTES` (413). Bundles are kept in a small LRU cache
@@ -168,6 +171,7 @@ class ViewState:
 
         self.scene = load_scene(scene)
         self.mesh_cache: dict = {}
+        self.texture_cache: OrderedDict = OrderedDict()
         self.cache: OrderedDict = OrderedDict()
         self.lock = asyncio.Lock()
         self.bakes = 0  # bundles baked (cache misses), for the tests and the benchmark
@@ -191,6 +195,7 @@ class ViewState:
             options["probe"],
             options["lut_geometry"],
             self.mesh_cache,
+            self.texture_cache,
         )
 
     def bake(self, options: dict) -> bytes:
@@ -366,6 +371,24 @@ def create_app(scene="sphere"):
     )
     app.state.view = state
     return app
+
+
+def listen(host: str, port: int):
+    """A listening TCP socket on ``host``:``port`` (0: any free port) for :func:`serve`.
+
+    Raises
+    ------
+    OSError
+        When the address cannot be bound (in use, not this machine's, no permission).
+    """
+    import socket
+
+    listener = socket.create_server((host, port))
+    # asyncio sets TCP_NODELAY only on sockets whose protocol number says TCP, and create_server's
+    # (like the connections accepted from it) say 0; without it a short answer's last segment waits
+    # for the client's delayed acknowledgement (40 ms on Linux). Accepted sockets inherit this.
+    listener.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+    return listener
 
 
 def serve(app, listener) -> None:

@@ -2,19 +2,21 @@
 //
 // Two kinds of state: what the server bakes (profile, LUT geometry, translucency, probe, frame
 // size, SSS width and taps: a change fetches a new bundle) and what the page applies itself
-// (mode, exposure, key light, camera: no request). Every control is a query parameter; the page
+// (mode, split view, exposure, key light, camera: no request). Every control is a query parameter; the page
 // writes only the ones the user changed, so a bare URL renders the scene exactly as
 // `dermis render` does.
 
 import GUI from "/lib/lil-gui.js";
-import { Replayer, normalize, parseBundle } from "/assets/replay.js";
+import { Replayer, halfToFloat, normalize, parseBundle } from "/assets/replay.js";
 
 const BAKE_KEYS = ["profile", "lut_geometry", "translucency", "probe", "size", "sss_width", "sss_taps"];
-const PAGE_KEYS = ["mode", "exposure", "intensity", "light_az", "light_el", "orbit"];
+const PAGE_KEYS = ["mode", "split", "divider", "exposure", "intensity", "light_az", "light_el", "orbit"];
 
 const canvas = document.getElementById("frame");
 const statsBox = document.getElementById("stats");
 const errorBox = document.getElementById("error");
+const lutCanvas = document.getElementById("lut");
+const lutCaption = document.getElementById("lut-caption");
 
 const view = {
   ready: false, // first frame drawn
@@ -52,7 +54,7 @@ function angles(vector) {
 
 function readQuery(scene) {
   const query = new URLSearchParams(location.search);
-  const state = { ...scene.defaults, mode: "preintegrated", changed: new Set() };
+  const state = { ...scene.defaults, mode: "preintegrated", split: "off", divider: 0.5, changed: new Set() };
   const light = scene.lights[0];
   if (light) {
     [state.light_az, state.light_el] = angles(light.direction.map((c) => -c));
@@ -69,10 +71,12 @@ function readQuery(scene) {
     if (key === "orbit") state.orbit = text.split(",").map(Number);
     else if (key === "translucency") state.translucency = text === "1" || text === "true";
     else if (["size", "sss_taps"].includes(key)) state[key] = parseInt(text, 10);
-    else if (["exposure", "intensity", "light_az", "light_el", "sss_width"].includes(key)) state[key] = Number(text);
+    else if (["exposure", "intensity", "light_az", "light_el", "sss_width", "divider"].includes(key)) state[key] = Number(text);
     else state[key] = text;
   }
   if (!scene.modes.includes(state.mode)) throw new Error(`unknown mode ${state.mode}; use one of ${scene.modes.join(", ")}`);
+  if (state.split !== "off" && !scene.modes.includes(state.split)) throw new Error(`unknown split mode ${state.split}`);
+  state.divider = Math.max(0.02, Math.min(0.98, Number.isFinite(state.divider) ? state.divider : 0.5));
   return state;
 }
 
@@ -96,6 +100,38 @@ function bakeQuery(state) {
     query.set(key, key === "translucency" ? (value ? "1" : "0") : String(value));
   }
   return query.toString();
+}
+
+// The texture the current mode reads (pre-integrated LUT, else the SSS profile table), drawn
+// beside the frame: clamped to [0, 1], sRGB-encoded for display.
+function showTable(plan, state) {
+  const label = state.mode === "ue4_preintegrated" ? "lut:ue4" : state.mode.startsWith("ssss") ? "sss" : `lut:${state.lut_geometry}`;
+  const texture = plan.textures.find((t) => t.label === label && t.data);
+  if (!texture) { lutCaption.textContent = ""; return; }
+  const halves = new Uint16Array(plan.data, texture.offset, texture.bytes / 2);
+  const rows = texture.height === 1 ? 32 : texture.height;
+  lutCanvas.width = texture.width;
+  lutCanvas.height = rows;
+  const context = lutCanvas.getContext("2d");
+  const image = context.createImageData(texture.width, rows);
+  let peak = 0;
+  for (let i = 0; i < halves.length; i++) peak = Math.max(peak, halfToFloat(halves[i]));
+  const gain = texture.height === 1 ? 1 / Math.max(peak, 1e-30) : 1; // a profile table is shown relative to its peak
+  const encode = (v) => 255 * (v <= 0.0031308 ? 12.92 * v : 1.055 * v ** (1 / 2.4) - 0.055);
+  for (let y = 0; y < rows; y++) {
+    const source = texture.height === 1 ? 0 : texture.height - 1 - y; // v = 0 (curvature 0) at the bottom
+    for (let x = 0; x < texture.width; x++) {
+      for (let c = 0; c < 4; c++) {
+        const channel = Math.min(c, texture.channels - 1);
+        const value = c === 3 ? 1 : halfToFloat(halves[(source * texture.width + x) * texture.channels + channel]) * gain;
+        image.data[(y * texture.width + x) * 4 + c] = c === 3 ? 255 : Math.round(encode(Math.max(0, Math.min(1, value))));
+      }
+    }
+  }
+  context.putImageData(image, 0, 0);
+  lutCaption.textContent = texture.height === 1
+    ? "profile R(r) / A, relative to its peak (r = r_max u^2 across)"
+    : `pre-integrated LUT (${label.slice(4)}): N.L across, curvature up`;
 }
 
 async function main() {
@@ -139,7 +175,12 @@ async function main() {
     pending = false;
     applyPageState();
     try {
-      view.lastFrameMs = replayer.render(state.mode);
+      if (state.split !== "off") {
+        view.lastFrameMs = replayer.render(state.mode, [0, state.divider]);
+        view.lastFrameMs += replayer.render(state.split, [state.divider, 1]);
+        replayer.divider(state.divider);
+      } else view.lastFrameMs = replayer.render(state.mode);
+      showTable(replayer.plan, state);
     } catch (error) {
       fail(error);
       return;
@@ -199,6 +240,9 @@ async function main() {
   const gui = new GUI({ title: `dermis view: ${scene.name}` });
   const shading = gui.addFolder("Shading");
   shading.add(state, "mode", scene.modes).name("mode").onChange(() => changed("mode", false));
+  const modes = ["off", ...scene.modes];
+  shading.add(state, "split", modes).name("split: right side").onChange(() => changed("split", false));
+  shading.add(state, "divider", 0.02, 0.98, 0.01).name("divider").onChange(() => changed("divider", false)).listen();
   shading.add(state, "exposure", -8, 8, 0.1).name("exposure (EV)").onChange(() => changed("exposure", false));
   const profile = gui.addFolder("Profile (re-bakes)");
   profile.add(state, "profile", scene.profiles).name("profile").onChange(() => changed("profile", true));
@@ -216,11 +260,24 @@ async function main() {
     }
   }
   gui.add({ reset: () => { location.search = ""; } }, "reset").name("reset view");
+  gui.add({
+    screenshot: () => {
+      canvas.toBlob((blob) => {
+        const link = document.createElement("a");
+        link.href = URL.createObjectURL(blob);
+        link.download = `dermis-${scene.name}-${state.mode}.png`;
+        link.click();
+        setTimeout(() => URL.revokeObjectURL(link.href), 10_000);
+      }, "image/png");
+    },
+  }, "screenshot").name("screenshot (PNG)");
 
   // Orbit (drag), key light (shift + drag), zoom (wheel).
   let drag = null;
   canvas.addEventListener("pointerdown", (event) => {
-    drag = { x: event.clientX, y: event.clientY, light: event.shiftKey };
+    const box = canvas.getBoundingClientRect();
+    const onDivider = state.split !== "off" && Math.abs(event.clientX - box.left - state.divider * box.width) < 6;
+    drag = { x: event.clientX, y: event.clientY, light: event.shiftKey, divider: onDivider, box };
     canvas.setPointerCapture(event.pointerId);
   });
   canvas.addEventListener("pointermove", (event) => {
@@ -229,7 +286,10 @@ async function main() {
     const dy = event.clientY - drag.y;
     drag.x = event.clientX;
     drag.y = event.clientY;
-    if (drag.light && scene.lights.length && scene.lights[0].type !== "point") {
+    if (drag.divider) {
+      state.divider = Math.max(0.02, Math.min(0.98, (event.clientX - drag.box.left) / drag.box.width));
+      changed("divider", false);
+    } else if (drag.light && scene.lights.length && scene.lights[0].type !== "point") {
       state.light_az -= dx * 0.5;
       state.light_el = Math.max(-89, Math.min(89, state.light_el + dy * 0.5));
       state.changed.add("light_az");

@@ -90,6 +90,16 @@ function lightMatrices(light, axis, centre, radius) {
 }
 
 // ------------------------------------------------------------------ the bundle
+// IEEE half floats (uint16) to numbers.
+export function halfToFloat(h) {
+  const exponent = (h >> 10) & 0x1f;
+  const mantissa = h & 0x3ff;
+  const sign = h & 0x8000 ? -1 : 1;
+  if (exponent === 0) return sign * mantissa * 2 ** -24;
+  if (exponent === 31) return mantissa ? NaN : sign * Infinity;
+  return sign * (1 + mantissa / 1024) * 2 ** (exponent - 15);
+}
+
 export function parseBundle(buffer) {
   const length = new DataView(buffer).getUint32(0, true);
   const header = JSON.parse(new TextDecoder().decode(new Uint8Array(buffer, 4, length)));
@@ -337,9 +347,20 @@ export class Replayer {
     return vao;
   }
 
+  // A vertical line on the canvas at share x of its width (the split view's divider).
+  divider(x) {
+    const gl = this.gl;
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    gl.enable(gl.SCISSOR_TEST);
+    gl.scissor(Math.min(this.canvas.width - 1, Math.round(x * this.canvas.width)), 0, 1, this.canvas.height);
+    gl.clearColor(1, 1, 1, 1);
+    gl.clear(gl.COLOR_BUFFER_BIT);
+    gl.disable(gl.SCISSOR_TEST);
+  }
+
   // Run one mode's commands; the display frame ends on the canvas. Returns wall milliseconds
   // up to a one-pixel read-back of the canvas, so the GPU work is inside.
-  render(mode) {
+  render(mode, region = [0, 1]) {
     const gl = this.gl;
     const commands = this.plan.modes[mode];
     if (!commands) throw new Error(`no plan for mode ${mode}`);
@@ -387,7 +408,10 @@ export class Replayer {
         gl.bindFramebuffer(gl.READ_FRAMEBUFFER, source.framebuffer);
         gl.readBuffer(gl.COLOR_ATTACHMENT0 + attachment);
         gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, null);
-        gl.blitFramebuffer(0, 0, size.width, size.height, 0, 0, this.canvas.width, this.canvas.height, gl.COLOR_BUFFER_BIT, gl.NEAREST);
+        // region: the horizontal share of the frame to show (the split view shows two modes).
+        const [x0, x1] = region.map((f) => Math.round(f * size.width));
+        const [d0, d1] = region.map((f) => Math.round(f * this.canvas.width));
+        gl.blitFramebuffer(x0, 0, x1, size.height, d0, 0, d1, this.canvas.height, gl.COLOR_BUFFER_BIT, gl.NEAREST);
         gl.bindFramebuffer(gl.FRAMEBUFFER, null);
       } else throw new Error(`unknown plan command ${op}`);
     }

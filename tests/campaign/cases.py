@@ -331,6 +331,12 @@ def cli_cases() -> list[CliCase]:
     add("render-output-under-file", ["render", "sphere", "--size", "32", "-o", "afile/f.png"], {"afile": b"x"})
     add("compare-modes-unknown", ["compare", "sphere", "--modes", "lambert,phong", "-o", "sheet.png"])
     add("compare-modes-empty", ["compare", "sphere", "--modes", "", "-o", "sheet.png"])
+    # The viewer serves until stopped, so its cases run as processes (see test_cli_campaign).
+    for index, value in enumerate(("-1", "99999", "abc", "", "1e3")):
+        add(f"view-port-{index}", ["view", "sphere", "--no-browser", "--port", value])
+    for name in ("malformed.toml", "deep.toml", "camera-up.toml", "light-negative.toml"):
+        add(f"view-{name}", ["view", name, "--no-browser", "--port", "0"], {name: BAD_SCENE_FILES[name]})
+    add("view-unknown-scene", ["view", "no-such-scene", "--no-browser", "--port", "0"])
     add("demo-output-file", ["demo", "--quick", "-o", "afile"], {"afile": b"x"})
     add("demo-profile-unknown", ["demo", "--quick", "--profile", "no-such-profile", "-o", "out"])
     return cases

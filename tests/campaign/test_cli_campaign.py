@@ -51,10 +51,22 @@ def _judge(case, code: int, stderr: str, before, after) -> None:
     assert after == before, f"left behind: {sorted(set(after) - set(before))}"
 
 
+def _as_process(case, folder) -> None:
+    _lay_out(folder, case.files)
+    before = _listing(folder)
+    command = [sys.executable, "-c", "import sys; from dermis.cli.main import main; sys.exit(main())", *case.argv]
+    result = subprocess.run(command, cwd=folder, capture_output=True, text=True, timeout=60, stdin=subprocess.DEVNULL)
+    _judge(case, result.returncode, result.stderr, before, _listing(folder))
+
+
 @pytest.mark.parametrize("case", CASES, ids=[case.name for case in CASES])
 def test_bad_command_line_in_process(case, tmp_path, monkeypatch):
     from dermis.cli.main import main
 
+    if case.argv[:1] == ("view",):
+        # A viewer that wrongly accepted its input would serve until stopped: a process has a timeout.
+        _as_process(case, tmp_path)
+        return
     _lay_out(tmp_path, case.files)
     before = _listing(tmp_path)
     monkeypatch.chdir(tmp_path)
@@ -66,14 +78,7 @@ def test_bad_command_line_in_process(case, tmp_path, monkeypatch):
 
 @pytest.mark.parametrize("name", SUBPROCESS_SAMPLE)
 def test_bad_command_line_as_a_process(name, tmp_path):
-    case = BY_NAME[name]
-    _lay_out(tmp_path, case.files)
-    before = _listing(tmp_path)
-    command = [sys.executable, "-c", "import sys; from dermis.cli.main import main; sys.exit(main())", *case.argv]
-    result = subprocess.run(
-        command, cwd=tmp_path, capture_output=True, text=True, timeout=120, stdin=subprocess.DEVNULL
-    )
-    _judge(case, result.returncode, result.stderr, before, _listing(tmp_path))
+    _as_process(BY_NAME[name], tmp_path)
 
 
 def test_campaign_covers_every_command():
@@ -94,6 +99,7 @@ def test_campaign_covers_every_command():
         ("render",),
         ("compare",),
         ("demo",),
+        ("view",),
     ):
         assert expected in commands
     assert set(SUBPROCESS_SAMPLE) <= set(BY_NAME)

@@ -4,9 +4,13 @@ The server runs as its own process (``dermis view --port 0 --no-browser``), as a
 so the clients here do not share its interpreter. Rows:
 
 - **baseline**: ``GET /api/scene`` (a small JSON answer): the HTTP round trip itself.
-- **re-bake, server + transfer**: ``GET /api/bake`` with a parameter set not asked for before
-  (profile and SSS width changed each time): the bake, the recording of every mode's plan, the
-  half-float bundle and its transfer. Target p50 <= 100 ms, p95 <= 250 ms.
+- **new parameters, server + transfer**: ``GET /api/bake`` with a parameter set not asked for
+  before (profile and SSS width changed each time): the recording of every mode's plan, the
+  half-float bundle and its transfer; each profile's textures are baked on its first use and
+  reused afterwards (the server's texture cache), so this is the steady state of a user moving
+  between the registered profiles and SSS settings. Target p50 <= 100 ms, p95 <= 250 ms.
+- **cold bake in-process**: the same bake with every cache emptied, without HTTP: what a profile
+  whose textures were never baked costs (each profile's Numba code compiled beforehand).
 - **re-bake, cached**: recent parameters again (the server's LRU cache).
 - **re-bake in the page** (Chromium, SwiftShader): parameter change to every new texture on the
   GPU (fetch, parse, upload, a one-pixel read-back), and its request and upload parts.
@@ -77,6 +81,25 @@ def _row(label: str, values_ms: list[float], baseline_ms: float | None, target: 
     p50, p95 = _percentiles(values_ms)
     ratio = f"{p50 / baseline_ms:9.1f}" if baseline_ms else f"{'':>9}"
     print(f"{label:<46} {len(values_ms):>5} {p50:>9.1f} {p95:>9.1f} {ratio} {target:>14}")
+
+
+def _cold_bakes(scene: str, changes: int) -> list[float]:
+    """Milliseconds of ViewState.bake with every cache emptied first: each profile's textures
+    baked anew (after one warm-up bake per profile, which compiles its Numba code)."""
+    from dermis.view.server import ViewState, defaults
+
+    state = ViewState(scene)
+    options = defaults(state.scene) | {"size": 128}
+    for name in PROFILES:
+        state.bake(options | {"profile": name})
+    times = []
+    for i in range(changes):
+        state.cache.clear()
+        state.texture_cache.clear()
+        start = time.perf_counter()
+        state.bake(options | {"profile": PROFILES[i % len(PROFILES)]})
+        times.append((time.perf_counter() - start) * 1e3)
+    return times
 
 
 def _browser_rows(port: int, changes: int, frame_size: int, frames: int, baseline_ms: float) -> None:
@@ -191,13 +214,13 @@ def main() -> None:
         _row("baseline: GET /api/scene", baseline, baseline_ms)
         fresh = [client.get(_unique_query(i, 128)) for i in range(args.changes)]
         assert all(status == 200 for status, _, _ in fresh)
-        _row(
-            "re-bake, server + transfer (new parameters)", [s * 1e3 for _, s, _ in fresh], baseline_ms, "<=100 / <=250"
-        )
+        _row("new parameters, server + transfer", [s * 1e3 for _, s, _ in fresh], baseline_ms, "<=100 / <=250")
         # The last 8 parameter sets again, in turn: all inside the server's LRU cache.
         recent = [_unique_query(i, 128) for i in range(max(0, args.changes - 8), args.changes)]
         cached = [client.get(recent[i % len(recent)])[1] * 1e3 for i in range(args.changes)]
         _row("re-bake, cached parameters", cached, baseline_ms)
+        cold = _cold_bakes(args.scene, args.changes)
+        _row("cold bake in-process (caches emptied)", cold, baseline_ms)
         print(f"bundle size at 128 px: {statistics.median(b for _, _, b in fresh) / 1024:.0f} KiB (median)")
         if not args.no_browser:
             _browser_rows(port, args.changes, args.frame_size, args.frames, baseline_ms)

@@ -184,7 +184,7 @@ class Recorder:
         self._labels: list[str] = []
         self._targets: dict = {}
         self._shadow_targets: dict = {}
-        # Object index -> [(mesh id, Mesh)]; a caller may keep it between recordings of one scene.
+        # Object index -> its Meshes; a caller may keep it between recordings of one scene.
         self._scene_meshes: dict = {} if mesh_cache is None else mesh_cache
         self._mesh_ids: dict = {}
         # The renderer's cache key -> what its factory made, kept between recordings (bounded).
@@ -202,6 +202,11 @@ class Recorder:
         if self._current_fragment == "shadow.frag":
             return self._shadow_light
         return None
+
+    def begin_pass(self, name: str) -> None:
+        """Mark the start of a pass (no program bound yet, so no light either)."""
+        self._current_fragment = ""
+        self.emit("pass", name)
 
     def emit(self, *command) -> None:
         self.commands.append(list(command))
@@ -381,8 +386,7 @@ def frame_plan(
             targets=recorder.targets(width, height),
         )
         for name, stage in PASSES:
-            recorder.emit("pass", name)
-            recorder._current_fragment = ""
+            recorder.begin_pass(name)
             stage.run(recorder, frame)
         # The composite pass leaves the display frame in fb_composite's second attachment.
         recorder.emit("present", frame.targets["fb_composite"].id, frame.targets["display"].id)

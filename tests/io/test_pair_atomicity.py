@@ -57,7 +57,10 @@ def test_a_failure_writing_either_file_keeps_the_old_pair(tmp_path, monkeypatch)
         assert snapshot(tmp_path) == before, failing
 
 
-def test_a_rename_failing_half_way_puts_the_first_file_back(tmp_path, monkeypatch):
+@pytest.mark.parametrize(
+    "failure, raised", [(OSError(5, "Input/output error"), DermisError), (KeyboardInterrupt(), KeyboardInterrupt)]
+)
+def test_a_rename_failing_half_way_puts_the_first_file_back(tmp_path, monkeypatch, failure, raised):
     target = tmp_path / "lut.exr"
     write_texture(target, image(0.25))
     before = snapshot(tmp_path)
@@ -66,12 +69,12 @@ def test_a_rename_failing_half_way_puts_the_first_file_back(tmp_path, monkeypatc
 
     def replace(source, destination):
         calls.append(destination)
-        if len(calls) == 2:  # the texture's rename, after the sidecar's
-            raise OSError(5, "Input/output error")
+        if len(calls) == 2:  # the texture's rename, after the sidecar's (a Ctrl-C lands there too)
+            raise failure
         return real_replace(source, destination)
 
     monkeypatch.setattr(atomic.os, "replace", replace)
-    with pytest.raises(DermisError, match="Input/output error"):
+    with pytest.raises(raised):
         write_texture(target, image(0.75))
     monkeypatch.setattr(atomic.os, "replace", real_replace)
     assert snapshot(tmp_path) == before

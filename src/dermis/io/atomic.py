@@ -435,10 +435,12 @@ def _rename_all(plans, temporaries: list[str]) -> None:
             backup = _backup(real)
             try:
                 os.replace(temporary, real)
-            except OSError as error:
+            except BaseException as error:
                 if backup is not None:
                     Path(backup).unlink(missing_ok=True)
-                raise _fail(given, error) from None
+                if isinstance(error, OSError):
+                    raise _fail(given, error) from None
+                raise
             done.append((real, backup))
     except BaseException:
         for real, backup in reversed(done):

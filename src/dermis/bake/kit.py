@@ -12,7 +12,7 @@ The kit is written as one unit: the steps bake into a hidden sibling of the targ
 then takes the target's place in one step (:func:`dermis.io.atomic.replacing_folder`), so an
 interrupted or failed bake leaves the previous kit (or nothing) and never a folder that mixes two
 bakes. ``SHA256SUMS`` lists every file with its SHA-256 (``sha256sum -c SHA256SUMS`` or
-:func:`dermis.io.manifest.verify` checks a kit). Because the whole folder is replaced, a folder that
+:func:`dermis.io.verify` checks a kit). Because the whole folder is replaced, a folder that
 holds files no kit wrote is refused rather than emptied.
 
 The ``*_metadata`` functions describe each artefact for its sidecar (what it is, axes with units,
@@ -601,7 +601,7 @@ encoding and value range; the .json tables hold the same description and the num
     files = "\n".join(f"  {name}" for name in names)
     check = (
         f"  {MANIFEST_NAME}  the SHA-256 of every file above; check the kit with sha256sum -c {MANIFEST_NAME}\n"
-        "  (dermis.io.manifest.verify(folder) also checks each texture against its sidecar)\n"
+        "  (dermis.io.verify(folder) also checks each texture against its sidecar)\n"
     )
     return head + "\n".join(s for s in sections if s) + f"\nFILES\n{files}\n{check}"
 

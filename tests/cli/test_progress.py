@@ -27,8 +27,10 @@ def test_available_memory_is_at_most_the_installed_memory():
 
 def test_estimate_is_linear_in_texels_above_the_base():
     small, large = progress.estimate("kit", 1000), progress.estimate("kit", 3000)
-    assert (large.bytes - progress.BASE_BYTES) == pytest.approx(3 * (small.bytes - progress.BASE_BYTES), rel=1e-9)
-    assert large.seconds == pytest.approx(3 * small.seconds, rel=1e-12)
+    assert (large.bytes - progress.BASE_BYTES) == pytest.approx(
+        3 * (small.bytes - progress.BASE_BYTES), rel=1e-9, abs=0
+    )
+    assert large.seconds == pytest.approx(3 * small.seconds, rel=1e-12, abs=0)
     # The measurement: an 8192 x 8192 kit took 262 s and 7.3 GB; the estimate is within 2x.
     kit = progress.estimate("kit", 8192 * 8192)
     assert 262 / 2 < kit.seconds < 262 * 2 and 7.3e9 / 2 < kit.bytes < 7.3e9 * 2

@@ -50,6 +50,14 @@ def live_server():
 
 
 @pytest.fixture(scope="session")
+def ear_server():
+    """The ``ear`` scene: a shadow-casting spot light (index 0) and a directional fill."""
+    server = LiveServer("ear")
+    yield server
+    server.stop()
+
+
+@pytest.fixture(scope="session")
 def browser():
     from playwright.sync_api import sync_playwright
 
@@ -108,8 +116,8 @@ class Page:
 def open_page(browser, live_server):
     pages = []
 
-    def opener(query: str = "") -> Page:
-        page = Page(browser, f"{live_server.url}/{query}")
+    def opener(query: str = "", server=None) -> Page:
+        page = Page(browser, f"{(server or live_server).url}/{query}")
         pages.append(page)
         return page
 

@@ -153,3 +153,51 @@ def test_the_split_view_shows_two_modes_side_by_side(open_page):
     np.testing.assert_array_equal(split[:, half + 1 :], ssss[:, half + 1 :])
     assert (split[:, half] == 255).all()  # the divider
     assert len(page.bake_requests) == 1
+
+
+def _towards(azimuth: float, elevation: float) -> np.ndarray:
+    """The page's convention: the direction towards the light (or camera) from its two angles."""
+    a, e = np.radians(azimuth), np.radians(elevation)
+    return np.array([np.cos(e) * np.sin(a), np.sin(e), np.cos(e) * np.cos(a)])
+
+
+def _assert_matches(web: np.ndarray, headless: np.ndarray, reach: int) -> None:
+    difference = np.abs(web.astype(int) - headless.astype(int))
+    away = difference[~_near_silhouette(headless, reach)]
+    assert away.mean() <= 0.1
+    assert np.percentile(away, 99.9) <= 4
+    assert difference.mean() <= 0.5
+
+
+def test_a_moved_shadowed_spot_light_matches_the_headless_renderer(open_page, ear_server):
+    """The page computes the moved light's shadow matrices itself; the headless renderer gets the
+    same direction in the scene. Same tolerance as the parity test above."""
+    from dataclasses import replace
+
+    from dermis.render.pipeline import render_scene
+    from dermis.render.scene import load_scene
+
+    # The spot lights the ear from behind: what the camera sees of it is the light transmitted
+    # through the slab, looked up in the spot's shadow map (translucency).
+    page = open_page(f"?size={SIZE}&mode=preintegrated&translucency=1&light_az=155&light_el=25", server=ear_server)
+    web = page.pixels()
+    scene = load_scene("ear")
+    key = replace(scene.lights[0], direction=tuple(-_towards(155, 25)))
+    moved = replace(scene, lights=(key, *scene.lights[1:]))
+    headless = render_scene(moved, mode="preintegrated", size=SIZE, translucency=True).display
+    unmoved = render_scene("ear", mode="preintegrated", size=SIZE, translucency=True).display
+    assert (np.abs(headless.astype(int) - unmoved.astype(int)).max(axis=-1) > 8).sum() > 20  # it did move
+    _assert_matches(web, headless, 1)
+    assert len(page.bake_requests) == 1
+
+
+def test_an_orbited_camera_matches_the_headless_renderer(open_page):
+    from dermis.render.pipeline import render_scene
+    from dermis.render.scene import load_scene
+
+    page = open_page(f"?size={SIZE}&mode=ssss&orbit=40,25,90")
+    web = page.pixels()
+    position = tuple(90.0 * _towards(40, 25))
+    headless = render_scene(load_scene("sphere").with_camera(position=position), mode="ssss", size=SIZE).display
+    _assert_matches(web, headless, 3)
+    assert len(page.bake_requests) == 1

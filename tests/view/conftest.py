@@ -57,7 +57,9 @@ def ear_server():
     server.stop()
 
 
-@pytest.fixture(scope="session")
+# Module scope: Playwright's sync API runs an asyncio loop in this thread while it is open, and
+# other test modules (tests/render, tests/report) open their own.
+@pytest.fixture(scope="module")
 def browser():
     from playwright.sync_api import sync_playwright
 

@@ -201,3 +201,20 @@ def test_an_orbited_camera_matches_the_headless_renderer(open_page):
     headless = render_scene(load_scene("sphere").with_camera(position=position), mode="ssss", size=SIZE).display
     _assert_matches(web, headless, 3)
     assert len(page.bake_requests) == 1
+
+
+def test_the_variance_scale_control_rebakes_and_a_profile_change_resets_it(open_page):
+    page = open_page(f"?size={SIZE}&mode=preintegrated")
+    before = page.pixels().astype(int)
+    field = page.page.locator(".lil-controller", has=page.page.locator(".lil-name", has_text="variance scale"))
+    field.locator("input").last.fill("3")
+    field.locator("input").last.press("Enter")
+    page.wait("window.dermisView.bakesApplied === 2")
+    assert "variance_scale=3" in page.bake_requests[-1]
+    assert (np.abs(page.pixels().astype(int) - before).max(axis=-1) > 2).sum() > 50
+    _select(page, "profile", "burley-hdrp")
+    page.wait("window.dermisView.bakesApplied === 3")
+    assert "variance_scale" not in page.bake_requests[-1]
+    assert not field.is_visible()  # a Burley profile has d per channel instead
+    assert page.page.locator(".lil-name", has_text="Burley d r").is_visible()
+    assert page.errors() == [] and page.failures == []

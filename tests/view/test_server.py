@@ -119,9 +119,36 @@ def test_a_profile_change_changes_the_textures_and_a_repeat_is_cached(client):
     assert np.abs(first["lut:ring"] - other["lut:ring"]).max() > 1e-2
 
 
+def test_variance_scale_and_burley_d_re_bake_the_adjusted_profile(client):
+    from dermis.profiles import from_dict
+    from dermis.render.tables import transmittance_table
+
+    _, plain = decode(client.get("/api/bake?size=32&translucency=1").content)
+    _, same = decode(client.get("/api/bake?size=32&translucency=1&variance_scale=1").content)
+    np.testing.assert_array_equal(plain["transmittance"], same["transmittance"])
+    _, wider = decode(client.get("/api/bake?size=32&translucency=1&variance_scale=2").content)
+    data = profile("dEon2007").to_dict()
+    data["variances_mm2"] = [2 * v for v in data["variances_mm2"]]
+    table, _ = transmittance_table(from_dict(data))
+    np.testing.assert_allclose(wider["transmittance"][0], table, rtol=2**-11, atol=2**-24)
+    # Burley's d sets the profile's width: a larger d for every channel widens the ring LUT's
+    # wrap past the terminator (N.L < 0), so more light there at the highest curvature.
+    _, own = decode(client.get("/api/bake?size=32&profile=burley-hdrp").content)
+    _, wide = decode(client.get("/api/bake?size=32&profile=burley-hdrp&burley_d=2,2,2").content)
+    dark_side = slice(0, 256 * 45 // 100)  # N.L < -0.1
+    assert (wide["lut:ring"][-1, dark_side] >= own["lut:ring"][-1, dark_side] - 1e-3).all()
+    assert wide["lut:ring"][-1, dark_side].sum() > own["lut:ring"][-1, dark_side].sum() * 1.2
+
+
 @pytest.mark.parametrize(
     "query",
     [
+        "variance_scale=0.1",
+        "variance_scale=2&profile=burley-ue4",
+        "profile=jensen-skin1&burley_d=1,1,1",
+        "profile=burley-ue4&burley_d=1,1",
+        "profile=burley-ue4&burley_d=1,1,100",
+        "profile=burley-ue4&burley_d=a,b,c",
         "profile=no-such-skin",
         "profile=../../etc/passwd",
         "lut_geometry=cube",

@@ -15,6 +15,7 @@ Routes (everything else is 404; nothing is read from a path the browser gives):
     Mesh ``i``'s interleaved float32 rows (position 3, normal 3, uv 2, curvature 1) and its
     uint32 triangle indices, little-endian.
 ``GET /api/bake?profile=...&lut_geometry=...&translucency=...&probe=...&size=...&sss_width=...&sss_taps=...``
+    (and ``variance_scale`` for a Gaussian-sum profile, ``burley_d=r,g,b`` for a Burley one)
     The frame plan of every mode (:func:`dermis.view.plan.frame_plan`) for these options, as one
     binary bundle: a little-endian uint32 n, n bytes of UTF-8 JSON (the plan; each baked
     texture's ``offset`` and ``bytes`` in the data part), padding to a multiple of 4, then the
@@ -51,6 +52,10 @@ CONSTANT_CACHE_ENTRIES = 16
 SIZE_RANGE = (16, 2048)
 #: Scale of the SSS kernel offsets (1 = the profile's own mm).
 SSS_WIDTH_RANGE = (0.05, 8.0)
+#: Scale of a Gaussian-sum profile's variances (d'Eon & Luebke 2007's widths squared).
+VARIANCE_SCALE_RANGE = (0.25, 4.0)
+#: Burley's shape distance d per channel, mm (Christensen & Burley 2015).
+BURLEY_D_RANGE = (0.01, 20.0)
 #: Longest query string accepted, characters.
 CONSTANT_MAX_QUERY = 2048
 
@@ -90,7 +95,37 @@ def defaults(scene) -> dict:
         "size": 512,
         "sss_width": float(scene.settings.sss_width),
         "sss_taps": int(scene.settings.sss_taps),
+        "variance_scale": None,
+        "burley_d": None,
     }
+
+
+def profile_parameters(name: str) -> dict:
+    """The adjustable parameters of a registered profile and their values (empty if none)."""
+    from dermis.profiles import profile
+
+    data = profile(name).to_dict()
+    if data["kind"] == "gaussian_sum":
+        return {"variance_scale": 1.0}
+    if data["kind"] == "burley":
+        return {"burley_d": [float(d) for d in data["shape_distance_mm"]]}
+    return {}
+
+
+def build_profile(options: dict):
+    """The registered profile of ``options`` with its adjusted parameters applied."""
+    from dermis.profiles import from_dict, profile
+
+    base = profile(options["profile"])
+    if options["variance_scale"] is None and options["burley_d"] is None:
+        return base
+    data = base.to_dict()
+    if options["variance_scale"] is not None:
+        data["variances_mm2"] = [v * options["variance_scale"] for v in data["variances_mm2"]]
+    if options["burley_d"] is not None:
+        data["shape_distance_mm"] = list(options["burley_d"])
+    data["name"] = f"{data['name']} (adjusted)"
+    return from_dict(data)
 
 
 def bake_options(query, scene) -> dict:
@@ -133,6 +168,13 @@ def bake_options(query, scene) -> dict:
             options[key] = _number(value, key, *SIZE_RANGE, integer=True)
         elif key == "sss_width":
             options[key] = _number(value, key, *SSS_WIDTH_RANGE)
+        elif key == "variance_scale":
+            options[key] = _number(value, key, *VARIANCE_SCALE_RANGE)
+        elif key == "burley_d":
+            parts = value.split(",")
+            if len(parts) != 3:
+                raise DermisError(f"burley_d is three numbers r,g,b in mm, got {value[:40]!r}")
+            options[key] = [_number(part, "burley_d", *BURLEY_D_RANGE) for part in parts]
         elif key == "sss_taps":
             taps = _number(value, key, min(SSS_TAPS), max(SSS_TAPS), integer=True)
             if taps not in SSS_TAPS:
@@ -141,7 +183,14 @@ def bake_options(query, scene) -> dict:
         else:
             raise DermisError(
                 f"unknown parameter {key[:40]!r}; use profile, lut_geometry, translucency, probe, size, sss_width, "
-                "sss_taps"
+                "sss_taps, variance_scale, burley_d"
+            )
+    adjustable = profile_parameters(options["profile"])
+    for key in ("variance_scale", "burley_d"):
+        if options[key] is not None and key not in adjustable:
+            raise DermisError(
+                f"{key} does not apply to profile {options['profile']}; it has "
+                f"{', '.join(adjustable) if adjustable else 'no adjustable parameters'}"
             )
     return options
 
@@ -180,7 +229,6 @@ class ViewState:
         self.centre, self.radius = header["centre"], header["radius"]
 
     def plan(self, options: dict):
-        from dermis.profiles import profile
         from dermis.render.pipeline import MODES
         from dermis.view.plan import frame_plan
 
@@ -189,7 +237,7 @@ class ViewState:
             scene,
             options["size"],
             options["size"],
-            profile(options["profile"]),
+            build_profile(options),
             MODES,
             options["translucency"],
             options["probe"],
@@ -248,10 +296,16 @@ class ViewState:
             "meshes": len(self.meshes),
             "modes": list(MODES),
             "profiles": list(REGISTRY),
+            "profile_parameters": {name: profile_parameters(name) for name in REGISTRY},
             "lut_geometries": list(LUT_GEOMETRIES),
             "probes": list(PROBE_MODES) if scene.probe is not None else ["none"],
             "sss_taps": list(SSS_TAPS),
-            "ranges": {"size": SIZE_RANGE, "sss_width": SSS_WIDTH_RANGE},
+            "ranges": {
+                "size": SIZE_RANGE,
+                "sss_width": SSS_WIDTH_RANGE,
+                "variance_scale": VARIANCE_SCALE_RANGE,
+                "burley_d": BURLEY_D_RANGE,
+            },
             "defaults": defaults(scene),
         }
 

@@ -9,7 +9,7 @@
 import GUI from "/lib/lil-gui.js";
 import { Replayer, halfToFloat, normalize, parseBundle } from "/assets/replay.js";
 
-const BAKE_KEYS = ["profile", "lut_geometry", "translucency", "probe", "size", "sss_width", "sss_taps"];
+const BAKE_KEYS = ["profile", "variance_scale", "burley_d", "lut_geometry", "translucency", "probe", "size", "sss_width", "sss_taps"];
 const PAGE_KEYS = ["mode", "split", "divider", "exposure", "intensity", "light_az", "light_el", "orbit"];
 
 const canvas = document.getElementById("frame");
@@ -69,6 +69,7 @@ function readQuery(scene) {
     const text = query.get(key);
     state.changed.add(key);
     if (key === "orbit") state.orbit = text.split(",").map(Number);
+    else if (key === "burley_d") state.burley_d = text.split(",").map(Number);
     else if (key === "translucency") state.translucency = text === "1" || text === "true";
     else if (["size", "sss_taps"].includes(key)) state[key] = parseInt(text, 10);
     else if (["exposure", "intensity", "light_az", "light_el", "sss_width", "divider"].includes(key)) state[key] = Number(text);
@@ -85,7 +86,8 @@ function writeQuery(state) {
   for (const key of [...PAGE_KEYS, ...BAKE_KEYS]) {
     if (!state.changed.has(key) && key !== "mode") continue;
     let value = state[key];
-    if (key === "orbit") value = value.map((v) => Number(v.toFixed(3))).join(",");
+    if (value === null) continue;
+    if (key === "orbit" || key === "burley_d") value = value.map((v) => Number(v.toFixed(3))).join(",");
     else if (key === "translucency") value = value ? "1" : "0";
     else if (typeof value === "number") value = String(Number(value.toFixed(4)));
     query.set(key, value);
@@ -97,7 +99,9 @@ function bakeQuery(state) {
   const query = new URLSearchParams();
   for (const key of BAKE_KEYS) {
     const value = state[key];
-    query.set(key, key === "translucency" ? (value ? "1" : "0") : String(value));
+    if (value === null) continue; // the profile's own parameters
+    if (key === "burley_d") query.set(key, value.join(","));
+    else query.set(key, key === "translucency" ? (value ? "1" : "0") : String(value));
   }
   return query.toString();
 }
@@ -245,7 +249,44 @@ async function main() {
   shading.add(state, "divider", 0.02, 0.98, 0.01).name("divider").onChange(() => changed("divider", false)).listen();
   shading.add(state, "exposure", -8, 8, 0.1).name("exposure (EV)").onChange(() => changed("exposure", false));
   const profile = gui.addFolder("Profile (re-bakes)");
-  profile.add(state, "profile", scene.profiles).name("profile").onChange(() => changed("profile", true));
+  // The profile's own parameters (d'Eon's variances scaled, Burley's d per channel): shown for
+  // the profiles that have them, reset to the profile's values when the profile changes.
+  const own = () => scene.profile_parameters[state.profile];
+  const params = { variance_scale: 1, d_r: 1, d_g: 1, d_b: 1 };
+  const fromState = () => {
+    params.variance_scale = state.variance_scale ?? own().variance_scale ?? 1;
+    const d = state.burley_d ?? own().burley_d ?? [1, 1, 1];
+    [params.d_r, params.d_g, params.d_b] = d;
+  };
+  fromState();
+  const burleyChanged = () => {
+    state.burley_d = [params.d_r, params.d_g, params.d_b];
+    changed("burley_d", true);
+  };
+  const [vLow, vHigh] = scene.ranges.variance_scale;
+  const [dLow, dHigh] = scene.ranges.burley_d;
+  profile.add(state, "profile", scene.profiles).name("profile").onChange(() => {
+    state.variance_scale = null;
+    state.burley_d = null;
+    state.changed.delete("variance_scale");
+    state.changed.delete("burley_d");
+    fromState();
+    showParameters();
+    changed("profile", true);
+  });
+  const parameterControls = {
+    variance_scale: [profile.add(params, "variance_scale", vLow, vHigh, 0.01).name("variance scale").onFinishChange(() => {
+      state.variance_scale = params.variance_scale;
+      changed("variance_scale", true);
+    })],
+    burley_d: ["d_r", "d_g", "d_b"].map((key) => profile.add(params, key, dLow, dHigh, 0.01).name(`Burley d ${key[2]} (mm)`).onFinishChange(burleyChanged)),
+  };
+  const showParameters = () => {
+    for (const [key, controls] of Object.entries(parameterControls)) {
+      for (const control of controls) control.show(key in own()).updateDisplay();
+    }
+  };
+  showParameters();
   profile.add(state, "lut_geometry", scene.lut_geometries).name("LUT geometry").onChange(() => changed("lut_geometry", true));
   profile.add(state, "translucency").name("translucency").onChange(() => changed("translucency", true));
   if (scene.probes.length > 1) profile.add(state, "probe", scene.probes).name("probe").onChange(() => changed("probe", true));
@@ -253,7 +294,8 @@ async function main() {
   profile.add(state, "sss_taps", scene.sss_taps).name("SSS taps").onChange(() => changed("sss_taps", true));
   if (scene.lights.length) {
     const light = gui.addFolder(`Key light (${scene.lights[0].type})`);
-    light.add(state, "intensity", 0, 20, 0.05).name("intensity").onChange(() => changed("intensity", false));
+    const sceneIntensity = scene.lights[0].intensity;
+    light.add(state, "intensity", 0, 4 * sceneIntensity, sceneIntensity / 100).name("intensity").onChange(() => changed("intensity", false));
     if (scene.lights[0].type !== "point") {
       light.add(state, "light_az", -180, 180, 1).name("azimuth (deg)").onChange(() => changed("light_az", false)).listen();
       light.add(state, "light_el", -89, 89, 1).name("elevation (deg)").onChange(() => changed("light_el", false)).listen();

@@ -9,11 +9,14 @@ so the clients here do not share its interpreter. Rows:
   half-float bundle and its transfer; each profile's textures are baked on its first use and
   reused afterwards (the server's texture cache), so this is the steady state of a user moving
   between the registered profiles and SSS settings. Target p50 <= 100 ms, p95 <= 250 ms.
+- **variance scale change, server + transfer**: d'Eon's variances scaled by a factor not asked for
+  before: every texture baked anew, the case of a user dragging the profile's slider.
 - **cold bake in-process**: the same bake with every cache emptied, without HTTP: what a profile
   whose textures were never baked costs (each profile's Numba code compiled beforehand).
 - **re-bake, cached**: recent parameters again (the server's LRU cache).
-- **re-bake in the page** (Chromium, SwiftShader): parameter change to every new texture on the
-  GPU (fetch, parse, upload, a one-pixel read-back), and its request and upload parts.
+- **variance scale change in the page** (Chromium, SwiftShader): parameter change to every new
+  texture on the GPU (fetch, parse, upload, a one-pixel read-back), and its request and upload
+  parts; every texture baked anew each time.
 - **frame** at ``--frame-size`` (512 by default) in the page, Lambert as the baseline, ``ssss``
   with translucency: median wall time of ``--frames`` frames, read-back of one pixel included.
 - **load**: ``--clients`` threads for ``--seconds`` s, each asking for repeated and new parameter
@@ -114,16 +117,16 @@ def _browser_rows(port: int, changes: int, frame_size: int, frames: int, baselin
         )
         total, request, upload = [], [], []
         for i in range(changes):
+            # A variance scale not asked for before: the server bakes every texture anew.
             result = page.evaluate(
-                "async ([profile, width]) => { const v = window.dermisView; v.state.profile = profile;"
-                " v.state.sss_width = width; await v.rebake(); return [v.lastBakeMs, v.lastBake.requestMs,"
-                " v.lastBake.uploadMs]; }",
-                [PROFILES[i % len(PROFILES)], round(2.0 + i * 0.01, 2)],
+                "async (scale) => { const v = window.dermisView; v.state.variance_scale = scale;"
+                " await v.rebake(); return [v.lastBakeMs, v.lastBake.requestMs, v.lastBake.uploadMs]; }",
+                round(2.0 + i * 0.01, 2),
             )
             total.append(result[0])
             request.append(result[1])
             upload.append(result[2])
-        _row("re-bake in the page: change to GPU", total, baseline_ms, "<=100 / <=250")
+        _row("variance scale change in the page: to GPU", total, baseline_ms, "<=100 / <=250")
         _row("  of which request + transfer", request, baseline_ms)
         _row("  of which parse + upload", upload, baseline_ms)
         for mode, extra in (("lambert", ""), ("ssss", "&translucency=1")):
@@ -219,6 +222,10 @@ def main() -> None:
         recent = [_unique_query(i, 128) for i in range(max(0, args.changes - 8), args.changes)]
         cached = [client.get(recent[i % len(recent)])[1] * 1e3 for i in range(args.changes)]
         _row("re-bake, cached parameters", cached, baseline_ms)
+        # d'Eon's variances scaled anew each time: every texture of the profile is baked.
+        scaled = [client.get(f"/api/bake?size=128&variance_scale={0.5 + i * 0.01:.2f}") for i in range(args.changes)]
+        assert all(status == 200 for status, _, _ in scaled)
+        _row("variance scale change, server + transfer", [s * 1e3 for _, s, _ in scaled], baseline_ms, "<=100 / <=250")
         cold = _cold_bakes(args.scene, args.changes)
         _row("cold bake in-process (caches emptied)", cold, baseline_ms)
         print(f"bundle size at 128 px: {statistics.median(b for _, _, b in fresh) / 1024:.0f} KiB (median)")

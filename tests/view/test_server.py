@@ -269,3 +269,25 @@ def test_200_concurrent_bakes_are_all_answered_and_the_server_lives(live_server)
     from dermis.view.server import CONSTANT_CACHE_ENTRIES
 
     assert len(live_server.state.cache) <= CONSTANT_CACHE_ENTRIES
+
+
+def test_the_kit_export_is_the_kit_bake_kit_writes(client, tmp_path):
+    import io
+    import zipfile
+
+    from dermis.bake.kit import bake_kit
+
+    response = client.get("/api/kit?profile=jensen-skin1&size=32")
+    assert response.status_code == 200
+    assert response.headers["content-type"] == "application/zip"
+    assert 'filename="dermis-kit-jensen-skin1.zip"' in response.headers["content-disposition"]
+    written = bake_kit("jensen-skin1", tmp_path / "kit")
+    expected = {f"kit/{p.relative_to(tmp_path / 'kit').as_posix()}": p.read_bytes() for p in written}
+    with zipfile.ZipFile(io.BytesIO(response.content)) as archive:
+        names = archive.namelist()
+        assert names == sorted(names) and "kit/SHA256SUMS" in names
+        files = {name: archive.read(name) for name in names}
+    assert set(files) == set(expected)
+    # The same bytes: a kit is deterministic.
+    assert [name for name in files if files[name] != expected[name]] == []
+    assert client.get("/api/kit?profile=nope").status_code == 400

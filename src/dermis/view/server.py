@@ -25,6 +25,9 @@ Routes (everything else is 404; nothing is read from a path the browser gives):
     screen-space SSS tables and, with a probe, the skin ZH table. The separable kernel's rows
     travel as the plan's ``u_kernel`` uniform, as the renderer sets them.
 
+``GET /api/kit?profile=...`` (and the profile's parameters as for ``/api/bake``)
+    The kit ``dermis bake kit`` writes for that profile, as a zip (:func:`kit_zip`).
+
 A bad parameter gets HTTP 400 with ``{"error": "..."}``; request bodies are refused past
 :data:`CONSTANT_MAX_BODY_BYTES` (413). Bundles are kept in a small LRU cache
 (:data:`CONSTANT_CACHE_ENTRIES`), and at most one bake runs at a time, so many concurrent requests
@@ -193,6 +196,30 @@ def bake_options(query, scene) -> dict:
                 f"{', '.join(adjustable) if adjustable else 'no adjustable parameters'}"
             )
     return options
+
+
+def kit_zip(profile_) -> bytes:
+    """The kit ``dermis bake kit`` writes for ``profile_``, as the bytes of a zip (folder ``kit/``).
+
+    The kit is baked into a temporary folder that is removed afterwards; entries are sorted and
+    dated 1980-01-01, so the same profile gives the same bytes.
+    """
+    import io
+    import tempfile
+    import zipfile
+
+    from dermis.bake.kit import bake_kit
+
+    buffer = io.BytesIO()
+    with tempfile.TemporaryDirectory(prefix="dermis-view-kit-") as folder:
+        root = Path(folder) / "kit"
+        bake_kit(profile_, root)
+        with zipfile.ZipFile(buffer, "w") as archive:
+            for path in sorted(p for p in root.rglob("*") if p.is_file()):
+                info = zipfile.ZipInfo(f"kit/{path.relative_to(root).as_posix()}", date_time=(1980, 1, 1, 0, 0, 0))
+                info.compress_type = zipfile.ZIP_DEFLATED
+                archive.writestr(info, path.read_bytes())
+    return buffer.getvalue()
 
 
 def bundle(header: dict, textures) -> bytes:
@@ -407,6 +434,26 @@ def create_app(scene="sphere"):
                 return error(str(exc))
         return Response(data, media_type="application/octet-stream", headers={"Cache-Control": "no-store"})
 
+    async def kit(request):
+        if len(request.url.query) > CONSTANT_MAX_QUERY:
+            return error(f"query strings are limited to {CONSTANT_MAX_QUERY} characters")
+        try:
+            options = bake_options(request.query_params, state.scene)
+            profile_ = build_profile(options)
+        except DermisError as exc:
+            return error(str(exc))
+        async with state.lock:
+            try:
+                data = await run_in_threadpool(kit_zip, profile_)
+            except DermisError as exc:
+                return error(str(exc))
+        name = "".join(c if c.isalnum() or c in "-_" else "_" for c in options["profile"])
+        return Response(
+            data,
+            media_type="application/zip",
+            headers={"Content-Disposition": f'attachment; filename="dermis-kit-{name}.zip"'},
+        )
+
     async def not_found(request, exc):
         return error("not found" if exc.status_code == 404 else str(exc.detail), exc.status_code)
 
@@ -417,6 +464,7 @@ def create_app(scene="sphere"):
         Route("/api/scene", scene_info),
         Route("/api/mesh/{index}/{part:str}", mesh),
         Route("/api/bake", bake),
+        Route("/api/kit", kit),
     ]
     app = Starlette(
         routes=routes,

@@ -313,6 +313,15 @@ async function main() {
       }, "image/png");
     },
   }, "screenshot").name("screenshot (PNG)");
+  gui.add({
+    kit: () => {
+      // The files `dermis bake kit` writes for the current profile (and its parameters), zipped.
+      const link = document.createElement("a");
+      link.href = `/api/kit?${bakeQuery(state)}`;
+      link.download = `dermis-kit-${state.profile}.zip`;
+      link.click();
+    },
+  }, "kit").name("export kit (zip)");
 
   // Orbit (drag), key light (shift + drag), zoom (wheel).
   let drag = null;

@@ -162,6 +162,8 @@ def test_variance_scale_and_burley_d_re_bake_the_adjusted_profile(client):
         "sss_width=inf",
         "sss_width=100",
         "sss_taps=13",
+        "sss_kernel=gaussian",
+        "curvature=fitted",
         "sss_taps=x",
         "path=/etc/passwd",
         "profile=dEon2007&profile=burley-ue4",
@@ -174,6 +176,17 @@ def test_bad_parameters_get_400_with_a_json_error(client, query):
     assert response.headers["content-type"].startswith("application/json")
     assert response.json()["error"]
     assert client.get("/api/scene").status_code == 200  # still serving
+
+
+def test_sss_kernel_and_curvature_source_reach_the_programs(client):
+    header, _ = decode(client.get("/api/bake?size=32&sss_kernel=jimenez2015&curvature=derivatives").content)
+    fragments = {p["name"]: p["fragment"] for p in header["programs"]}
+    assert "#define CURVATURE_FROM_DERIVATIVES 1" in fragments["gbuffer.frag"]
+    ssss = [c for c in header["modes"]["ssss"] if c[0] == "program"]
+    separable = [
+        header["programs"][c[1]] for c in ssss if header["programs"][c[1]]["name"] == "post_sss_separable.frag"
+    ]
+    assert separable and all("#define SSSS_SURFACE_WEIGHTS 0" in p["fragment"] for p in separable)
 
 
 def test_request_bodies_are_limited(client):

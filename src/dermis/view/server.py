@@ -14,8 +14,9 @@ Routes (everything else is 404; nothing is read from a path the browser gives):
 ``GET /api/mesh/<i>/vertices`` and ``/api/mesh/<i>/indices``
     Mesh ``i``'s interleaved float32 rows (position 3, normal 3, uv 2, curvature 1) and its
     uint32 triangle indices, little-endian.
-``GET /api/bake?profile=...&lut_geometry=...&translucency=...&probe=...&size=...&sss_width=...&sss_taps=...``
-    (and ``variance_scale`` for a Gaussian-sum profile, ``burley_d=r,g,b`` for a Burley one)
+``GET /api/bake?profile=...&lut_geometry=...&translucency=...&probe=...&size=...&sss_width=...``
+    (and ``sss_taps``, ``sss_kernel``, ``curvature``; ``variance_scale`` for a Gaussian-sum
+    profile, ``burley_d=r,g,b`` for a Burley one: see :func:`bake_options`)
     The frame plan of every mode (:func:`dermis.view.plan.frame_plan`) for these options, as one
     binary bundle: a little-endian uint32 n, n bytes of UTF-8 JSON (the plan; each baked
     texture's ``offset`` and ``bytes`` in the data part), padding to a multiple of 4, then the
@@ -98,6 +99,8 @@ def defaults(scene) -> dict:
         "size": 512,
         "sss_width": float(scene.settings.sss_width),
         "sss_taps": int(scene.settings.sss_taps),
+        "sss_kernel": scene.settings.sss_kernel,
+        "curvature": scene.settings.curvature,
         "variance_scale": None,
         "burley_d": None,
     }
@@ -141,7 +144,7 @@ def bake_options(query, scene) -> dict:
     """
     from dermis.profiles import REGISTRY
     from dermis.render.pipeline import LUT_GEOMETRIES
-    from dermis.render.scene import SSS_TAPS
+    from dermis.render.scene import CURVATURE_SOURCES, SSS_KERNELS, SSS_TAPS
     from dermis.shaders.codes import PROBE_MODES
 
     options = defaults(scene)
@@ -171,6 +174,11 @@ def bake_options(query, scene) -> dict:
             options[key] = _number(value, key, *SIZE_RANGE, integer=True)
         elif key == "sss_width":
             options[key] = _number(value, key, *SSS_WIDTH_RANGE)
+        elif key in ("sss_kernel", "curvature"):
+            allowed = SSS_KERNELS if key == "sss_kernel" else CURVATURE_SOURCES
+            if value not in allowed:
+                raise DermisError(f"unknown {key} {value[:40]!r}; use one of {', '.join(allowed)}")
+            options[key] = value
         elif key == "variance_scale":
             options[key] = _number(value, key, *VARIANCE_SCALE_RANGE)
         elif key == "burley_d":
@@ -186,7 +194,7 @@ def bake_options(query, scene) -> dict:
         else:
             raise DermisError(
                 f"unknown parameter {key[:40]!r}; use profile, lut_geometry, translucency, probe, size, sss_width, "
-                "sss_taps, variance_scale, burley_d"
+                "sss_taps, sss_kernel, curvature, variance_scale, burley_d"
             )
     adjustable = profile_parameters(options["profile"])
     for key in ("variance_scale", "burley_d"):
@@ -259,7 +267,12 @@ class ViewState:
         from dermis.render.pipeline import MODES
         from dermis.view.plan import frame_plan
 
-        scene = self.scene.with_settings(sss_width=options["sss_width"], sss_taps=options["sss_taps"])
+        scene = self.scene.with_settings(
+            sss_width=options["sss_width"],
+            sss_taps=options["sss_taps"],
+            sss_kernel=options["sss_kernel"],
+            curvature=options["curvature"],
+        )
         return frame_plan(
             scene,
             options["size"],
@@ -290,7 +303,7 @@ class ViewState:
     def scene_json(self) -> dict:
         from dermis.profiles import REGISTRY
         from dermis.render.pipeline import LUT_GEOMETRIES, MODES
-        from dermis.render.scene import SSS_TAPS
+        from dermis.render.scene import CURVATURE_SOURCES, SSS_KERNELS, SSS_TAPS
         from dermis.shaders.codes import PROBE_MODES
 
         scene = self.scene
@@ -327,6 +340,8 @@ class ViewState:
             "lut_geometries": list(LUT_GEOMETRIES),
             "probes": list(PROBE_MODES) if scene.probe is not None else ["none"],
             "sss_taps": list(SSS_TAPS),
+            "sss_kernels": list(SSS_KERNELS),
+            "curvature_sources": list(CURVATURE_SOURCES),
             "ranges": {
                 "size": SIZE_RANGE,
                 "sss_width": SSS_WIDTH_RANGE,

@@ -9,7 +9,10 @@
 import GUI from "/lib/lil-gui.js";
 import { Replayer, halfToFloat, normalize, parseBundle } from "/assets/replay.js";
 
-const BAKE_KEYS = ["profile", "variance_scale", "burley_d", "lut_geometry", "translucency", "probe", "size", "sss_width", "sss_taps"];
+const BAKE_KEYS = [
+  "profile", "variance_scale", "burley_d", "lut_geometry", "translucency", "probe", "size",
+  "sss_width", "sss_taps", "sss_kernel", "curvature",
+];
 const PAGE_KEYS = ["mode", "split", "divider", "exposure", "intensity", "light_az", "light_el", "orbit"];
 
 const canvas = document.getElementById("frame");
@@ -292,6 +295,8 @@ async function main() {
   if (scene.probes.length > 1) profile.add(state, "probe", scene.probes).name("probe").onChange(() => changed("probe", true));
   profile.add(state, "sss_width", scene.ranges.sss_width[0], scene.ranges.sss_width[1], 0.05).name("SSS width").onFinishChange(() => changed("sss_width", true));
   profile.add(state, "sss_taps", scene.sss_taps).name("SSS taps").onChange(() => changed("sss_taps", true));
+  profile.add(state, "sss_kernel", scene.sss_kernels).name("SSS kernel (ssss)").onChange(() => changed("sss_kernel", true));
+  profile.add(state, "curvature", scene.curvature_sources).name("curvature source").onChange(() => changed("curvature", true));
   if (scene.lights.length) {
     const light = gui.addFolder(`Key light (${scene.lights[0].type})`);
     const sceneIntensity = scene.lights[0].intensity;

@@ -79,8 +79,12 @@ def test_page_controls_in_the_url_apply_without_a_request(open_page):
     plain = open_page(f"?size={SIZE}&mode=lambert")
     brighter = open_page(f"?size={SIZE}&mode=lambert&exposure=1")
     moved = open_page(f"?size={SIZE}&mode=lambert&light_az=60&light_el=10")
-    a, b, c = (p.pixels().astype(float) for p in (plain, brighter, moved))
-    assert [len(p.bake_requests) for p in (plain, brighter, moved)] == [1, 1, 1]
+    red = open_page(f"?size={SIZE}&mode=lambert&light_color=%23ff0000")
+    a, b, c, d = (p.pixels().astype(float) for p in (plain, brighter, moved, red))
+    assert [len(p.bake_requests) for p in (plain, brighter, moved, red)] == [1, 1, 1, 1]
+    lit_red = d.max(axis=-1) > 40
+    background = np.abs(a - a[0, 0]).max(axis=-1) <= 8
+    assert (d[lit_red & ~background, 1] < 0.25 * a[lit_red & ~background, 1] + 30).all()  # green light gone
     lit = a.max(axis=-1) > 40
     assert (b[lit] >= a[lit] - 1).all() and b[lit].mean() > a[lit].mean() + 10  # one EV brighter
     assert (np.abs(c - a).max(axis=-1) > 8).sum() > 100  # the key light moved

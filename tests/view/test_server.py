@@ -164,6 +164,7 @@ def test_variance_scale_and_burley_d_re_bake_the_adjusted_profile(client):
         "sss_taps=13",
         "sss_kernel=gaussian",
         "curvature=fitted",
+        "shadows=2",
         "sss_taps=x",
         "path=/etc/passwd",
         "profile=dEon2007&profile=burley-ue4",
@@ -187,6 +188,16 @@ def test_sss_kernel_and_curvature_source_reach_the_programs(client):
         header["programs"][c[1]] for c in ssss if header["programs"][c[1]]["name"] == "post_sss_separable.frag"
     ]
     assert separable and all("#define SSSS_SURFACE_WEIGHTS 0" in p["fragment"] for p in separable)
+
+
+def test_the_key_lights_shadow_switch_adds_the_shadow_pass(client):
+    def shadow_programs(query):
+        header, _ = decode(client.get(f"/api/bake?size=32&{query}").content)
+        used = {c[1] for c in header["modes"]["lambert"] if c[0] == "program"}
+        return [header["programs"][i]["name"] for i in used if header["programs"][i]["name"] == "shadow.frag"]
+
+    assert shadow_programs("shadows=0") == []  # the sphere scene's light casts none
+    assert shadow_programs("shadows=1") == ["shadow.frag"]
 
 
 def test_request_bodies_are_limited(client):

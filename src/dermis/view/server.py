@@ -103,6 +103,8 @@ def defaults(scene) -> dict:
         "curvature": scene.settings.curvature,
         "variance_scale": None,
         "burley_d": None,
+        # Whether the key light (the scene's first) casts a shadow; None for a scene without lights.
+        "shadows": bool(scene.lights[0].shadows) if scene.lights else None,
     }
 
 
@@ -170,6 +172,10 @@ def bake_options(query, scene) -> dict:
             options[key] = value
         elif key == "translucency":
             options[key] = _flag(value, key)
+        elif key == "shadows":
+            if not scene.lights:
+                raise DermisError(f"scene {scene.name} has no light to cast a shadow")
+            options[key] = _flag(value, key)
         elif key == "size":
             options[key] = _number(value, key, *SIZE_RANGE, integer=True)
         elif key == "sss_width":
@@ -194,7 +200,7 @@ def bake_options(query, scene) -> dict:
         else:
             raise DermisError(
                 f"unknown parameter {key[:40]!r}; use profile, lut_geometry, translucency, probe, size, sss_width, "
-                "sss_taps, sss_kernel, curvature, variance_scale, burley_d"
+                "sss_taps, sss_kernel, curvature, shadows, variance_scale, burley_d"
             )
     adjustable = profile_parameters(options["profile"])
     for key in ("variance_scale", "burley_d"):
@@ -273,6 +279,11 @@ class ViewState:
             sss_kernel=options["sss_kernel"],
             curvature=options["curvature"],
         )
+        if scene.lights:
+            from dataclasses import replace
+
+            key_light = replace(scene.lights[0], shadows=options["shadows"])
+            scene = replace(scene, lights=(key_light, *scene.lights[1:]))
         return frame_plan(
             scene,
             options["size"],

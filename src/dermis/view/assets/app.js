@@ -11,9 +11,9 @@ import { Replayer, halfToFloat, normalize, parseBundle } from "/assets/replay.js
 
 const BAKE_KEYS = [
   "profile", "variance_scale", "burley_d", "lut_geometry", "translucency", "probe", "size",
-  "sss_width", "sss_taps", "sss_kernel", "curvature",
+  "sss_width", "sss_taps", "sss_kernel", "curvature", "shadows",
 ];
-const PAGE_KEYS = ["mode", "split", "divider", "exposure", "intensity", "light_az", "light_el", "orbit"];
+const PAGE_KEYS = ["mode", "split", "divider", "exposure", "intensity", "light_color", "light_az", "light_el", "orbit"];
 
 const canvas = document.getElementById("frame");
 const statsBox = document.getElementById("stats");
@@ -55,6 +55,19 @@ function angles(vector) {
   return [degrees(Math.atan2(v[0], v[2])), degrees(Math.asin(Math.max(-1, Math.min(1, v[1]))))];
 }
 
+// The colour picker shows sRGB; the scene's colours (and the shader's radiance) are linear.
+function linearToHex(rgb) {
+  const encode = (v) => Math.round(255 * Math.max(0, Math.min(1, v <= 0.0031308 ? 12.92 * v : 1.055 * v ** (1 / 2.4) - 0.055)));
+  return "#" + rgb.map((v) => encode(v).toString(16).padStart(2, "0")).join("");
+}
+
+function hexToLinear(hex) {
+  return [1, 3, 5].map((i) => {
+    const v = parseInt(hex.slice(i, i + 2), 16) / 255;
+    return v <= 0.04045 ? v / 12.92 : ((v + 0.055) / 1.055) ** 2.4;
+  });
+}
+
 function readQuery(scene) {
   const query = new URLSearchParams(location.search);
   const state = { ...scene.defaults, mode: "preintegrated", split: "off", divider: 0.5, changed: new Set() };
@@ -62,6 +75,7 @@ function readQuery(scene) {
   if (light) {
     [state.light_az, state.light_el] = angles(light.direction.map((c) => -c));
     state.intensity = light.intensity;
+    state.light_color = linearToHex(light.color);
   }
   state.exposure = scene.exposure;
   const offset = [0, 1, 2].map((i) => scene.camera.position[i] - scene.camera.target[i]);
@@ -73,7 +87,7 @@ function readQuery(scene) {
     state.changed.add(key);
     if (key === "orbit") state.orbit = text.split(",").map(Number);
     else if (key === "burley_d") state.burley_d = text.split(",").map(Number);
-    else if (key === "translucency") state.translucency = text === "1" || text === "true";
+    else if (key === "translucency" || key === "shadows") state[key] = text === "1" || text === "true";
     else if (["size", "sss_taps"].includes(key)) state[key] = parseInt(text, 10);
     else if (["exposure", "intensity", "light_az", "light_el", "sss_width", "divider"].includes(key)) state[key] = Number(text);
     else state[key] = text;
@@ -91,7 +105,7 @@ function writeQuery(state) {
     let value = state[key];
     if (value === null) continue;
     if (key === "orbit" || key === "burley_d") value = value.map((v) => Number(v.toFixed(3))).join(",");
-    else if (key === "translucency") value = value ? "1" : "0";
+    else if (key === "translucency" || key === "shadows") value = value ? "1" : "0";
     else if (typeof value === "number") value = String(Number(value.toFixed(4)));
     query.set(key, value);
   }
@@ -104,7 +118,7 @@ function bakeQuery(state) {
     const value = state[key];
     if (value === null) continue; // the profile's own parameters
     if (key === "burley_d") query.set(key, value.join(","));
-    else query.set(key, key === "translucency" ? (value ? "1" : "0") : String(value));
+    else query.set(key, key === "translucency" || key === "shadows" ? (value ? "1" : "0") : String(value));
   }
   return query.toString();
 }
@@ -156,10 +170,12 @@ async function main() {
 
   function applyPageState() {
     const light = scene.lights[0];
-    const lightChanged = ["intensity", "light_az", "light_el"].some((k) => state.changed.has(k));
+    const lightChanged = ["intensity", "light_color", "light_az", "light_el"].some((k) => state.changed.has(k));
     const moved = state.changed.has("light_az") || state.changed.has("light_el");
+    const color = state.changed.has("light_color") && /^#[0-9a-fA-F]{6}$/.test(state.light_color)
+      ? hexToLinear(state.light_color) : light && light.color;
     replayer.setKeyLight(
-      light && lightChanged ? light : null,
+      light && lightChanged ? { ...light, color, shadows: state.shadows } : null,
       moved ? towards(state.light_az, state.light_el).map((c) => -c) : null,
       state.intensity,
       scene.centre,
@@ -301,6 +317,8 @@ async function main() {
     const light = gui.addFolder(`Key light (${scene.lights[0].type})`);
     const sceneIntensity = scene.lights[0].intensity;
     light.add(state, "intensity", 0, 4 * sceneIntensity, sceneIntensity / 100).name("intensity").onChange(() => changed("intensity", false));
+    light.addColor(state, "light_color").name("colour").onChange(() => changed("light_color", false));
+    light.add(state, "shadows").name("shadows (re-bakes)").onChange(() => changed("shadows", true));
     if (scene.lights[0].type !== "point") {
       light.add(state, "light_az", -180, 180, 1).name("azimuth (deg)").onChange(() => changed("light_az", false)).listen();
       light.add(state, "light_el", -89, 89, 1).name("elevation (deg)").onChange(() => changed("light_el", false)).listen();

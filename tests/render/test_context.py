@@ -25,6 +25,19 @@ SCRIPT = textwrap.dedent(
     # Same program, same inputs, same context: the frame is reproduced exactly.
     assert np.array_equal(before, after), float(np.abs(before - after).max())
     assert before.max() > 0.05
+
+    # Code that uses the shared context directly (the kit and SH shader tests do) gets it current,
+    # after a frame and after another context has come and gone.
+    from dermis.render.context import gl_context
+
+    other = moderngl.create_context(standalone=True, backend="egl")
+    other.release()
+    ctx = gl_context()
+    program = ctx.program(
+        vertex_shader="#version 330\\nvoid main() { gl_Position = vec4(0.0); }",
+        fragment_shader="#version 330\\nout vec4 colour; void main() { colour = vec4(1.0); }",
+    )
+    program.release()
     print("frames equal")
     """
 )

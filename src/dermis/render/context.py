@@ -15,9 +15,13 @@ from dermis.errors import DermisError
 CONSTANT_GL_VERSION_REQUIRED = 330
 
 
-@lru_cache(maxsize=1)
 def gl_context():
-    """The process's headless moderngl context (created on first call).
+    """The process's headless moderngl context (created on first call), made current.
+
+    OpenGL calls go to the thread's current context, and another context made or released in the
+    process (another library, an engine embedding dermis, a test) changes which one that is:
+    drawing with this context's objects while it is not current crashes the process. Every call
+    therefore makes it current again, and leaves it current.
 
     Returns
     -------
@@ -28,6 +32,20 @@ def gl_context():
     DermisError
         If no EGL OpenGL 3.3 context can be created (no libEGL, or no driver).
     """
+    ctx = _create_context()
+    make_current(ctx)
+    return ctx
+
+
+def make_current(ctx) -> None:
+    """Make a moderngl context current on this thread and leave it so (no restore on exit)."""
+    # moderngl's Context.__enter__ makes the context current; its __exit__ would restore the
+    # previous one, which may be a released context or none.
+    ctx.__enter__()
+
+
+@lru_cache(maxsize=1)
+def _create_context():
     import moderngl
 
     try:

@@ -23,6 +23,7 @@ import numpy as np
 from dermis.errors import DermisError
 from dermis.profiles import Profile
 from dermis.profiles import profile as resolve_profile
+from dermis.render.context import make_current
 from dermis.render.frame import Camera, Frame, RenderOptions, timed
 from dermis.render.gpu import GBUFFER_TARGETS, Renderer
 from dermis.render.passes import PASSES
@@ -142,15 +143,8 @@ def render(
     width, height = _check_options(mode, translucency, probe, size, lut_geometry)
     if probe != "none" and scene.probe is None:
         raise DermisError(f"scene {scene.name} has no [probe]; use --probe none or add a [probe] table")
-    # GL calls go to whichever context is current on this thread; another context created (or
-    # released) in the process since the last frame would otherwise receive them.
-    with renderer.ctx:
-        return _render_current(renderer, scene, mode, translucency, probe, width, height, profile_, lut_geometry, aovs)
-
-
-def _render_current(
-    renderer: Renderer, scene, mode, translucency, probe, width, height, profile_, lut_geometry, aovs
-) -> RenderResult:
+    # GL calls go to whichever context is current on this thread (see render.context.gl_context).
+    make_current(renderer.ctx)
     started = time.perf_counter()
     drawables = renderer.scene_meshes(scene)
     centre, radius = renderer.scene_bounds(drawables)
@@ -239,12 +233,12 @@ def blur_image(
     -------
     ndarray, shape (H, W, 3), float32
     """
-    with renderer.ctx:
-        targets, width, height = _screen_inputs(renderer, image, depth, skin)
-        result = separable_reference(
-            renderer, targets, _screen_view(width, height, fov_y), kernel, sss_width, follow_surface
-        )
-        return _read(result, 3, np.float32)
+    make_current(renderer.ctx)
+    targets, width, height = _screen_inputs(renderer, image, depth, skin)
+    result = separable_reference(
+        renderer, targets, _screen_view(width, height, fov_y), kernel, sss_width, follow_surface
+    )
+    return _read(result, 3, np.float32)
 
 
 def surface_blur_image(
@@ -255,11 +249,11 @@ def surface_blur_image(
     Parameters as :func:`blur_image`; ``profile_`` is the profile (or its name) whose marginal
     weights the taps, ``taps`` their number (odd, 3 .. 25).
     """
-    with renderer.ctx:
-        targets, width, height = _screen_inputs(renderer, image, depth, skin)
-        view = _screen_view(width, height, fov_y)
-        result = separable_surface(renderer, targets, view, resolve_profile(profile_), taps, sss_width)
-        return _read(result, 3, np.float32)
+    make_current(renderer.ctx)
+    targets, width, height = _screen_inputs(renderer, image, depth, skin)
+    view = _screen_view(width, height, fov_y)
+    result = separable_surface(renderer, targets, view, resolve_profile(profile_), taps, sss_width)
+    return _read(result, 3, np.float32)
 
 
 def disk_blur_image(
@@ -278,11 +272,11 @@ def disk_blur_image(
     Parameters as :func:`blur_image`, and ``normals`` (H, W, 3), unit view-space normals (+z
     towards the camera), for the area factor.
     """
-    with renderer.ctx:
-        targets, width, height = _screen_inputs(renderer, image, depth, skin, normals)
-        view = _screen_view(width, height, fov_y)
-        result = disk(renderer, targets, view, resolve_profile(profile_), sss_width, max_samples)
-        return _read(result, 3, np.float32)
+    make_current(renderer.ctx)
+    targets, width, height = _screen_inputs(renderer, image, depth, skin, normals)
+    view = _screen_view(width, height, fov_y)
+    result = disk(renderer, targets, view, resolve_profile(profile_), sss_width, max_samples)
+    return _read(result, 3, np.float32)
 
 
 # ---------------------------------------------------------------------- entry point

@@ -36,12 +36,12 @@ def test_help_loads_no_numerical_or_gl_module(argv):
     assert not bakers, bakers
 
 
-def test_small_preintegrated_bake_never_starts_numba_or_scipy(tmp_path):
-    # The 256 x 256 Gaussian-sum bake runs its loops in NumPy with its own Bessel functions:
-    # starting Numba or importing scipy.special would each cost more than the whole bake.
+def test_small_preintegrated_bake_never_starts_numba(tmp_path):
+    # The 256 x 256 Gaussian-sum bake runs its loops in NumPy: starting Numba would cost a hundred
+    # times more than the whole bake.
     modules = _modules_after(["bake", "preintegrated", "--size", "256x256", "-o", str(tmp_path / "lut.exr")])
     assert "dermis.bake.preintegrated" in modules
-    assert not [name for name in modules if name.split(".")[0] in ("numba", "scipy")]
+    assert not [name for name in modules if name.split(".")[0] == "numba"]
     assert (tmp_path / "lut.exr").is_file()
 
 

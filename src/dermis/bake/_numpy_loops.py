@@ -14,8 +14,7 @@ kernels themselves.
 from __future__ import annotations
 
 import numpy as np
-
-from dermis.bake._special import erf
+from scipy.special import erf
 
 
 # ------------------------------------------------------------ dermis.bake._quadrature_series

@@ -20,10 +20,10 @@ References
 from __future__ import annotations
 
 import numpy as np
+from scipy.special import gammaln
 
 from dermis._jit import jit
 from dermis.bake import _numpy_loops
-from dermis.bake._special import gammaln
 
 #: Extra backward-recurrence steps above the highest order wanted; enough for k <= 64.
 _RECURRENCE_HEADROOM = 96

@@ -49,6 +49,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.special import i0e, i1e
 
 from dermis._jit import jit
 from dermis.bake import _numpy_loops
@@ -58,7 +59,6 @@ from dermis.bake._quadrature import (
     graded_breaks,
 )
 from dermis.bake._quadrature_series import bessel_ratios, clamped_cosine_fourier
-from dermis.bake._special import i0e, i1e
 
 #: Smallest panel of the kernel's interpolant in chord, as a fraction of the support: below
 #: 1e-15 mm for any support under a metre, where a log-singular kernel's share is negligible.

@@ -45,6 +45,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.special import i0e
 
 from dermis._jit import jit
 from dermis.bake._quadrature import (
@@ -58,7 +59,6 @@ from dermis.bake._quadrature_series import (
     legendre_table,
 )
 from dermis.bake._ring import FOURIER_ORDER, SERIES_LIMIT
-from dermis.bake._special import i0e
 
 #: Nodes per panel of the polar rule.
 _ORDER = 12

@@ -118,6 +118,34 @@ class Frame:
     diffuse: object = None
     timings: dict = field(default_factory=dict)
 
+    @classmethod
+    def start(cls, backend, scene, options: RenderOptions, width: int, height: int) -> Frame:
+        """A frame of ``scene`` at ``width`` x ``height`` pixels, before any pass has run.
+
+        Parameters
+        ----------
+        backend : Renderer or Recorder
+            What the passes draw with: a :class:`dermis.render.gpu.Renderer`, or the web viewer's
+            recorder of the same calls; it supplies the drawables, their bounds and the targets.
+        scene : Scene
+        options : RenderOptions
+        width, height : int
+            Pixels.
+        """
+        drawables = backend.scene_meshes(scene)
+        centre, radius = backend.scene_bounds(drawables)
+        return cls(
+            scene=scene,
+            options=options,
+            width=width,
+            height=height,
+            camera=Camera.from_scene(scene.camera, width, height),
+            drawables=drawables,
+            centre=centre,
+            radius=radius,
+            targets=backend.targets(width, height),
+        )
+
 
 class timed:
     """A GL_TIME_ELAPSED query whose result is added to ``timings[name]`` (ms) on exit.

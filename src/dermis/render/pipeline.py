@@ -24,7 +24,7 @@ from dermis.errors import DermisError
 from dermis.profiles import Profile
 from dermis.profiles import profile as resolve_profile
 from dermis.render.context import make_current
-from dermis.render.frame import Camera, Frame, RenderOptions, timed
+from dermis.render.frame import Frame, RenderOptions, timed
 from dermis.render.gpu import GBUFFER_TARGETS, Renderer
 from dermis.render.passes import PASSES
 from dermis.render.passes.lighting import CONSTANT_SHADOW_BIAS, CONSTANT_TRANSLUCENCY_SHRINK, MODE_SURFACES
@@ -146,19 +146,8 @@ def render(
     # GL calls go to whichever context is current on this thread (see render.context.gl_context).
     make_current(renderer.ctx)
     started = time.perf_counter()
-    drawables = renderer.scene_meshes(scene)
-    centre, radius = renderer.scene_bounds(drawables)
-    frame = Frame(
-        scene=scene,
-        options=RenderOptions(mode, translucency, probe, lut_geometry, profile_),
-        width=width,
-        height=height,
-        camera=Camera.from_scene(scene.camera, width, height),
-        drawables=drawables,
-        centre=centre,
-        radius=radius,
-        targets=renderer.targets(width, height),
-    )
+    options = RenderOptions(mode, translucency, probe, lut_geometry, profile_)
+    frame = Frame.start(renderer, scene, options, width, height)
     for name, stage in PASSES:
         with timed(renderer.ctx, frame.timings, name):
             stage.run(renderer, frame)

@@ -362,7 +362,7 @@ def frame_plan(
     DermisError
         As :func:`dermis.render.pipeline.render` for bad options.
     """
-    from dermis.render.frame import Camera, Frame, RenderOptions
+    from dermis.render.frame import Frame, RenderOptions
     from dermis.render.passes import PASSES
     from dermis.render.pipeline import _check_options
 
@@ -372,19 +372,9 @@ def frame_plan(
     for mode in modes:
         _check_options(mode, translucency, probe, (width, height), lut_geometry)
         recorder.commands = []
-        drawables = recorder.scene_meshes(scene)
-        centre, radius = recorder.scene_bounds(drawables)
-        frame = Frame(
-            scene=scene,
-            options=RenderOptions(mode, translucency, probe, lut_geometry, profile_),
-            width=width,
-            height=height,
-            camera=Camera.from_scene(scene.camera, width, height),
-            drawables=drawables,
-            centre=centre,
-            radius=radius,
-            targets=recorder.targets(width, height),
-        )
+        options = RenderOptions(mode, translucency, probe, lut_geometry, profile_)
+        frame = Frame.start(recorder, scene, options, width, height)
+        centre, radius = frame.centre, frame.radius
         for name, stage in PASSES:
             recorder.begin_pass(name)
             stage.run(recorder, frame)

@@ -213,3 +213,13 @@ def test_gpu_reads_back_exactly_the_float32_values():
     finally:
         context.release()
     np.testing.assert_array_equal(pixels, values.astype(np.float32))
+
+
+@pytest.mark.parametrize("stem", ["-", "é", "_", "...", "2x", "penner-lut"])
+def test_every_file_stem_gives_a_usable_constant_name(tmp_path, stem):
+    """A stem without ASCII letters or digits (-o -.glsl, -o é.glsl) still writes: the name and its
+    _WIDTH / _HEIGHT companions are identifiers that are not reserved."""
+    path = tmp_path / f"{stem}.glsl"
+    write_output(path, np.zeros((1, 3, 4), np.float32), format="glsl")
+    names = re.findall(r"const int (\w+)_WIDTH", path.read_text())
+    assert len(names) == 1 and re.fullmatch(r"[A-Z][A-Z0-9]*(_[A-Z0-9]+)*", names[0])

@@ -192,7 +192,10 @@ def hlsl_constant_array(name: str, values, type: str = "float4", *, comment: str
 def constant_name_for(stem: str) -> str:
     """An upper-case identifier made from a file stem: ``"penner-lut"`` -> ``"PENNER_LUT"``."""
     name = re.sub(r"[^A-Za-z0-9]+", "_", stem).strip("_").upper()
-    if not name or name[0].isdigit():
+    # A stem with no ASCII letter or digit ("-", "é") would leave "DERMIS_", whose "_WIDTH" companion is reserved.
+    if not name:
+        name = "DERMIS"
+    elif name[0].isdigit():
         name = f"DERMIS_{name}"
     return re.sub(r"_+", "_", name)
 

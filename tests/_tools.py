@@ -10,6 +10,8 @@ of skipping and hiding the breakage. Imported as ``from _tools import ...`` (``p
 from __future__ import annotations
 
 import shutil
+import subprocess
+from pathlib import Path
 
 SETUP_HINT = "run scripts/setup.sh"
 
@@ -35,6 +37,40 @@ def tool(name: str) -> str:
     path = shutil.which(name)
     assert path, f"{name} is not on PATH: {SETUP_HINT}"
     return path
+
+
+def validate_glsl(path: Path) -> subprocess.CompletedProcess:
+    """glslangValidator on the GLSL shader file ``path`` (the stage from its suffix: .frag, .vert).
+
+    Parameters
+    ----------
+    path : Path
+        The source, its ``#version`` line included.
+
+    Returns
+    -------
+    subprocess.CompletedProcess
+        With text ``stdout`` and ``stderr``; ``returncode`` 0 where the shader compiles.
+    """
+    return subprocess.run([tool("glslangValidator"), str(path)], capture_output=True, text=True, timeout=60)
+
+
+def validate_hlsl(path: Path) -> subprocess.CompletedProcess:
+    """glslangValidator on the HLSL fragment shader file ``path``: entry point ``main``, compiled to
+    SPIR-V (written to ``path`` with the suffix .spv).
+
+    Parameters
+    ----------
+    path : Path
+        The source, which defines ``main``.
+
+    Returns
+    -------
+    subprocess.CompletedProcess
+        With text ``stdout`` and ``stderr``; ``returncode`` 0 where the shader compiles.
+    """
+    command = [tool("glslangValidator"), "-D", "-V", "-e", "main", "-S", "frag", "-o", str(path.with_suffix(".spv"))]
+    return subprocess.run([*command, str(path)], capture_output=True, text=True, timeout=60)
 
 
 def shared_gl_context():

@@ -1,12 +1,11 @@
 """Tests of the skin kit (dermis.bake.kit.bake_kit)."""
 
 import json
-import subprocess
 
 import numpy as np
 import pytest
 
-from _tools import tool
+from _tools import validate_glsl, validate_hlsl
 from dermis.bake.kit import KIT_SHADER_FUNCTIONS, KIT_STEPS, KitStep, bake_kit
 from dermis.errors import DermisError
 from dermis.io import read_sidecar, read_texture
@@ -179,7 +178,6 @@ def test_kit_refuses_an_unknown_profile(tmp_path):
 @pytest.mark.parametrize("stem", ["kernel_jimenez2015_17", "kernel_profile_25", "burley_disk_40_weights"])
 def test_kit_shader_snippets_compile_in_a_blur(kit, tmp_path, stem):
     folder, _, _ = kit
-    glslang = tool("glslangValidator")
     name = stem.upper()
     components = ".rgb" if "weights" not in stem else ""
     glsl = (
@@ -191,7 +189,7 @@ def test_kit_shader_snippets_compile_in_a_blur(kit, tmp_path, stem):
         "    result = vec4(sum, 1.0);\n}\n"
     )
     (tmp_path / "blur.frag").write_text(glsl)
-    done = subprocess.run([glslang, str(tmp_path / "blur.frag")], capture_output=True, text=True, timeout=60)
+    done = validate_glsl(tmp_path / "blur.frag")
     assert done.returncode == 0, done.stdout + done.stderr
     hlsl = (
         "Texture2D colour : register(t0);\nSamplerState linearClamp : register(s0);\n"
@@ -203,53 +201,20 @@ def test_kit_shader_snippets_compile_in_a_blur(kit, tmp_path, stem):
         "    return float4(sum, 1);\n}\n"
     )
     (tmp_path / "blur.hlsl").write_text(hlsl)
-    done = subprocess.run(
-        [
-            glslang,
-            "-D",
-            "-V",
-            "-e",
-            "main",
-            "-S",
-            "frag",
-            "-o",
-            str(tmp_path / "blur.spv"),
-            str(tmp_path / "blur.hlsl"),
-        ],
-        capture_output=True,
-        text=True,
-        timeout=60,
-    )
+    done = validate_hlsl(tmp_path / "blur.hlsl")
     assert done.returncode == 0, done.stdout + done.stderr
 
 
 @pytest.mark.parametrize("stem", KIT_SHADER_FUNCTIONS)
 def test_kit_shader_functions_compile_as_pasted(kit, tmp_path, stem):
     folder, _, _ = kit
-    glslang = tool("glslangValidator")
     glsl = "#version 330 core\n" + (folder / "shaders" / f"{stem}.glsl").read_text() + "\nvoid main() {}\n"
     assert "#include" not in glsl
     (tmp_path / "library.frag").write_text(glsl)
-    done = subprocess.run([glslang, str(tmp_path / "library.frag")], capture_output=True, text=True, timeout=60)
+    done = validate_glsl(tmp_path / "library.frag")
     assert done.returncode == 0, done.stdout + done.stderr
     hlsl = (folder / "shaders" / "hlsl" / f"{stem}.hlsl").read_text() + "\nfloat4 main() : SV_Target { return 0; }\n"
     (tmp_path / "library.hlsl").write_text(hlsl)
-    done = subprocess.run(
-        [
-            glslang,
-            "-D",
-            "-V",
-            "-e",
-            "main",
-            "-S",
-            "frag",
-            "-o",
-            str(tmp_path / "library.spv"),
-            str(tmp_path / "library.hlsl"),
-        ],
-        capture_output=True,
-        text=True,
-        timeout=60,
-    )
+    done = validate_hlsl(tmp_path / "library.hlsl")
     assert done.returncode == 0, done.stdout + done.stderr
     assert (folder / "shaders" / "post_sss_separable.frag").read_text().startswith("#version 330 core")

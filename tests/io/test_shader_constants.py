@@ -6,7 +6,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from _tools import own_gl_context, tool
+from _tools import own_gl_context, validate_glsl, validate_hlsl
 from dermis.errors import DermisError
 from dermis.io import (
     glsl_constant,
@@ -39,19 +39,13 @@ def compile_glsl(tmp_path, body: str, version: str) -> subprocess.CompletedProce
     header = "#version 330 core\n" if version == "330" else "#version 300 es\nprecision highp float;\n"
     source = tmp_path / "shader.frag"
     source.write_text(header + body)
-    return subprocess.run([tool("glslangValidator"), str(source)], capture_output=True, text=True, timeout=60)
+    return validate_glsl(source)
 
 
 def compile_hlsl(tmp_path, body: str) -> subprocess.CompletedProcess:
     source = tmp_path / "shader.hlsl"
     source.write_text(body)
-    glslang = tool("glslangValidator")
-    return subprocess.run(
-        [glslang, "-D", "-V", "-e", "main", "-S", "frag", "-o", str(tmp_path / "shader.spv"), str(source)],
-        capture_output=True,
-        text=True,
-        timeout=60,
-    )
+    return validate_hlsl(source)
 
 
 @pytest.mark.parametrize("type_, width", [("float", 1), ("vec2", 2), ("vec3", 3), ("vec4", 4)])

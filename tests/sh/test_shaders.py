@@ -2,14 +2,13 @@
 what dermis.sh computes (run on the EGL software rasteriser)."""
 
 import re
-import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 import dermis.sh.basis as basis
-from _tools import tool
+from _tools import validate_glsl, validate_hlsl
 from dermis.bake.zh import bake_zh, lut_curvatures, zh_lookup
 from dermis.sh import DATA_LAMBERT_ZH, sh_irradiance, sh_irradiance_zonal
 
@@ -60,9 +59,7 @@ def test_shader_constants_are_the_python_ones(text):
 def test_glsl_compiles(tmp_path, version):
     source = f"#version {version}\n" + ("precision highp float;\n" if "es" in version else "") + GLSL + FRAGMENT_MAIN
     (tmp_path / "probe.frag").write_text(source)
-    result = subprocess.run(
-        [tool("glslangValidator"), "-S", "frag", str(tmp_path / "probe.frag")], capture_output=True, text=True
-    )
+    result = validate_glsl(tmp_path / "probe.frag")
     assert result.returncode == 0, result.stdout + result.stderr
 
 
@@ -79,22 +76,7 @@ float4 main(float3 n : NORMAL) : SV_Target {
 }
 """
     (tmp_path / "probe.hlsl").write_text(HLSL + main)
-    result = subprocess.run(
-        [
-            tool("glslangValidator"),
-            "-D",
-            "-V",
-            "-e",
-            "main",
-            "-S",
-            "frag",
-            str(tmp_path / "probe.hlsl"),
-            "-o",
-            str(tmp_path / "probe.spv"),
-        ],
-        capture_output=True,
-        text=True,
-    )
+    result = validate_hlsl(tmp_path / "probe.hlsl")
     assert result.returncode == 0, result.stdout + result.stderr
 
 

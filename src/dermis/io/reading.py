@@ -121,9 +121,18 @@ def nesting_depth(value) -> int:
     return deepest
 
 
-def _check_depth(document, source: str, language: str):
+def _parse(loads, decode_error: type[Exception], text: str, source: str, language: str):
+    """``loads(text)`` with ``decode_error`` and documents nested too deeply (whether the parser's
+    recursion gave out or not) as DermisError; see :func:`parse_json`."""
+    too_deep = f"{source}: the {language} nests deeper than {MAX_NESTING_DEPTH} levels; flatten it"
+    try:
+        document = loads(text)
+    except decode_error as error:
+        raise DermisError(f"malformed {source}: {error}") from None
+    except RecursionError:
+        raise DermisError(too_deep) from None
     if nesting_depth(document) > MAX_NESTING_DEPTH:
-        raise DermisError(f"{source}: the {language} nests deeper than {MAX_NESTING_DEPTH} levels; flatten it")
+        raise DermisError(too_deep)
     return document
 
 
@@ -136,26 +145,14 @@ def parse_json(text: str, source: str):
     source : str
         What the text is, for messages (a path, ``"profile file x.json"``).
     """
-    try:
-        document = json.loads(text)
-    except json.JSONDecodeError as error:
-        raise DermisError(f"malformed {source}: {error}") from None
-    except RecursionError:
-        raise DermisError(f"{source}: the JSON nests deeper than {MAX_NESTING_DEPTH} levels; flatten it") from None
-    return _check_depth(document, source, "JSON")
+    return _parse(json.loads, json.JSONDecodeError, text, source, "JSON")
 
 
 def parse_toml(text: str, source: str) -> dict:
     """``tomllib.loads(text)`` with malformed or too deeply nested documents as DermisError."""
     import tomllib
 
-    try:
-        document = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as error:
-        raise DermisError(f"malformed {source}: {error}") from None
-    except RecursionError:
-        raise DermisError(f"{source}: the TOML nests deeper than {MAX_NESTING_DEPTH} levels; flatten it") from None
-    return _check_depth(document, source, "TOML")
+    return _parse(tomllib.loads, tomllib.TOMLDecodeError, text, source, "TOML")
 
 
 def read_json_file(path, what: str):

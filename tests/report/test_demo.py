@@ -46,12 +46,7 @@ def test_report_covers_every_model_and_step(quick_report):
     out, run, steps = quick_report
     page = (out / "report.html").read_text(encoding="utf-8")
     for model in (
-        "lambert",
-        "ue4_preintegrated",
-        "preintegrated_ring",
-        "preintegrated_sphere",
-        "sh_lambert",
-        "sh_skin_zh",
+        *DemoSettings.quick().error_models,
         *(f"frame:{mode}" for mode in MODES),
         "frame:preintegrated:sphere",
         "frame:probe:skin-zh",

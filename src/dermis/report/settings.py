@@ -9,6 +9,13 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field
 
 
+def _default_error_models() -> tuple[str, ...]:
+    # Imported when settings are made, not with this module: importing the references loads Numba.
+    from dermis.reference.models import DEFAULT_MODELS
+
+    return DEFAULT_MODELS
+
+
 @dataclass(frozen=True)
 class DemoSettings:
     """Sizes, sample counts and the comparison grid of a demo run.
@@ -43,7 +50,8 @@ class DemoSettings:
         :data:`dermis.render.MODES` (the rendered accuracy rows and the face sheet always show
         every mode).
     error_models : tuple of str
-        Models of the error tables (:data:`dermis.reference.MODELS`).
+        Models of the error tables (:data:`dermis.reference.MODELS`); by default
+        :data:`dermis.reference.DEFAULT_MODELS`.
     """
 
     profile: str = "dEon2007"
@@ -58,16 +66,7 @@ class DemoSettings:
     light_angles_deg: tuple[float, ...] = (0.0, 45.0, 90.0, 135.0)
     random_walk_photons: int = 400_000
     compare_modes: tuple[str, ...] | None = None
-    error_models: tuple[str, ...] = field(
-        default=(
-            "lambert",
-            "ue4_preintegrated",
-            "preintegrated_ring",
-            "preintegrated_sphere",
-            "sh_lambert",
-            "sh_skin_zh",
-        )
-    )
+    error_models: tuple[str, ...] = field(default_factory=_default_error_models)
 
     @classmethod
     def full(cls, profile: str = "dEon2007") -> DemoSettings:

@@ -10,6 +10,7 @@ import socket
 import subprocess
 import sys
 import time
+from contextlib import contextmanager
 from http.client import HTTPConnection
 from pathlib import Path
 
@@ -29,10 +30,26 @@ def _url(process: subprocess.Popen) -> str:
     return line.split()[2]
 
 
-def test_serves_on_loopback_and_stops_cleanly_on_sigint():
-    process = _start("sphere", "--port", "0", "--no-browser")
+@contextmanager
+def _viewer(*argv):
+    """A running ``dermis view`` with these arguments and its URL; killed on the way out if it still runs."""
+    process = _start(*argv)
     try:
-        url = _url(process)
+        yield process, _url(process)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.wait()
+
+
+def _interrupt(process: subprocess.Popen) -> str:
+    """Ctrl-C (SIGINT) the viewer; its stderr once it has exited."""
+    process.send_signal(signal.SIGINT)
+    return process.communicate(timeout=60)[1]
+
+
+def test_serves_on_loopback_and_stops_cleanly_on_sigint():
+    with _viewer("sphere", "--port", "0", "--no-browser") as (process, url):
         assert url.startswith("http://127.0.0.1:")
         host, port = url.removeprefix("http://").rstrip("/").split(":")
         deadline = time.monotonic() + 60
@@ -45,12 +62,7 @@ def test_serves_on_loopback_and_stops_cleanly_on_sigint():
             except ConnectionRefusedError:
                 assert time.monotonic() < deadline
                 time.sleep(0.1)
-        process.send_signal(signal.SIGINT)
-        _, stderr = process.communicate(timeout=60)
-    finally:
-        if process.poll() is None:
-            process.kill()
-            process.wait()
+        stderr = _interrupt(process)
     assert process.returncode == 130
     assert stderr.strip().splitlines() == ["dermis: interrupted"]
     with socket.socket() as probe:
@@ -58,15 +70,8 @@ def test_serves_on_loopback_and_stops_cleanly_on_sigint():
 
 
 def test_another_host_is_announced():
-    process = _start("sphere", "--port", "0", "--host", "0.0.0.0", "--no-browser")
-    try:
-        _url(process)
-        process.send_signal(signal.SIGINT)
-        _, stderr = process.communicate(timeout=60)
-    finally:
-        if process.poll() is None:
-            process.kill()
-            process.wait()
+    with _viewer("sphere", "--port", "0", "--host", "0.0.0.0", "--no-browser") as (process, _):
+        stderr = _interrupt(process)
     assert "listening on 0.0.0.0, reachable from other machines" in stderr
 
 

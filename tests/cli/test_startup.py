@@ -108,3 +108,16 @@ def test_option_values_shown_in_help_are_the_library_values():
     )
     seed = {param.name: param for param in bake.commands["zh"].params}["seed"].type
     assert (seed.min, seed.max) == (0, SEED_MAX)
+
+
+def test_render_help_names_every_built_in_scene():
+    # The help text lists the built-in scenes by hand; a scene added to the renderer must appear in it.
+    import re
+
+    from dermis.render.scene import BUILTIN_SCENES
+
+    result = run_dermis("render", "--help")
+    assert result.returncode == 0, result.stderr
+    text = re.sub(r"\s+", " ", result.stdout)
+    for name in BUILTIN_SCENES:
+        assert re.search(rf"(?<![\w-]){re.escape(name)}(?![\w-])", text), name

@@ -209,8 +209,8 @@ def _prepare(scene, options, default_size: str):
     help=".exr (linear radiance before tone mapping) or .png (tone-mapped sRGB, 8-bit).",
 )
 def command(scene, mode, output, **options):
-    """Render SCENE headless: a built-in scene (sphere, ear, probe-sphere), a .toml scene file or
-    a .gltf/.glb/.obj mesh. Units: mm."""
+    """Render SCENE headless: a built-in scene (sphere, ear, probe-sphere, face), a .toml scene
+    file or a .gltf/.glb/.obj mesh. Units: mm."""
     from pathlib import Path
 
     from dermis.profiles import profile as resolve_profile

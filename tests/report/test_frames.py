@@ -122,3 +122,18 @@ def test_bad_frame_table_input_is_a_dermis_error():
         frame_error_table("dEon2007", (-1.0,), (0.0,), 16)
     with pytest.raises(DermisError, match="unknown mode"):
         frame_variants(["no-such-mode"])
+
+
+@pytest.mark.parametrize(
+    "radii, angles, size, message",
+    [
+        ((), (0.0,), 16, "radii must be a non-empty list of finite numbers"),
+        ((0.0,), (0.0,), 16, r"radii must be > 0 mm, got \[0.0\]"),
+        ((5.0,), ("x",), 16, "light angles must be a list of numbers"),
+        ((5.0,), (math.nan,), 16, "light angles must be a non-empty list of finite numbers"),
+    ],
+)
+def test_the_frame_and_cpu_tables_refuse_the_same_bad_grid(radii, angles, size, message):
+    for table in (error_table, frame_error_table):
+        with pytest.raises(DermisError, match=message):
+            table("dEon2007", radii, angles, size)

@@ -59,6 +59,35 @@ def _finite_values(values: Iterable, what: str) -> tuple[float, ...]:
     return result
 
 
+def check_grid(radii, light_angles_deg, size) -> tuple[tuple[float, ...], tuple[float, ...], int]:
+    """The grid of an error table, checked: sphere radii, light angles and image size.
+
+    Parameters
+    ----------
+    radii : iterable of float
+        Sphere radii, mm, each > 0.
+    light_angles_deg : iterable of float
+        Angles between the view direction and the light, degrees.
+    size : int
+        Image side, pixels (:func:`dermis.reference.view.check_size`).
+
+    Returns
+    -------
+    radii, light_angles_deg : tuple of float
+    size : int
+
+    Raises
+    ------
+    DermisError
+        An empty or non-numeric list, a value that is not finite, a radius <= 0, or a bad size.
+    """
+    radii = _finite_values(radii, "radii")
+    if any(radius <= 0 for radius in radii):
+        raise DermisError(f"radii must be > 0 mm, got {list(radii)}")
+    angles = _finite_values(light_angles_deg, "light angles")
+    return radii, angles, check_size(size)
+
+
 def error_table(
     profile,
     radii=DEFAULT_RADII_MM,
@@ -123,11 +152,7 @@ def error_table(
     (True, 'lambert')
     """
     profile = _resolve_profile(profile)
-    radii = _finite_values(radii, "radii")
-    if any(radius <= 0 for radius in radii):
-        raise DermisError(f"radii must be > 0 mm, got {list(radii)}")
-    angles = _finite_values(light_angles_deg, "light angles")
-    size = check_size(size)
+    radii, angles, size = check_grid(radii, light_angles_deg, size)
     models = tuple(check_model(model) for model in ((models,) if isinstance(models, str) else models))
     references = (references,) if isinstance(references, str) else tuple(references)
     if not models or not references:

@@ -248,16 +248,6 @@ class FrameTable:
     uncovered: int
 
 
-def _positive_values(values, what: str) -> tuple[float, ...]:
-    try:
-        result = tuple(float(value) for value in values)
-    except (TypeError, ValueError):
-        raise DermisError(f"{what} must be a list of numbers") from None
-    if not result or not all(math.isfinite(value) for value in result):
-        raise DermisError(f"{what} must be a non-empty list of finite numbers")
-    return result
-
-
 def frame_error_table(
     profile,
     radii,
@@ -301,14 +291,11 @@ def frame_error_table(
     from dermis.reference.ground_truth import diffusion_image, diffusion_sh_image
     from dermis.reference.metrics import compare_images
     from dermis.reference.sphere_quadrature import sphere_band_factors, sphere_table
-    from dermis.reference.view import check_size, light_direction, sphere_view
+    from dermis.reference.tables import check_grid
+    from dermis.reference.view import light_direction, sphere_view
 
     profile = resolve_profile(profile)
-    radii = _positive_values(radii, "radii")
-    if any(radius <= 0 for radius in radii):
-        raise DermisError(f"radii must be > 0 mm, got {list(radii)}")
-    angles = _positive_values(light_angles_deg, "light angles")
-    size = check_size(size)
+    radii, angles, size = check_grid(radii, light_angles_deg, size)
     variants = frame_variants() if variants is None else tuple(variants)
     if not variants:
         raise DermisError("give at least one frame variant")

@@ -143,3 +143,16 @@ def test_disk_pass_keeps_linear_light_on_a_plane_facing_the_camera(renderer):
     inner = (slice(reach + 1, size - reach - 1),) * 2
     assert reach < size // 3, "the test needs pixels whose taps all stay on screen"
     np.testing.assert_allclose(gpu[inner], ramp[inner], rtol=2e-5)
+
+
+@pytest.mark.parametrize("width", [0.0, 1e-9])
+def test_zero_width_leaves_every_pixel_its_own_light(renderer, width):
+    """sss_width 0 (accepted by scene files and --sss-width) is no scattering at all: both passes
+    return the image itself, not NaN (the separable pass divided by r_max = 0)."""
+    image, depth, skin, normals = _scene()
+    deon = profile("dEon2007")
+    separable = surface_blur_image(renderer, image, depth, skin, deon, FOV_Y, taps=25, sss_width=width)
+    assert np.all(np.isfinite(separable))
+    np.testing.assert_allclose(separable, image, rtol=1e-6, atol=1e-6 * image.max())
+    disk_ = disk_blur_image(renderer, image, depth, skin, normals, deon, FOV_Y, sss_width=width)
+    np.testing.assert_array_equal(disk_, image)

@@ -102,7 +102,8 @@ bool on_screen(vec2 uv) {
 
 void main() {
     vec4 centre = texture(u_color, v_uv);
-    if (!is_skin(v_uv)) {
+    // A zero-width kernel (sss_width = 0) scatters nothing; C and the cell widths would divide by 0.
+    if (!is_skin(v_uv) || u_radius_max <= 0.0) {
         o_color = centre;
         return;
     }

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from scipy import integrate, special, stats
 
+from _published import DEON2007_VARIANCES, DEON2007_WEIGHTS
 from dermis.bake.kernel import (
     CONSTANT_GOLDEN_ANGLE,
     bake_kernel,
@@ -192,18 +193,8 @@ def test_kernel_from_a_gaussian_matches_erf_cell_integrals():
 
 
 def test_kernel_from_deon_keeps_the_tails_relative_accuracy():
-    # d'Eon & Luebke's (2007) skin, GPU Gems 3 fig. 14-13, typed here: blue's outer taps weigh ~1e-13.
-    variances = np.array([0.0064, 0.0484, 0.187, 0.567, 1.99, 7.41])
-    weights = np.array(
-        [
-            [0.233, 0.455, 0.649],
-            [0.100, 0.336, 0.344],
-            [0.118, 0.198, 0.0],
-            [0.113, 0.007, 0.007],
-            [0.358, 0.004, 0.0],
-            [0.078, 0.0, 0.0],
-        ]
-    )
+    # d'Eon & Luebke's (2007) skin, as published: blue's outer taps weigh ~1e-13.
+    variances, weights = DEON2007_VARIANCES, DEON2007_WEIGHTS
     kernel = kernel_from_profile(GaussianSum(variances, weights), 25).astype(np.float64)
     ascending = kernel[np.argsort(kernel[:, 3])]
     offsets = ascending[:, 3]

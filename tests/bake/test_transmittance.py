@@ -4,22 +4,13 @@ import numpy as np
 import pytest
 
 import dermis
+from _published import DEON2007_VARIANCES, DEON2007_WEIGHTS
 from dermis.bake.transmittance import bake_transmittance
 
 
 def test_gaussian_sum_follows_jimenez_2010():
     # Jimenez et al. 2010, eq. 4: T(d) = sum_i w_i exp(-d^2 / v_i) with the d'Eon variances/weights.
-    variances = np.array([0.0064, 0.0484, 0.187, 0.567, 1.99, 7.41])
-    weights = np.array(
-        [
-            [0.233, 0.455, 0.649],
-            [0.100, 0.336, 0.344],
-            [0.118, 0.198, 0.0],
-            [0.113, 0.007, 0.007],
-            [0.358, 0.004, 0.0],
-            [0.078, 0.0, 0.0],
-        ]
-    )
+    variances, weights = DEON2007_VARIANCES, DEON2007_WEIGHTS
     size, top = 64, 6.0
     lut = bake_transmittance("dEon2007", size, top)
     t = top * (np.arange(size) + 0.5) / size

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import dermis
+from _published import DEON2007_VARIANCES
 from dermis.cli.main import main
 
 
@@ -44,7 +45,7 @@ def test_fit_writes_a_loadable_profile(capsys, tmp_path):
     code, out, _ = run(capsys, "profile", "fit", "dEon2007", "--gaussians", "6", "-o", str(output))
     assert code == 0 and "L1 of r R(r)" in out
     fitted = dermis.profile(str(output))
-    np.testing.assert_allclose(fitted.variances, [0.0064, 0.0484, 0.187, 0.567, 1.99, 7.41], rtol=1e-3)
+    np.testing.assert_allclose(fitted.variances, DEON2007_VARIANCES, rtol=1e-3)
     assert json.loads(output.read_text())["kind"] == "gaussian_sum"
 
 

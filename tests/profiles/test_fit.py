@@ -5,26 +5,16 @@ import pytest
 from scipy.integrate import quad
 
 import dermis
+from _published import DEON2007_VARIANCES, DEON2007_WEIGHTS
 from dermis.profiles import Burley, GaussianSum
 from dermis.profiles.fit import fit_error, fit_gaussians
-
-# d'Eon & Luebke 2007 (GPU Gems 3, fig. 14-13), typed again here rather than imported.
-DEON_VARIANCES = [0.0064, 0.0484, 0.187, 0.567, 1.99, 7.41]
-DEON_WEIGHTS = [
-    [0.233, 0.455, 0.649],
-    [0.100, 0.336, 0.344],
-    [0.118, 0.198, 0.000],
-    [0.113, 0.007, 0.007],
-    [0.358, 0.004, 0.000],
-    [0.078, 0.000, 0.000],
-]
 
 
 def test_recovers_deon_from_deon():
     fitted, report = fit_gaussians(dermis.profile("dEon2007"), 6)
     assert isinstance(fitted, GaussianSum)
-    np.testing.assert_allclose(fitted.variances, DEON_VARIANCES, rtol=1e-3)
-    np.testing.assert_allclose(fitted.weights, DEON_WEIGHTS, atol=1e-3)
+    np.testing.assert_allclose(fitted.variances, DEON2007_VARIANCES, rtol=1e-3)
+    np.testing.assert_allclose(fitted.weights, DEON2007_WEIGHTS, atol=1e-3)
     assert np.all(report.relative_l1 < 1e-6)
 
 

@@ -315,3 +315,23 @@ def test_the_kit_export_is_the_kit_bake_kit_writes(client, tmp_path):
     # The same bytes: a kit is deterministic.
     assert [name for name in files if files[name] != expected[name]] == []
     assert client.get("/api/kit?profile=nope").status_code == 400
+
+
+@pytest.mark.parametrize("width", [0.0, 0.01, 10.0])
+def test_a_scene_whose_sss_width_is_outside_the_slider_still_bakes_its_default(width):
+    """A scene file may set any sss_width dermis render accepts ([0, 100]); the page sends the
+    scene's own value with its first bake, so the server must accept it and say so in its ranges."""
+    from dermis.render.scene import load_scene
+    from dermis.view.server import SSS_WIDTH_RANGE, create_app
+
+    scene = load_scene("sphere").with_settings(sss_width=width)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        local = TestClient(create_app(scene))
+    info = local.get("/api/scene").json()
+    assert info["defaults"]["sss_width"] == width
+    low, high = info["ranges"]["sss_width"]
+    assert low <= width <= high
+    assert (low, high) == (min(SSS_WIDTH_RANGE[0], width), max(SSS_WIDTH_RANGE[1], width))
+    assert local.get(f"/api/bake?sss_width={width}&size=16").status_code == 200
+    assert local.get(f"/api/bake?sss_width={high * 1.5 + 1}&size=16").status_code == 400

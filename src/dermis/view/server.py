@@ -120,6 +120,13 @@ def profile_parameters(name: str) -> dict:
     return {}
 
 
+def sss_width_range(scene) -> tuple[float, float]:
+    """:data:`SSS_WIDTH_RANGE` widened to hold the scene's own ``sss_width`` (a scene file may set
+    any value ``dermis render`` accepts, and the page's first bake sends it)."""
+    width = float(scene.settings.sss_width)
+    return min(SSS_WIDTH_RANGE[0], width), max(SSS_WIDTH_RANGE[1], width)
+
+
 def build_profile(options: dict):
     """The registered profile of ``options`` with its adjusted parameters applied."""
     from dermis.profiles import from_dict, profile
@@ -179,7 +186,7 @@ def bake_options(query, scene) -> dict:
         elif key == "size":
             options[key] = _number(value, key, *SIZE_RANGE, integer=True)
         elif key == "sss_width":
-            options[key] = _number(value, key, *SSS_WIDTH_RANGE)
+            options[key] = _number(value, key, *sss_width_range(scene))
         elif key in ("sss_kernel", "curvature"):
             allowed = SSS_KERNELS if key == "sss_kernel" else CURVATURE_SOURCES
             if value not in allowed:
@@ -355,7 +362,7 @@ class ViewState:
             "curvature_sources": list(CURVATURE_SOURCES),
             "ranges": {
                 "size": SIZE_RANGE,
-                "sss_width": SSS_WIDTH_RANGE,
+                "sss_width": sss_width_range(scene),
                 "variance_scale": VARIANCE_SCALE_RANGE,
                 "burley_d": BURLEY_D_RANGE,
             },

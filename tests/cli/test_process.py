@@ -202,3 +202,36 @@ def test_no_cache_location_at_all_compiles_in_memory(tmp_path):
     assert done.returncode == 0, done.stderr
     assert done.stderr == ""
     assert target.is_file()
+
+
+@pytest.mark.parametrize(
+    "argv, magic",
+    [
+        (["bake", "preintegrated", "--size", "16x8", "--format", "exr"], b"\x76\x2f\x31\x01"),
+        (["bake", "kernel", "--samples", "11", "--format", "npy"], b"\x93NUMPY"),
+    ],
+)
+def test_output_to_standard_output_is_the_file_alone(tmp_path, argv, magic):
+    """-o /dev/stdout into a pipe: the pipe carries the file's bytes only, the 'wrote' line goes to stderr."""
+    command = dermis_command(*argv)
+    done = subprocess.run([*command, "-o", "/dev/stdout"], capture_output=True, cwd=tmp_path, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith(magic)
+    assert b"wrote" not in done.stdout
+    assert b"wrote /dev/stdout" in done.stderr
+    named = tmp_path / f"named.{argv[-1]}"
+    assert subprocess.run([*command, "-o", str(named)], capture_output=True, timeout=120).returncode == 0
+    assert done.stdout == named.read_bytes()
+
+
+def test_profile_fit_to_standard_output_is_the_json_alone(tmp_path):
+    import json
+
+    done = subprocess.run(
+        dermis_command("profile", "fit", "dEon2007", "--gaussians", "2", "-o", "/dev/stdout"),
+        capture_output=True,
+        timeout=120,
+    )
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout)["kind"] == "gaussian_sum"
+    assert b"wrote /dev/stdout" in done.stderr

@@ -28,7 +28,7 @@ from dermis.cli.options import (
     parse_size,
     parse_triple,
 )
-from dermis.cli.process import one_line
+from dermis.cli.process import is_standard_output, one_line
 from dermis.cli.progress import check_job, job_progress
 from dermis.errors import DermisError
 
@@ -114,8 +114,9 @@ def write_baked(path: Path, fmt, array, metadata: dict) -> Path:
 
 
 def report(path: Path) -> None:
-    """Say on stdout which file was written (control characters in the name escaped)."""
-    click.echo(f"wrote {one_line(path)}")
+    """Say on stdout which file was written (control characters in the name escaped); on stderr
+    when the file went to standard output."""
+    click.echo(f"wrote {one_line(path)}", err=is_standard_output(path))
 
 
 # --------------------------------------------------------------------------------------- options

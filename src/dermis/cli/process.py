@@ -54,6 +54,15 @@ class StdoutUnwritable(Exception):
         self.error = error
 
 
+def is_standard_output(path) -> bool:
+    """Whether ``path`` is the file, pipe or terminal that standard output already is (``-o
+    /dev/stdout``): messages then go to stderr, so that the stream carries the written file alone."""
+    try:
+        return os.path.samestat(os.stat(path), os.fstat(sys.stdout.fileno()))
+    except (OSError, ValueError, AttributeError):  # no such path, or a stdout without a descriptor
+        return False
+
+
 def one_line(text: object) -> str:
     """``str(text)`` (a message, a path) with line breaks and other control or format characters
     escaped (``\\n``, ``\\x1b``)."""

@@ -10,7 +10,7 @@ from __future__ import annotations
 import click
 
 from dermis.cli.options import LazyIntRange
-from dermis.cli.process import one_line
+from dermis.cli.process import is_standard_output, one_line
 from dermis.errors import DermisError
 
 # NumPy, rich and the profile modules are imported inside the commands: listing the commands
@@ -29,10 +29,10 @@ def _rgb(values) -> str:
     return "  ".join(f"{v:.6g}" for v in np.asarray(values, dtype=np.float64))
 
 
-def _console():
+def _console(stderr: bool = False):
     from rich.console import Console
 
-    return Console(highlight=False, soft_wrap=True, markup=False)  # names and paths are not markup
+    return Console(highlight=False, soft_wrap=True, markup=False, stderr=stderr)  # names and paths are not markup
 
 
 def _load(source: str):
@@ -137,7 +137,7 @@ def fit(source: str, count: int, r_max: float | None, output: str) -> None:
     item = _load(source)
     fitted, report = fit_gaussians(item, count, r_max=r_max)
     path = save_profile(fitted, output)  # the work first: a reader that stops early loses only text
-    console = _console()
+    console = _console(stderr=is_standard_output(path))  # -o /dev/stdout: the stream is the JSON alone
     table = Table(title=f"{fitted.name}: {fitted.variances.size} Gaussians over [0, {report.r_max:.4g}] mm")
     for label in ("variance (mm^2)", "w R", "w G", "w B"):
         table.add_column(label, justify="right")

@@ -172,3 +172,27 @@ def test_other_character_devices_are_refused(tmp_path):
         write_texture(node, image())
     assert stat.S_ISCHR(os.lstat(node).st_mode)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["random.exr"]
+
+
+def test_a_symlink_without_a_suffix_is_written_through_not_renamed(tmp_path):
+    """-o /dev/stdout with stdout redirected to a file is a link without a suffix: it is written
+    through as named, never turned into a new '<link>.exr' beside the link (that was /dev/stdout.exr)."""
+    links = tmp_path / "links"
+    links.mkdir()
+    real = tmp_path / "captured.bin"
+    real.write_bytes(b"")
+    (links / "out").symlink_to(real)
+    write_texture(links / "out", image(0.75), format="exr-float")
+    assert sorted(p.name for p in links.iterdir()) == ["out"]
+    assert real.read_bytes().startswith(b"\x76\x2f\x31\x01")  # OpenEXR's magic number
+    with open(real, "wb") as captured:
+        done = subprocess.run(
+            [sys.executable, "-m", "dermis.cli.main", "bake", "preintegrated", "--size", "8x4", "--format", "npy"]
+            + ["-o", str(links / "out")],
+            stdout=captured,
+            stderr=subprocess.PIPE,
+            timeout=120,
+        )
+    assert done.returncode == 0, done.stderr
+    assert sorted(p.name for p in links.iterdir()) == ["out"]
+    assert load_npy(real.read_bytes()).shape == (4, 8, 3)

@@ -78,7 +78,8 @@ def resolve_output(path, format_name: str | None, *, texels: int | None = None):
                 f"--format {format_name} writes {fmt.extension} files but -o is {path}; "
                 f"change one of them (e.g. -o {path.with_suffix(fmt.extension)})"
             )
-        if not path.suffix and not is_stream(path):  # -o /dev/null stays /dev/null
+        # -o /dev/null stays /dev/null; a link keeps its name too (-o /dev/stdout into a file is written through)
+        if not path.suffix and not is_stream(path) and not path.is_symlink():
             path = path.with_name(path.name + fmt.extension)
     if fmt.kind == "shader" and texels is not None and texels > MAX_ARRAY_ELEMENTS:
         raise DermisError(

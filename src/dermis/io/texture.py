@@ -247,6 +247,8 @@ def _target_path(path, fmt: FileFormat) -> Path:
     path = as_path(path, "texture path")
     if is_stream(path):  # /dev/null stays /dev/null, a pipe keeps its name
         return path
+    if path.suffix == "" and path.is_symlink():  # written through, like any link (/dev/stdout into a file)
+        return path
     if path.suffix == "":
         return path.with_name(path.name + fmt.extension)
     if path.suffix.lower() != fmt.extension:
@@ -370,7 +372,8 @@ def write_output(
     Parameters
     ----------
     path : str or Path
-        Target file; a path without a suffix gets the format's extension.
+        Target file; a path without a suffix gets the format's extension, unless it is a stream
+        or a symbolic link (written through as named).
     array : array_like, shape (H, W, C), (n, C) or (n,)
     format : str, optional
         A name or alias from :func:`dermis.io.list_formats`; by default from the suffix.

@@ -235,3 +235,16 @@ def test_profile_fit_to_standard_output_is_the_json_alone(tmp_path):
     assert done.returncode == 0, done.stderr
     assert json.loads(done.stdout)["kind"] == "gaussian_sum"
     assert b"wrote /dev/stdout" in done.stderr
+
+
+@pytest.mark.parametrize("command", ["render", "compare"])
+def test_frames_to_standard_output_are_the_png_alone(tmp_path, command):
+    """README: -o streams to pipes; render and compare write their PNG there (no suffix to read)."""
+    argv = [command, "sphere", "--size", "16", *(["--modes", "lambert"] if command == "compare" else [])]
+    done = subprocess.run(dermis_command(*argv, "-o", "/dev/stdout"), capture_output=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    named = tmp_path / "named.png"
+    assert subprocess.run(dermis_command(*argv, "-o", named), capture_output=True, timeout=300).returncode == 0
+    assert done.stdout == named.read_bytes()
+    assert done.stdout.startswith(b"\x89PNG\r\n\x1a\n")
+    assert b"wrote /dev/stdout" in done.stderr

@@ -8,7 +8,7 @@ from __future__ import annotations
 import click
 
 from dermis.cli.options import LazyChoice, LazyFloatRange, parse_size, parse_triple
-from dermis.cli.process import one_line
+from dermis.cli.process import is_standard_output, one_line
 from dermis.errors import DermisError
 
 # The renderer (moderngl, EGL) is imported inside the commands; option choices and ranges are read
@@ -213,13 +213,14 @@ def command(scene, mode, output, **options):
     file or a .gltf/.glb/.obj mesh. Units: mm."""
     from pathlib import Path
 
+    from dermis.io.atomic import is_stream
     from dermis.profiles import profile as resolve_profile
     from dermis.render.context import renderer_name
     from dermis.render.output import FRAME_SUFFIXES, write_frame
     from dermis.render.pipeline import render_scene
 
-    if Path(output).suffix.lower() not in FRAME_SUFFIXES:
-        raise DermisError(f"-o must end in {' or '.join(FRAME_SUFFIXES)}, got {output}")
+    if Path(output).suffix.lower() not in FRAME_SUFFIXES and not is_stream(output):
+        raise DermisError(f"-o must end in {' or '.join(FRAME_SUFFIXES)} (or be a pipe or terminal: PNG), got {output}")
     loaded, keywords = _prepare(scene, options, "512")
     result = render_scene(loaded, mode=mode, **keywords)
     description = f"dermis render {loaded.name} --mode {mode} (linear scene radiance before exposure and tone map)"
@@ -228,7 +229,10 @@ def command(scene, mode, output, **options):
     )
     height, width, _ = result.linear.shape
     milliseconds = result.timings["total_cpu_ms"]
-    click.echo(f"wrote {one_line(path)} ({width}x{height}, {mode}, {milliseconds:.0f} ms on {renderer_name()})")
+    click.echo(
+        f"wrote {one_line(path)} ({width}x{height}, {mode}, {milliseconds:.0f} ms on {renderer_name()})",
+        err=is_standard_output(path),
+    )
 
 
 @click.command("compare")
@@ -244,16 +248,17 @@ def compare_command(scene, modes, output, **options):
     """Render SCENE in several modes side by side, labelled, as one PNG sheet."""
     from pathlib import Path
 
+    from dermis.io.atomic import is_stream
     from dermis.render.compare import compare, parse_modes, write_sheet
     from dermis.render.pipeline import MODES
 
-    if Path(output).suffix.lower() != ".png":
-        raise DermisError(f"-o must be a .png file, got {output}")
+    if Path(output).suffix.lower() != ".png" and not is_stream(output):
+        raise DermisError(f"-o must be a .png file (or a pipe or terminal), got {output}")
     modes = parse_modes(MODES if modes is None else modes)
     loaded, keywords = _prepare(scene, options, "256")
     sheet = compare(loaded, modes, **keywords)
     path = write_sheet(sheet, output)
-    click.echo(f"wrote {one_line(path)} ({', '.join(modes)})")
+    click.echo(f"wrote {one_line(path)} ({', '.join(modes)})", err=is_standard_output(path))
 
 
 commands = (command, compare_command)

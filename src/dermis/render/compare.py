@@ -133,11 +133,11 @@ def compare(
 
 def write_sheet(sheet, path) -> Path:
     """Write a sheet (a :class:`ComparisonSheet` or an (H, W, 3) uint8 array) as PNG."""
-    from dermis.io.atomic import atomic_write_bytes
+    from dermis.io.atomic import atomic_write_bytes, is_stream
     from dermis.render.output import png_bytes
 
     path = Path(path)
-    if path.suffix.lower() != ".png":
+    if path.suffix.lower() != ".png" and not is_stream(path):  # a pipe or terminal takes the PNG
         raise DermisError(f"comparison sheets are PNG files; use a .png name, not {path.name}")
     image = sheet.image if isinstance(sheet, ComparisonSheet) else sheet
     return atomic_write_bytes(path, png_bytes(image))

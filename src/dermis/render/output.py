@@ -38,15 +38,20 @@ def png_bytes(image: np.ndarray) -> bytes:
 
 
 def write_frame(result, path, metadata: dict | None = None) -> Path:
-    """Write a :class:`~dermis.render.RenderResult` to ``path`` (.exr linear or .png display).
+    """Write a :class:`~dermis.render.RenderResult` to ``path`` (.exr linear or .png display; a
+    pipe or terminal without either suffix gets the PNG).
 
     Raises
     ------
     DermisError
         For another suffix or an unwritable folder.
     """
+    from dermis.io.atomic import is_stream
+
     path = Path(path)
     suffix = path.suffix.lower()
+    if suffix not in FRAME_SUFFIXES and is_stream(path):  # a pipe or terminal (-o /dev/stdout): the PNG
+        suffix = ".png"
     if suffix == ".exr":
         from dermis.io import write_texture
 

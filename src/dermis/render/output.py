@@ -44,10 +44,15 @@ def write_frame(result, path, metadata: dict | None = None) -> Path:
     Raises
     ------
     DermisError
-        For another suffix or an unwritable folder.
+        For another suffix, an unwritable folder, or a frame with NaN or infinite pixels.
     """
     from dermis.io.atomic import is_stream
 
+    bad = int(np.count_nonzero(~np.isfinite(np.asarray(result.linear))))
+    if bad:  # a renderer fault: the 8-bit PNG would show it as an ordinary colour
+        raise DermisError(
+            f"the rendered frame has {bad} NaN or infinite values; nothing written (check the scene's settings)"
+        )
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix not in FRAME_SUFFIXES and is_stream(path):  # a pipe or terminal (-o /dev/stdout): the PNG

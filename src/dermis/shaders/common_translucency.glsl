@@ -24,7 +24,7 @@
 #include "common_shadow.glsl"
 
 uniform sampler2D u_transmittance_lut;   // width x 1, RGB = T(d), linear filtering
-uniform float u_transmittance_max;       // mm, distance of the last texel
+uniform float u_transmittance_max;       // mm, the table's far edge (u = 1), half a texel past the last centre
 uniform float u_translucency_scale;      // dimensionless, 1 = physical thickness
 uniform float u_translucency_shrink;     // mm
 

@@ -2,7 +2,8 @@
 
 Run: ``.venv/bin/python benchmarks/profiles.py``. Prints the median of several runs after a
 warm-up; each generic (numerical) method is timed next to the closed form it replaces, which is
-the baseline, with the ratio and the largest relative difference between the two.
+the baseline (for a tabulated profile, its own per-segment rule), with the ratio and the largest
+relative difference between the two.
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ import numpy as np
 
 import dermis
 from _timing import median_seconds
-from dermis.profiles import Profile
+from dermis.profiles import Profile, Tabulated
 from dermis.profiles.fit import fit_gaussians
 
 
@@ -38,6 +39,17 @@ def main() -> None:
             lambda item=item: item.line_integrated(c),
             lambda item=item: Profile.line_integrated(item, c),
         )
+    # A measured table: d'Eon's profile sampled at 400 radii, as a CSV from a user would hold it.
+    # Its own line integral is a per-segment Gauss-Legendre rule, timed on 1 000 points (the
+    # generic path takes about a second per thousand lines here).
+    radius = np.linspace(0.0, 8.0, 400)
+    table = Tabulated(radius, dermis.profile("dEon2007").reflectance(radius))
+    few = c[::10]
+    compare(
+        "line_int. dEon2007, 400-row table, 1 000 pts",
+        lambda: table.line_integrated(few),
+        lambda: Profile.line_integrated(table, few),
+    )
     for name in ("dEon2007", "jensen-skin1"):
         item = dermis.profile(name)
         compare(f"cdf {name}", lambda item=item: item.cdf(c), lambda item=item: Profile.cdf(item, c))

@@ -129,3 +129,56 @@ def test_missing_or_binary_csv(tmp_path):
 def test_parse_csv_returns_arrays():
     radius, values = parse_csv(GOOD)
     assert radius.shape == (5,) and values.shape == (5, 3)
+
+
+def _mixed_table():
+    """An irregular table with exponential and linear segments (zeros in G and B), from r = 0."""
+    rng = np.random.default_rng(7)
+    radius = np.concatenate([[0.0, 0.004], np.sort(rng.uniform(0.01, 6.0, 40))])
+    values = 0.02 * np.exp(-radius[:, None] * np.array([1.0, 3.0, 9.0]) + rng.normal(0.0, 0.3, (radius.size, 3)))
+    values[12:15, 1] = 0.0  # linear segments into and out of a zero
+    values[25:, 2] = 0.0
+    return Tabulated(radius, values)
+
+
+def _line_by_quad(item, c, channel):
+    """2 Int_0^Y R(sqrt(c^2 + y^2)) dy by adaptive quadrature, split where r crosses a table radius."""
+    y_edges = np.sqrt(np.clip(item.radius**2 - c**2, 0.0, None))
+    y_edges = np.unique(np.concatenate([[0.0], y_edges]))
+    total = 0.0
+    for lo, hi in zip(y_edges[:-1], y_edges[1:], strict=True):
+        value, _ = quad(
+            lambda y: item.reflectance(np.hypot(c, y))[channel], lo, hi, epsabs=0.0, epsrel=1e-13, limit=200
+        )
+        total += value
+    return 2.0 * total
+
+
+@pytest.mark.parametrize(
+    "table",
+    [
+        _mixed_table(),
+        Tabulated(np.linspace(0.5, 4.0, 30), 0.01 * np.exp(-np.linspace(0.5, 4.0, 30))[:, None] * [1, 2, 3]),
+    ],
+)
+def test_line_integral_matches_adaptive_quadrature(table):
+    # 0 (raised to 1e-12 mm), inside the first radius, on and just past table radii, mid-table,
+    # the last radius and beyond it, where the line misses the table and the integral is 0.
+    last = table.radius[-1]
+    c = np.array(
+        [0.0, 1e-7, 0.003, table.radius[5], table.radius[5] * (1 + 1e-9), 0.37, 1.7, 0.999 * last, last, last + 1.0]
+    )
+    got = table.line_integrated(c)
+    for i, distance in enumerate(c):
+        expected = [_line_by_quad(table, max(distance, 1e-12), ch) for ch in range(3)]
+        np.testing.assert_allclose(got[i], expected, rtol=1e-10, atol=1e-300)
+    assert np.all(got[-2:] == 0.0)
+
+
+def test_line_integral_matches_the_generic_numerics():
+    from dermis.profiles import Profile
+
+    table = _mixed_table()
+    c = np.concatenate([np.geomspace(1e-9, 7.0, 300), table.radius])
+    np.testing.assert_allclose(table.line_integrated(c), Profile.line_integrated(table, c), rtol=1e-10, atol=1e-300)
+    assert table.line_integrated(c.reshape(2, -1)).shape == (2, c.size // 2, 3)

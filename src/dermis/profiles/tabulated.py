@@ -5,8 +5,11 @@ a diffusion tail), or linear where one end of a segment is zero; the profile hol
 r = 0 and the first radius r_0 and is zero beyond the last radius. Both choices keep R
 non-negative and continuous, and make every integral exact: the mass of an exponential segment is
 Int (r_i + s) e^{k s} ds in closed form, so the CDF, the total reflectance and the transmittance
-have no quadrature error. The line integral uses the generic numerics of
-:class:`~dermis.profiles.base.Profile`, split at the table's radii.
+have no quadrature error. The line integral Int R(sqrt(c^2 + y^2)) dy has no closed form on an
+exponential segment; :meth:`Tabulated.line_integrated` substitutes y = c sinh(u), which makes the
+integrand c cosh(u) R(c cosh(u)) an entire function of u on each segment, and integrates every
+segment with a fixed Gauss-Legendre rule on sub-panels over which the integrand changes by at most
+about a factor e, vectorised over all lines at once (the inner disc, where R is constant, is exact).
 
 CSV format (:meth:`Tabulated.from_csv`)
 ---------------------------------------
@@ -23,11 +26,20 @@ from __future__ import annotations
 
 import csv
 import io
+from functools import cached_property
 
 import numpy as np
 
 from dermis.errors import DermisError
-from dermis.profiles.base import Profile, as_radius, as_values, check_tolerance, profile_name
+from dermis.profiles.base import (
+    Profile,
+    _blocks,
+    _gauss_legendre,
+    as_radius,
+    as_values,
+    check_tolerance,
+    profile_name,
+)
 from dermis.validation import TABLE_RADIUS_MM, TABLE_SPACING_MIN_MM, Range, reals, total_reflectance
 from dermis.validation import path as as_path
 
@@ -42,6 +54,17 @@ MAX_ROWS = 100_000
 
 #: Values of R a table may hold, 1/mm^2 (a unit-power input spread over 1 um^2 at most).
 VALUE_PER_MM2 = Range(0.0, 1e12, "1/mm^2")
+
+#: Gauss-Legendre nodes per sub-panel of the line integral. A sub-panel spans at most 1 in u and
+#: at most a factor e in R, so the integrand is within a few e-folds of a polynomial of low degree
+#: and 8 nodes (exact to degree 15) reach rounding.
+_LINE_ORDER = 8
+
+#: Widest sub-panel of the line integral, in u (y = c sinh u) and in ln R alike.
+_LINE_SPAN = 1.0
+
+#: Quadrature points (lines x nodes x channels) evaluated per vectorised block of the line integral.
+_LINE_BLOCK = 1_500_000
 
 
 def _exp_moment0(x: np.ndarray) -> np.ndarray:
@@ -172,6 +195,105 @@ class Tabulated(Profile):
         linear = start + self._slope[index, channels] * offset
         inside = np.where(self._exponential[index, channels], exponential, linear)
         return np.where(r[..., None] <= self.radius[-1], inside, 0.0)
+
+    def line_integrated(self, c) -> np.ndarray:
+        """Int R(sqrt(c^2 + y^2)) dy over the whole line (1/mm), segment by segment.
+
+        With y = c sinh(u) the integral is 2 Int c cosh(u) R(c cosh(u)) du. Inside the first radius
+        R is constant, so that part is 2 R(r_0) sqrt(r_0^2 - c^2) exactly. Every table segment
+        beyond c is split into sub-panels no wider than 1 in u and in ln R (how many depends on
+        the table alone, since the segment's width in u grows with c up to acosh(r_{i+1} / r_i)),
+        and the segment that holds c, whose range in u starts at 0, into equal sub-panels no wider
+        than that; each sub-panel gets an 8-node Gauss-Legendre rule.
+
+        Parameters
+        ----------
+        c : array_like, shape (...)
+            Distance of the line from the point of entry, mm (values below 1e-12 mm are raised to
+            it, as in :meth:`Profile.line_integrated <dermis.profiles.base.Profile.line_integrated>`).
+
+        Returns
+        -------
+        ndarray, shape (..., 3)
+            Zero for lines beyond the last radius.
+        """
+        c = np.maximum(as_values(c, "c"), 1e-12)
+        flat = c.reshape(-1)
+        radius, first = self.radius, self.values[0]
+        core = np.sqrt(np.clip(radius[0] ** 2 - flat**2, 0.0, None))
+        out = 2.0 * core[:, None] * first
+        order = np.argsort(flat, kind="stable")  # blocks of similar c skip the segments inside them
+        segment, start, share = self._line_panels
+        nodes, weights = _gauss_legendre(_LINE_ORDER)
+        per_block = max(1, _LINE_BLOCK // (3 * _LINE_ORDER * segment.size))
+        for part in _blocks(flat.size, per_block):
+            index = order[part]
+            distance = flat[index, None]  # (m, 1)
+            keep = radius[segment] > distance.min()  # panels of segments wholly beyond some line
+            seg = segment[keep]
+            lo, hi = radius[seg], radius[seg + 1]
+            u_lo = np.arccosh(np.maximum(lo / distance, 1.0))
+            width = np.arccosh(np.maximum(hi / distance, 1.0)) - u_lo  # (m, p)
+            width = np.where(lo > distance, width, 0.0)  # the segment holding c is done below
+            left = u_lo + width * start[keep]
+            step = width * share[keep]
+            out[index] += self._line_sum(distance, seg, left, step, nodes, weights)
+        out += self._line_near(flat, nodes, weights)
+        return out.reshape(c.shape + (3,))
+
+    @cached_property
+    def _line_panels(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Sub-panels of the segments for lines that pass inside them: the segment (p,) of each,
+        and where it starts (p,) and how much it spans (p,) as fractions of the segment's width in u.
+        """
+        lo, hi = self.radius[:-1], self.radius[1:]
+        spread = np.max(np.abs(self._rate), axis=1) * (hi - lo)  # e-folds of R across the segment
+        # The most u a segment spans, for a line just inside its start; a segment from r = 0 is
+        # never wholly beyond a line (c >= 1e-12 mm), so it needs no panels of this kind.
+        stretch = np.arccosh(hi / np.where(lo > 0.0, lo, hi))
+        count = np.maximum(np.ceil(np.maximum(stretch, spread) / _LINE_SPAN).astype(int), 1)
+        segment = np.repeat(np.arange(lo.size), count)
+        rank = np.arange(segment.size) - np.repeat(np.cumsum(count) - count, count)
+        return segment, rank / count[segment], 1.0 / count[segment]
+
+    def _line_near(self, flat: np.ndarray, nodes: np.ndarray, weights: np.ndarray) -> np.ndarray:
+        """The line integral's part on the segment that holds c (for r_0 <= c < r_last), (m, 3)."""
+        radius = self.radius
+        out = np.zeros((flat.size, 3))
+        (inside,) = np.nonzero((flat >= radius[0]) & (flat < radius[-1]))
+        if inside.size == 0:
+            return out
+        distance = flat[inside, None]
+        seg = self._segment(distance)  # (m, 1)
+        width = np.arccosh(radius[seg + 1] / distance)  # from u = 0
+        spread = np.max(np.abs(self._rate[seg[:, 0]]), axis=1, keepdims=True) * (radius[seg + 1] - distance)
+        panels = max(int(np.ceil(float(np.max(np.maximum(width, spread))) / _LINE_SPAN)), 1)
+        fraction = np.arange(panels) / panels
+        for part in _blocks(inside.size, max(1, _LINE_BLOCK // (3 * _LINE_ORDER * panels))):
+            seg_part = np.broadcast_to(seg[part], (seg[part].shape[0], panels))
+            left, step = width[part] * fraction, width[part] / panels
+            out[inside[part]] = self._line_sum(distance[part], seg_part, left, step, nodes, weights)
+        return out
+
+    def _line_sum(self, distance, seg, left, step, nodes, weights) -> np.ndarray:
+        """2 Int c cosh(u) R(c cosh(u)) du over sub-panels [left, left + step] of segments ``seg``.
+
+        ``distance`` (m, 1) in mm; ``seg`` (p,) or (m, p); ``left``, ``step`` (m, p). Returns (m, 3).
+        """
+        u = left[..., None] + step[..., None] * nodes  # (m, p, q)
+        r = distance[..., None] * np.cosh(u)
+        offset = np.clip(r - self.radius[seg][..., None], 0.0, None)[..., None]  # (m, p, q, 1)
+        begin, rate, slope = self._line_terms
+        seg = seg[..., None]  # (p, 1) or (m, p, 1): the panel's constants broadcast over the nodes
+        # One formula for both kinds: a linear segment has rate 0, an exponential one slope 0 here.
+        values = begin[seg] * np.exp(rate[seg] * offset) + slope[seg] * offset  # (m, p, q, 3)
+        scale = (2.0 * r) * (step[..., None] * weights)  # dy = r du, and both halves of the line
+        return np.matmul(scale.reshape(r.shape[0], 1, -1), values.reshape(r.shape[0], -1, 3))[:, 0]
+
+    @cached_property
+    def _line_terms(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Per segment (n - 1, 3): R at its start, its rate (0 if linear), its slope (0 if exponential)."""
+        return self.values[:-1], self._rate, np.where(self._exponential, 0.0, self._slope)
 
     def _mass_from_start(self, index: np.ndarray, span: np.ndarray) -> np.ndarray:
         """Int_{r_i}^{r_i + s} 2 pi r R(r) dr inside segment i, exact; index, span shape (..., 3)."""

@@ -90,7 +90,7 @@ def test_links_between_the_notes_resolve():
 
 
 def test_nothing_points_outside_the_repository():
-    # notes users do not have: the shared folder beside the checkout, or unnamed "reference notes"
+    # notes users do not have: the shared folder beside the checkout, or unnamed external notes
     outside = re.compile(
         "|".join([r"\.\./shared\b", r"\bshared/(?:reference|design|background)\b", "reference " + "notes"])
     )

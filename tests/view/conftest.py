@@ -18,13 +18,13 @@ class LiveServer:
     def __init__(self, scene: str):
         import uvicorn
 
-        from dermis.view.server import create_app, listen
+        from dermis.view.server import create_app, listen, server_config
 
         self.app = create_app(scene)
         self.listener = listen("127.0.0.1", 0)
         self.port = self.listener.getsockname()[1]
         self.url = f"http://127.0.0.1:{self.port}"
-        self.server = uvicorn.Server(uvicorn.Config(self.app, log_level="warning", access_log=False))
+        self.server = uvicorn.Server(server_config(self.app))
         self.thread = threading.Thread(target=self.server.run, kwargs={"sockets": [self.listener]}, daemon=True)
         self.thread.start()
         deadline = time.monotonic() + 30

@@ -14,6 +14,8 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+from dermis.view.origin import PAGE_HEADERS
+
 SIZE = 64
 
 
@@ -110,7 +112,9 @@ def test_a_texture_past_the_browsers_largest_is_refused_with_the_setting_to_chan
         page.wait_for_function("window.dermisView && window.dermisView.ready")
         largest = page.evaluate("window.dermisView.replayer.gl.getParameter(WebGL2RenderingContext.MAX_TEXTURE_SIZE)")
         assert largest < 6 * 2048
-        answer = page.request.post(f"{own_server.url}/api/upload/scene?name=point.toml", data=POINT_SCENE.encode())
+        answer = page.request.post(
+            f"{own_server.url}/api/upload/scene?name=point.toml", data=POINT_SCENE.encode(), headers=PAGE_HEADERS
+        )
         assert answer.ok, answer.text()
         page.goto(f"{own_server.url}/?size={SIZE}&scene={answer.json()['id']}")
         page.wait_for_function("window.dermisView && window.dermisView.error")

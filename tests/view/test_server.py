@@ -19,6 +19,7 @@ import pytest
 from _bundle import decode
 from dermis.profiles import profile
 from dermis.render.pipeline import MODES
+from dermis.view.origin import PAGE_HEADERS
 
 with warnings.catch_warnings():
     warnings.simplefilter("ignore")
@@ -206,7 +207,7 @@ def test_the_key_lights_shadow_switch_adds_the_shadow_pass(client):
 
 
 def test_request_bodies_are_limited(client):
-    response = client.post("/api/bake", content=b"x" * (1 << 20))
+    response = client.post("/api/bake", content=b"x" * (1 << 20), headers=PAGE_HEADERS)
     assert response.status_code == 413
     assert "limited" in response.json()["error"]
 

@@ -22,6 +22,7 @@ import dermis
 from _bundle import decode
 from dermis.profiles import GaussianSum, save_profile
 from dermis.view import server as view_server
+from dermis.view.origin import PAGE_HEADERS
 
 with warnings.catch_warnings():
     warnings.simplefilter("ignore")
@@ -39,7 +40,7 @@ def client():
 
 
 def upload(client, kind: str, name: str, data: bytes):
-    return client.post(f"/api/upload/{kind}?name={name}", content=data)
+    return client.post(f"/api/upload/{kind}?name={name}", content=data, headers=PAGE_HEADERS)
 
 
 def csv_table(scale: float) -> bytes:
@@ -139,7 +140,7 @@ def test_malformed_or_wrong_type_profiles_get_400(client, name, data, words):
     ["", "?name=", "?name=a.csv&name=b.csv", "?name=a.csv&path=/etc/passwd", "?file=a.csv", "?name=" + "x" * 300],
 )
 def test_an_upload_needs_exactly_one_name(client, query):
-    response = client.post(f"/api/upload/profile{query}", content=CSV.encode())
+    response = client.post(f"/api/upload/profile{query}", content=CSV.encode(), headers=PAGE_HEADERS)
     assert response.status_code == 400 and response.json()["error"]
 
 
@@ -170,7 +171,9 @@ def test_an_oversized_body_without_a_length_is_cut_off(own_server):
             yield b"#" * 65536
 
     connection = HTTPConnection("127.0.0.1", own_server.port, timeout=60)
-    connection.request("POST", "/api/upload/profile?name=big.csv", body=chunks(), encode_chunked=True)
+    connection.request(
+        "POST", "/api/upload/profile?name=big.csv", body=chunks(), encode_chunked=True, headers=PAGE_HEADERS
+    )
     response = connection.getresponse()
     assert response.status == 413
     assert "limited" in json.loads(response.read())["error"]
@@ -336,7 +339,7 @@ def test_many_concurrent_uploads_are_all_answered_and_the_stores_stay_bounded(ow
     def send(i: int) -> None:
         kind, name, data, _ = files[i]
         connection = HTTPConnection("127.0.0.1", own_server.port, timeout=300)
-        connection.request("POST", f"/api/upload/{kind}?name={name}", body=data)
+        connection.request("POST", f"/api/upload/{kind}?name={name}", body=data, headers=PAGE_HEADERS)
         response = connection.getresponse()
         answer = json.loads(response.read())
         statuses[i] = (response.status, "id" in answer if response.status == 200 else "error" in answer)

@@ -96,7 +96,7 @@ CONSTANT_UPLOADS_AT_ONCE = 2
 #: Prefix of an uploaded profile's or scene's id; the rest is a digest of the file.
 UPLOAD_PREFIX = "upload:"
 #: Meshes an uploaded TOML scene may name (no file on the server).
-UPLOAD_BUILTIN_MESHES = ("sphere", "plane", "slab", "face")
+UPLOAD_BUILTIN_MESHES = ("sphere", "plane", "slab", "face", "head")
 
 _CONTENT_TYPES = {".html": "text/html; charset=utf-8", ".js": "text/javascript", ".css": "text/css"}
 #: The page's files: what ``dermis/view/assets`` holds of these types (listed once, at import).
@@ -143,8 +143,8 @@ def defaults(scene) -> dict:
     return {
         "profile": "dEon2007",
         "lut_geometry": "ring",
-        "translucency": False,
-        "probe": "none",
+        "translucency": scene.settings.translucency,
+        "probe": scene.settings.probe,
         "size": 512,
         "sss_width": float(scene.settings.sss_width),
         "sss_taps": int(scene.settings.sss_taps),
@@ -802,8 +802,12 @@ def create_app(scene="sphere", allowed_hosts=None):
     from starlette.concurrency import run_in_threadpool
     from starlette.exceptions import HTTPException
     from starlette.middleware import Middleware
+    from starlette.requests import ClientDisconnect
     from starlette.responses import JSONResponse, Response
     from starlette.routing import Route
+
+    from dermis.view.deadlines import BODY_SECONDS, read_body
+    from dermis.view.origin import SameOrigin
 
     state = ViewState(scene)
     folder = resources.files("dermis.view").joinpath("assets")
@@ -911,8 +915,13 @@ def create_app(scene="sphere", allowed_hosts=None):
             if not 0 < len(name) <= 255:
                 return error("name (the uploaded file's name) must have 1 to 255 characters")
             # Bodies are read a few at a time: each is held in memory until it is parsed.
-            async with uploads_at_once:
-                data = await request.body()
+            try:
+                async with uploads_at_once:
+                    data = await read_body(request)
+            except ClientDisconnect:  # nobody is left to answer
+                return Response(status_code=400)
+            if data is None:
+                return error(f"the upload's body did not arrive within {BODY_SECONDS:g} s", 408)
             async with state.lock:
                 try:
                     return JSONResponse(await run_in_threadpool(add, data, name))
@@ -938,8 +947,9 @@ def create_app(scene="sphere", allowed_hosts=None):
     limits = {"/api/upload/profile": PROFILE_UPLOAD_MAX_BYTES, "/api/upload/scene": SCENE_UPLOAD_MAX_BYTES}
     app = Starlette(
         routes=routes,
-        middleware=[Middleware(BodyLimit, limits=limits)]
-        + ([Middleware(HostCheck, allowed=allowed_hosts)] if allowed_hosts is not None else []),
+        # Outermost first: a foreign Host, then a foreign origin, are refused before any body is read.
+        middleware=([Middleware(HostCheck, allowed=allowed_hosts)] if allowed_hosts is not None else [])
+        + [Middleware(SameOrigin), Middleware(BodyLimit, limits=limits)],
         exception_handlers={HTTPException: not_found},
     )
     app.state.view = state
@@ -964,6 +974,21 @@ def listen(host: str, port: int):
     return listener
 
 
+def server_config(app):
+    """Uvicorn's configuration for ``app``: quiet, with :mod:`dermis.view.deadlines`' limits."""
+    import uvicorn
+
+    from dermis.view.deadlines import CONNECTIONS_MAX, header_deadline_protocol
+
+    return uvicorn.Config(
+        app,
+        log_level="warning",
+        access_log=False,
+        http=header_deadline_protocol(),
+        limit_concurrency=CONNECTIONS_MAX,
+    )
+
+
 def serve(app, listener) -> None:
     """Run ``app`` with Uvicorn on an already bound socket until SIGINT or SIGTERM.
 
@@ -972,7 +997,7 @@ def serve(app, listener) -> None:
     """
     import uvicorn
 
-    server = uvicorn.Server(uvicorn.Config(app, log_level="warning", access_log=False))
+    server = uvicorn.Server(server_config(app))
     try:
         server.run(sockets=[listener])
     finally:

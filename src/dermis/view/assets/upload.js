@@ -2,7 +2,7 @@
 // body, its name in the query; the server parses it in memory and answers with an id).
 
 async function post(route, file) {
-  const response = await fetch(`api/upload/${route}?name=${encodeURIComponent(file.name)}`, { method: "POST", body: file });
+  const response = await fetch(`api/upload/${route}?name=${encodeURIComponent(file.name)}`, { method: "POST", body: file, headers: { "X-Dermis-Request": "1" } });
   const answer = await response.json().catch(() => ({ error: `HTTP ${response.status}` }));
   if (!response.ok) throw new Error(`${file.name}: ${answer.error}`);
   return answer;

@@ -1,4 +1,4 @@
-"""The README's picture of ``dermis view``: the face in ``ssss`` mode beside ``preintegrated`` in
+"""The README's picture of ``dermis view``: the scanned head in ``ssss`` mode beside ``preintegrated`` in
 the split view, with the controls, as headless Chromium (SwiftShader) draws it.
 
 Starts the viewer in this process on a free loopback port, opens the page at a fixed URL and
@@ -18,7 +18,7 @@ import time
 from pathlib import Path
 
 CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"]
-QUERY = "mode=ssss&split=preintegrated&divider=0.5&translucency=1&size=512"
+QUERY = "mode=ssss&split=preintegrated&divider=0.5&size=512"
 
 
 def main() -> None:
@@ -30,7 +30,7 @@ def main() -> None:
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("-o", "--output", type=Path, default=Path("docs/images/viewer.png"))
-    parser.add_argument("--scene", default="face")
+    parser.add_argument("--scene", default="head")
     parser.add_argument("--query", default=QUERY, help="the page's query string (every control is one)")
     parser.add_argument("--chromium", default="/usr/bin/chromium")
     args = parser.parse_args()

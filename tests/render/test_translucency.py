@@ -3,7 +3,7 @@
 A slab t mm thick faces the camera; a light behind it shines through. In lambert mode its front
 face gets no direct light (N.L < 0, and it is in shadow), so the difference between renders with
 and without translucency is exactly the transmitted term of Jimenez et al. (2010):
-    albedo * E * T(d) * saturate(0.3 + dot(L, -N)),
+    albedo * E * T(d) * saturate(dot(L, -N)),
 with E the light's radiance at the pixel (1/d^2 falloff), N the front normal (+z), L towards the
 light and d the path through the slab along the light ray from the shrunk position:
 (t - shrink) / |L.z|. T is the profile's own ``transmittance`` (the CPU reference, not the
@@ -69,9 +69,9 @@ def test_transmitted_light_matches_the_profile(renderer, thickness, light_type):
     to_light /= distance[:, None]
     irradiance = scene.lights[0].intensity / distance**2
     path = (thickness - CONSTANT_TRANSLUCENCY_SHRINK) / np.abs(to_light[:, 2])
-    wrap = np.clip(0.3 - to_light[:, 2], 0.0, 1.0)
+    cosine = np.clip(-to_light[:, 2], 0.0, 1.0)
     albedo = np.asarray(scene.objects[0].albedo)
-    expected = albedo * deon.transmittance(path) * (irradiance * wrap)[:, None]
+    expected = albedo * deon.transmittance(path) * (irradiance * cosine)[:, None]
     np.testing.assert_allclose(lit.aovs["diffuse"][front], expected, rtol=5e-3, atol=1e-6)
 
 

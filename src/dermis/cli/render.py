@@ -76,9 +76,9 @@ def _scene_options(function):
         click.option(
             "--translucency",
             type=click.Choice(["on", "off"]),
-            default="off",
-            show_default=True,
-            help="Light transmitted through thin parts (shadow-casting lights).",
+            default=None,
+            help="Light transmitted through thin parts (shadow-casting lights) [default: the scene's "
+            "render.translucency; on in head-backlit, off elsewhere].",
         ),
         click.option(
             "--penumbra",
@@ -90,9 +90,9 @@ def _scene_options(function):
         click.option(
             "--probe",
             type=LazyChoice("dermis.render.pipeline:PROBE_MODES"),
-            default="none",
-            show_default=True,
-            help="Diffuse from the scene's SH probe: Lambert or skin zonal harmonics.",
+            default=None,
+            help="Diffuse from the scene's SH probe: Lambert or skin zonal harmonics [default: the scene's "
+            "render.probe; skin-zh in head and head-backlit, none elsewhere].",
         ),
         click.option("--size", default=None, help="N or WIDTHxHEIGHT, pixels [render: 512, compare: 256 per frame]."),
         click.option(
@@ -183,7 +183,7 @@ def _prepare(scene, options, default_size: str):
     if options["penumbra"] is not None:
         loaded = loaded.with_settings(penumbra=options["penumbra"] == "on")
     return loaded, {
-        "translucency": options["translucency"] == "on",
+        "translucency": None if options["translucency"] is None else options["translucency"] == "on",
         "probe": options["probe"],
         "size": parse_size(options["size"] or default_size, unit="pixels", maximum=CONSTANT_MAX_SIZE),
         "profile": options["profile_name"],

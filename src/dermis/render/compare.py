@@ -92,8 +92,8 @@ def assemble_sheet(frames: list[np.ndarray], labels: list[str]) -> np.ndarray:
 def compare(
     scene="sphere",
     modes=("lambert", "preintegrated", "ssss"),
-    translucency: bool = False,
-    probe: str = "none",
+    translucency: bool | None = None,
+    probe: str | None = None,
     size=192,
     profile="dEon2007",
     lut_geometry: str = "ring",

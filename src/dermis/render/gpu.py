@@ -91,6 +91,10 @@ def build_meshes(item, folder) -> list[Mesh]:
         from dermis.render.face import face_mesh
 
         return [face_mesh()]
+    if item.mesh == "head":
+        from dermis.render.head import head_mesh
+
+        return [head_mesh()]
     if item.mesh == "slab":
         thickness = shape.pop("thickness", 2.0)
         thickness = tuple(thickness) if isinstance(thickness, list) else thickness

@@ -11,6 +11,7 @@ All positions are in millimetres. Built-in shapes:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 from typing import cast
 
@@ -34,6 +35,10 @@ class Mesh:
     indices : ndarray, shape (m, 3), uint32
     albedo_map : ndarray, shape (h, w, 3), float32 linear, or None
     normal_map : ndarray, shape (h, w, 3), float32 in [0, 1] (tangent space), or None
+    specular_map : ndarray, shape (h, w), float32 in [0, 1], or None
+        Multiplies the material's specular intensity per texel.
+
+    Every map has row 0 at v = 0.
     """
 
     positions: np.ndarray
@@ -43,6 +48,7 @@ class Mesh:
     curvature: np.ndarray | None = None
     albedo_map: np.ndarray | None = None
     normal_map: np.ndarray | None = None
+    specular_map: np.ndarray | None = None
 
     def __post_init__(self):
         self.positions = np.ascontiguousarray(self.positions, dtype=np.float32)
@@ -56,6 +62,25 @@ class Mesh:
         """Vertex buffer rows (position 3, normal 3, uv 2, curvature 1), float32, shape (n, 9)."""
         assert self.curvature is not None  # filled in by __post_init__
         return np.hstack([self.positions, self.normals, self.uvs, self.curvature[:, None]]).astype(np.float32)
+
+    @cached_property
+    def surface_map(self) -> np.ndarray | None:
+        """The albedo (rgb) and specular (a) maps as one RGBA image for the G-buffer pass, or None
+        without either (a missing one is 1: the object's albedo or the material's intensity)."""
+        if self.albedo_map is None and self.specular_map is None:
+            return None
+        shape = (self.albedo_map if self.albedo_map is not None else self.specular_map).shape[:2]
+        if self.albedo_map is not None and self.specular_map is not None and self.specular_map.shape != shape:
+            raise DermisError(
+                f"the albedo map ({shape[1]} x {shape[0]}) and the specular map "
+                f"({self.specular_map.shape[1]} x {self.specular_map.shape[0]}) must have the same size"
+            )
+        rgba = np.ones((*shape, 4), np.float32)
+        if self.albedo_map is not None:
+            rgba[..., :3] = self.albedo_map
+        if self.specular_map is not None:
+            rgba[..., 3] = self.specular_map
+        return rgba
 
     @property
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:

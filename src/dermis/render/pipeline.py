@@ -133,14 +133,16 @@ def render(
     renderer: Renderer,
     scene: Scene,
     mode: str,
-    translucency: bool,
-    probe: str,
+    translucency: bool | None,
+    probe: str | None,
     size,
     profile_: Profile,
     lut_geometry: str = "ring",
     aovs: bool = False,
 ) -> RenderResult:
     """Render one frame with a given renderer; see :func:`render_scene` for the parameters."""
+    translucency = scene.settings.translucency if translucency is None else translucency
+    probe = scene.settings.probe if probe is None else probe
     width, height = _check_options(mode, translucency, probe, size, lut_geometry)
     if probe != "none" and scene.probe is None:
         raise DermisError(f"scene {scene.name} has no [probe]; use --probe none or add a [probe] table")
@@ -283,8 +285,8 @@ def shared_renderer() -> Renderer:
 def render_scene(
     scene="sphere",
     mode: str = "preintegrated",
-    translucency: bool = False,
-    probe: str = "none",
+    translucency: bool | None = None,
+    probe: str | None = None,
     size=256,
     profile="dEon2007",
     lut_geometry: str = "ring",
@@ -299,11 +301,12 @@ def render_scene(
         ``.gltf``/``.glb``/``.obj`` mesh, or a :class:`~dermis.render.scene.Scene`.
     mode : str
         One of :data:`MODES`.
-    translucency : bool
-        Add light transmitted through thin parts (shadow-casting lights only).
-    probe : {"none", "lambert", "skin-zh"}
+    translucency : bool, optional
+        Add light transmitted through thin parts (shadow-casting lights only). Default: the
+        scene's ``render.translucency``.
+    probe : {"none", "lambert", "skin-zh"}, optional
         Diffuse from the scene's SH light probe: none, clamped-cosine irradiance, or the skin
-        zonal harmonics transfer indexed by curvature.
+        zonal harmonics transfer indexed by curvature. Default: the scene's ``render.probe``.
     size : int or (int, int)
         Image size in pixels, N or (width, height).
     profile : str, Path or Profile

@@ -25,9 +25,10 @@ def probe_sh(scene) -> np.ndarray:
     """Radiance SH (9, 3) of the scene's probe (linear, float64).
 
     The sum of the probe's explicit coefficients, the projection of its environment map
-    (:func:`dermis.sh.sh_project`, once per file) and its emitter spheres seen from its position.
+    (:func:`dermis.sh.sh_project`, once per file, turned by ``rotation`` and scaled by
+    ``intensity``) and its emitter spheres seen from its position, times the probe's band window.
     """
-    from dermis.sh import sh_sphere_light
+    from dermis.sh import sh_sphere_light, sh_window
 
     if scene.probe is None:
         raise DermisError(f"scene {scene.name} has no [probe]")
@@ -35,18 +36,20 @@ def probe_sh(scene) -> np.ndarray:
     if scene.probe.sh is not None:
         sh += np.asarray(scene.probe.sh)
     if scene.probe.environment is not None:
-        sh += _environment_sh(str(scene.probe.environment))
+        sh += scene.probe.intensity * _environment_sh(str(scene.probe.environment), scene.probe.rotation)
     for emitter in scene.emitters:
         offset = np.subtract(emitter.position, scene.probe.position)
         sh += sh_sphere_light(offset, emitter.radius, emitter.radiance)
-    return sh
+    band = np.array([0, 1, 1, 1, 2, 2, 2, 2, 2])
+    return sh * sh_window(scene.probe.window)[band][:, None]
 
 
 @lru_cache(maxsize=8)
-def _environment_sh(path: str) -> np.ndarray:
+def _environment_sh(path: str, rotation: float) -> np.ndarray:
     from dermis.sh import sh_project
+    from dermis.sh.rotation import sh_rotate_y
 
-    return sh_project(path)
+    return sh_rotate_y(sh_project(path), rotation)
 
 
 def skin_zh_texture(profile_, kappa_max: float) -> np.ndarray:

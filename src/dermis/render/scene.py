@@ -25,18 +25,24 @@ with :mod:`tomllib`) looks like::
     angular_diameter = 0.53         # degrees (directional): the source's size seen from the scene
 
     [[objects]]
-    mesh = "sphere"                 # built-in "sphere", "slab", "plane", "face", or a .gltf/.glb/.obj path
+    mesh = "sphere"                 # built-in "sphere", "slab", "plane", "face", "head", or a .gltf/.glb/.obj path
     radius = 5.0                    # shape parameters (see dermis.render.meshes)
     position = [0.0, 0.0, 0.0]      # mm, translation
     albedo = [0.8, 0.52, 0.42]      # linear; an emitter's radiance
     kind = "skin"                   # "skin" (SSS), "emitter" or "opaque" (Lambert, no SSS)
+    albedo_from_profile = true      # skin: a profile with a colour (A < 1) sets the albedo (dermis.render.albedo)
 
     [material]                      # skin material, see dermis.shaders.material
     roughness = 0.3
 
     [probe]                         # one SH light probe (order 2): the sum of what is given
     position = [0.0, 0.0, 0.0]      # where it sees the scene's emitter spheres from
-    environment = "sky.exr"         # optional: equirect or cube map (.exr/.hdr/.npy), +Y up
+    environment = "sky.exr"         # optional: equirect or cube map (.exr/.hdr/.npy), +Y up, or a
+                                    # shipped one: "studio", "city", "apartment" (dermis/data/environments)
+    intensity = 1.0                 # multiplies the environment's radiance
+    rotation = 0.0                  # degrees about +Y (+Z towards +X) the environment is turned by
+    window = "none"                 # "hann" or "lanczos": damp band-2 ringing (dermis.sh.windowing);
+                                    # a bright, small source rings below zero behind the object
     sh = [[...], ...]               # optional: 9 x 3 radiance coefficients (dermis.sh order)
 
     [render]
@@ -51,6 +57,8 @@ with :mod:`tomllib`) looks like::
     translucency_scale = 1.0
     shadow_map_size = 1024
     penumbra = true                 # Penner's penumbra scattering of shadow edges on skin
+    translucency = false            # the scene's default for the translucency option
+    probe = "none"                  # the scene's default probe mode: "none", "lambert" or "skin-zh"
 
 Light sizes make shadows soft (percentage-closer soft shadows, Fernando 2005): the penumbra's
 width on a receiver d_r from the light behind an occluder d_b from it is 2 radius (d_r - d_b) / d_b
@@ -96,7 +104,11 @@ from dermis.validation import (
 SCENE_NUMBER_MAX = 1e6
 
 #: Scenes shipped with dermis (``dermis render sphere``).
-BUILTIN_SCENES = ("sphere", "ear", "probe-sphere", "face")
+BUILTIN_SCENES = ("head", "head-backlit", "sphere", "ear", "probe-sphere", "face")
+
+#: Environments shipped with dermis (``dermis/data/environments/<name>.exr``, CC0 from Poly Haven:
+#: the folder's SOURCE.md), usable by name as ``probe.environment``.
+BUILTIN_ENVIRONMENTS = ("studio", "city", "apartment")
 
 LIGHT_TYPES = ("directional", "spot", "point")
 OBJECT_KINDS = ("skin", "emitter", "opaque")
@@ -145,6 +157,7 @@ class SceneObject:
     albedo: tuple = (0.8, 0.52, 0.42)
     kind: str = "skin"
     shape: dict = field(default_factory=dict)
+    albedo_from_profile: bool = True
 
 
 @dataclass(frozen=True)
@@ -164,6 +177,9 @@ class Probe:
     position: tuple = (0.0, 0.0, 0.0)
     environment: Path | None = None
     sh: tuple | None = None
+    intensity: float = 1.0
+    rotation: float = 0.0
+    window: str = "none"
 
 
 @dataclass(frozen=True)
@@ -178,6 +194,8 @@ class RenderSettings:
     translucency_scale: float = 1.0
     shadow_map_size: int = 1024
     penumbra: bool = True
+    translucency: bool = False
+    probe: str = "none"
 
 
 @dataclass(frozen=True)
@@ -224,6 +242,11 @@ class Scene:
                     raise DermisError(f'scene {self.name}: emitters must be spheres (mesh = "sphere")')
                 result.append(Emitter(item.position, float(item.shape.get("radius", 5.0)), item.albedo))
         return tuple(result)
+
+
+def builtin_environment(name: str) -> Path:
+    """The file of a shipped environment (one of :data:`BUILTIN_ENVIRONMENTS`)."""
+    return Path(str(resources.files("dermis").joinpath("data", "environments", f"{name}.exr")))
 
 
 def _vector(value, what: str, size: int = 3, bounds: Range = COORDINATE_MM) -> tuple:
@@ -309,7 +332,10 @@ def _light(data: dict, where: str) -> Light:
 
 
 def _object(data: dict, where: str) -> SceneObject:
-    common = {"mesh", "position", "albedo", "kind"}
+    common = {"mesh", "position", "albedo", "kind", "albedo_from_profile"}
+    from_profile = data.get("albedo_from_profile", True)
+    if not isinstance(from_profile, bool):
+        raise DermisError(f"{where}: object.albedo_from_profile must be true or false")
     kind = data.get("kind", "skin")
     if kind not in OBJECT_KINDS:
         raise DermisError(f"{where}: object kind {kind!r} is not one of {', '.join(OBJECT_KINDS)}")
@@ -322,6 +348,7 @@ def _object(data: dict, where: str) -> SceneObject:
         "plane": {"width", "height", "divisions"},
         "slab": {"width", "height", "thickness", "bend_radius", "divisions"},
         "face": set(),
+        "head": set(),
     }.get(mesh, {"scale"})
     _check_keys(shape, allowed_shape, f"{where} object {mesh!r}")
     for key, value in shape.items():
@@ -339,7 +366,12 @@ def _object(data: dict, where: str) -> SceneObject:
     albedo_range = LIGHT if kind == "emitter" else REFLECTANCE
     albedo = _vector(data.get("albedo", SceneObject.albedo), f"{where} object.albedo", bounds=albedo_range)
     return SceneObject(
-        mesh, _vector(data.get("position", (0.0, 0.0, 0.0)), f"{where} object.position"), albedo, kind, shape
+        mesh,
+        _vector(data.get("position", (0.0, 0.0, 0.0)), f"{where} object.position"),
+        albedo,
+        kind,
+        shape,
+        from_profile,
     )
 
 
@@ -358,6 +390,14 @@ def _settings(data: dict, where: str) -> RenderSettings:
     penumbra = data.get("penumbra", defaults.penumbra)
     if not isinstance(penumbra, bool):
         raise DermisError(f"{where}: render.penumbra must be true or false")
+    translucency = data.get("translucency", defaults.translucency)
+    if not isinstance(translucency, bool):
+        raise DermisError(f"{where}: render.translucency must be true or false")
+    from dermis.shaders.codes import PROBE_MODES
+
+    probe = data.get("probe", defaults.probe)
+    if probe not in PROBE_MODES:
+        raise DermisError(f"{where}: render.probe must be one of {', '.join(PROBE_MODES)}")
     shadow_size = data.get("shadow_map_size", defaults.shadow_map_size)
     if isinstance(shadow_size, bool) or not isinstance(shadow_size, int) or not 16 <= shadow_size <= 8192:
         raise DermisError(f"{where}: render.shadow_map_size must be an integer in 16..8192")
@@ -379,17 +419,28 @@ def _settings(data: dict, where: str) -> RenderSettings:
         ),
         shadow_map_size=shadow_size,
         penumbra=penumbra,
+        translucency=translucency,
+        probe=probe,
     )
 
 
 def _probe(data: dict, where: str, folder: Path | None) -> Probe:
-    _check_keys(data, {"position", "environment", "sh"}, f"{where} [probe]")
+    _check_keys(data, {"position", "environment", "sh", "intensity", "rotation", "window"}, f"{where} [probe]")
+    from dermis.sh.windowing import WINDOWS
+
+    window = data.get("window", "none")
+    if window not in WINDOWS:
+        raise DermisError(f"{where}: probe.window must be one of {', '.join(WINDOWS)}")
     environment = data.get("environment")
+    if environment is None and ("intensity" in data or "rotation" in data):
+        raise DermisError(f"{where}: probe.intensity and probe.rotation apply to an environment; the probe has none")
     if environment is not None:
         if not isinstance(environment, str):
-            raise DermisError(f"{where}: probe.environment must be a file path")
+            raise DermisError(f"{where}: probe.environment must be a file path or a shipped environment's name")
         environment = Path(environment)
-        if folder is not None and not environment.is_absolute():
+        if str(environment) in BUILTIN_ENVIRONMENTS:
+            environment = builtin_environment(str(environment))
+        elif folder is not None and not environment.is_absolute():
             environment = folder / environment
         if not environment.is_file():
             raise DermisError(f"{where}: probe environment map not found: {environment}")
@@ -397,7 +448,14 @@ def _probe(data: dict, where: str, folder: Path | None) -> Probe:
     if sh is not None:
         array = reals(sh, f"{where} probe.sh (9 rows of 3 numbers)", RADIANCE, shape=(9, 3))
         sh = tuple(tuple(float(v) for v in row) for row in array)
-    return Probe(_vector(data.get("position", (0.0, 0.0, 0.0)), f"{where} probe.position"), environment, sh)
+    return Probe(
+        _vector(data.get("position", (0.0, 0.0, 0.0)), f"{where} probe.position"),
+        environment,
+        sh,
+        _number(data.get("intensity", 1.0), f"{where} probe.intensity", 0.0, maximum=LIGHT.high),
+        _number(data.get("rotation", 0.0), f"{where} probe.rotation", -360.0, maximum=360.0),
+        window,
+    )
 
 
 def scene_from_dict(data: dict, name: str = "scene", folder: Path | None = None) -> Scene:
@@ -414,6 +472,9 @@ def scene_from_dict(data: dict, name: str = "scene", folder: Path | None = None)
     probe = data.get("probe")
     if probe is not None:
         probe = _probe(probe, name, folder)
+    settings = _settings(data.get("render", {}), name)
+    if settings.probe != "none" and probe is None:
+        raise DermisError(f"{name}: render.probe = {settings.probe!r} needs a [probe] table")
     return Scene(
         name=name,
         camera=_camera(data.get("camera", {}), name),
@@ -421,7 +482,7 @@ def scene_from_dict(data: dict, name: str = "scene", folder: Path | None = None)
         objects=tuple(_object(item, name) for item in objects),
         material=material_values(data.get("material", {})),
         probe=probe,
-        settings=_settings(data.get("render", {}), name),
+        settings=settings,
         folder=folder,
     )
 

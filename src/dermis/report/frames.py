@@ -178,6 +178,8 @@ def sphere_scene(radius_mm, light_dir=None, sh=None):
         albedo=(1.0, 1.0, 1.0),
         kind="skin",
         shape={"radius": float(radius_mm), "segments": SPHERE_SEGMENTS, "rings": SPHERE_RINGS},
+        # The frames measure shading against references normalised by A: white, whatever the profile.
+        albedo_from_profile=False,
     )
     return Scene(
         name=f"reference sphere {float(radius_mm):g} mm",

@@ -18,8 +18,12 @@
 //      u = d / u_transmittance_max, the layout of dermis.bake.transmittance, of the kit's
 //      transmittance.* files and of the renderer's table (dermis.render.tables); the kit's
 //      README gives the value of u_transmittance_max for its table;
-//   4. result = T(d) * dermis_saturate(0.3 + dot(L, -N)) * radiance; added to the diffuse light and not
+//   4. result = T(d) * dermis_saturate(dot(L, -N)) * radiance; added to the diffuse light and not
 //      multiplied by the shadow term (the light arrives from behind, through the occluder).
+//      Jimenez et al. wrap the cosine, saturate(0.3 + dot(L, -N)); dermis does not: its diffuse
+//      terms (the pre-integrated LUT, the screen-space blur) already carry light past the
+//      terminator, and the wrap lit the lit side's terminator band again with T(d ~ 0), where the
+//      shadow map's thickness follows the mesh's facets (a staircase of orange blocks on a head).
 // Light: SkinLight.radiance = E / pi, the Lambert BRDF's 1/pi folded into the light (engine
 // conversions in common_surface.glsl's header).
 // The caller multiplies by albedo, like every other diffuse term.
@@ -43,7 +47,7 @@ vec3 skin_transmittance(float thickness_mm) {
 // to reach the shrunk position (as the HLSL port's skin_translucency takes it).
 vec3 skin_translucency(SkinSurface s, SkinLight l, float light_path_mm) {
     float thickness = u_translucency_scale * max(light_path_mm, 0.0);
-    return skin_transmittance(thickness) * dermis_saturate(0.3 + dot(l.direction, -s.normal_blurred)) * l.radiance;
+    return skin_transmittance(thickness) * dermis_saturate(dot(l.direction, -s.normal_blurred)) * l.radiance;
 }
 
 // The thickness from dermis's linear-distance shadow map (common_shadow.glsl).

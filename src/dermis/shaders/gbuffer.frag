@@ -5,7 +5,7 @@
 //     DERMIS_CLASS_SKIN with SSS, DERMIS_CLASS_EMITTER, DERMIS_CLASS_OPAQUE without SSS: dermis.shaders.codes)
 //   1 detail normal xyz (world, unit), w = curvature (1/mm)
 //   2 world position xyz (mm), w = linear view depth (mm, along the camera axis)
-//   3 blurred (interpolated vertex) normal xyz, w unused
+//   3 blurred (interpolated vertex) normal xyz, w = specular map (times the material's specular; 1 without)
 // Options: CURVATURE_FROM_DERIVATIVES 1 takes Penner's screen-space estimate
 // length(fwidth(N)) / length(fwidth(P)) (constant per triangle on a faceted mesh), 0 the
 // smoothed per-vertex curvature (Penner & Borshukov 2011; NVIDIA FaceWorks).
@@ -21,7 +21,7 @@
 uniform vec3 u_albedo;            // linear (emission radiance when u_material_class == DERMIS_CLASS_EMITTER)
 uniform int u_material_class;
 uniform int u_has_albedo_map;
-uniform sampler2D u_albedo_map;   // linear RGB (decoded from sRGB on load)
+uniform sampler2D u_albedo_map;   // rgb: linear albedo (decoded from sRGB on load), a: specular map
 uniform int u_has_normal_map;
 uniform sampler2D u_normal_map;   // tangent space, xyz in [0, 1]
 uniform vec3 u_camera_position;
@@ -78,11 +78,14 @@ void main() {
     float curvature = v_curvature;
 #endif
     vec3 albedo = u_albedo;
+    float specular_scale = 1.0;
     if (u_has_albedo_map != 0) {
-        albedo *= texture(u_albedo_map, v_uv).rgb;
+        vec4 surface = texture(u_albedo_map, v_uv);
+        albedo *= surface.rgb;
+        specular_scale = surface.a;
     }
     o_albedo = vec4(albedo, float(u_material_class));
     o_normal = vec4(detail, curvature);
     o_position = vec4(v_world, dot(v_world - u_camera_position, u_camera_forward));
-    o_blurred = vec4(blurred, 0.0);
+    o_blurred = vec4(blurred, specular_scale);
 }

@@ -51,12 +51,13 @@ void main() {
     SkinSurface s;
     s.position = position.xyz;
     s.normal = normalize(normal.xyz);
-    s.normal_blurred = normalize(texture(u_gbuffer_blurred, v_uv).xyz);
+    vec4 blurred = texture(u_gbuffer_blurred, v_uv);
+    s.normal_blurred = normalize(blurred.xyz);
     s.view = normalize(u_camera_position - position.xyz);
     s.albedo = albedo.rgb;
     s.curvature = normal.w;
     s.roughness = u_roughness;
-    s.specular = u_specular;
+    s.specular = u_specular * blurred.w;  // the specular map's texel (1 without a map)
 
     SkinLight l;
     vec3 radiance = u_light_radiance;

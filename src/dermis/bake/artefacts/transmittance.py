@@ -59,7 +59,7 @@ TRANSMITTANCE LUT (Jimenez et al. 2010; Christensen & Burley 2015 for Burley pro
   transmittance.{{exr,png,json}}  {kit.width} x 1, RGB, linear: light through a slab of skin.
   Texel i holds T at thickness = {DEFAULT_MAX_THICKNESS_MM:g} (i + 0.5) / {kit.width} mm.
     GLSL: vec3 t = texture(transmittanceLut, vec2(thicknessMm / {float32_text(DEFAULT_MAX_THICKNESS_MM)}, 0.5)).rgb;
-          diffuse += albedo * lightColour * t * clamp(0.3 + dot(L, -N), 0.0, 1.0);
+          diffuse += albedo * lightColour * t * clamp(dot(L, -N), 0.0, 1.0);
   thicknessMm from the shadow map (light-space distance of the occluder to the shrunk receiver),
   added without the shadow term (the light arrives through the occluder).
   shaders/common_translucency.{{glsl,hlsl}} read this table: bind it as u_transmittance_lut with

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from dermis.render.albedo import object_albedo
 from dermis.render.transforms import gl_bytes
 from dermis.shaders.codes import MATERIAL_CLASSES, TEXTURE_UNITS
 
@@ -35,10 +36,10 @@ def run(renderer, frame) -> None:
     for item, (vbo, ibo, mesh), model, _ in frame.drawables:
         program.set("u_model", gl_bytes(model))
         program.set("u_normal_matrix", gl_bytes(np.linalg.inv(model[:3, :3]).T))
-        program.set("u_albedo", tuple(float(v) for v in item.albedo))
+        program.set("u_albedo", object_albedo(item, mesh, frame.options.profile))
         program.set("u_material_class", MATERIAL_CLASSES[item.kind])
         for flag, name, image in (
-            ("u_has_albedo_map", "albedo_map", mesh.albedo_map),
+            ("u_has_albedo_map", "albedo_map", mesh.surface_map),
             ("u_has_normal_map", "normal_map", mesh.normal_map),
         ):
             unit = TEXTURE_UNITS[name]

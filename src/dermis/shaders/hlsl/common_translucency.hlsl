@@ -6,7 +6,8 @@
 // dermis: texel i at d = u_transmittance_max (i + 0.5) / width, read at u = d / u_transmittance_max
 // (dermis.bake.transmittance, the kit's transmittance.* files and the renderer's table); the kit's
 // README gives the value of u_transmittance_max for its table.
-// result = T(d) * saturate(0.3 + dot(L, -N)) * radiance, added to diffuse, not shadowed.
+// result = T(d) * saturate(dot(L, -N)) * radiance, added to diffuse, not shadowed (no wrap: see
+// common_translucency.glsl).
 // Light: SkinLight.radiance = E / pi, the Lambert BRDF's 1/pi folded into the light (engine
 // conversions in common_surface.hlsl's header).
 
@@ -24,5 +25,5 @@ float3 skin_transmittance(float thickness_mm) {
 
 float3 skin_translucency(SkinSurface s, SkinLight l, float light_path_mm) {
     float thickness = u_translucency_scale * max(light_path_mm, 0.0);
-    return skin_transmittance(thickness) * saturate(0.3 + dot(l.direction, -s.normal_blurred)) * l.radiance;
+    return skin_transmittance(thickness) * saturate(dot(l.direction, -s.normal_blurred)) * l.radiance;
 }

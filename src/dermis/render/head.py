@@ -35,6 +35,7 @@ from __future__ import annotations
 
 from functools import lru_cache
 from importlib import resources
+from typing import cast
 
 import numpy as np
 
@@ -86,14 +87,17 @@ def _head_arrays() -> tuple[np.ndarray, ...]:
 
     try:
         with head_data_file(HEAD_MESH).open("rb") as file:
-            scene = trimesh.load(file, file_type="glb", force="scene", process=False)
+            scene = cast(trimesh.Scene, trimesh.load(file, file_type="glb", force="scene", process=False))
     except (OSError, ValueError) as error:
         raise DermisError(f"the packaged head mesh cannot be read ({error}); reinstall dermis") from None
     (geometry,) = scene.dump()
+    geometry = cast(trimesh.Trimesh, geometry)
     positions = np.asarray(geometry.vertices, dtype=np.float64) * CONSTANT_HEAD_UNIT_MM
     triangles = np.asarray(geometry.faces, dtype=np.int64)
     normals = np.asarray(geometry.vertex_normals, dtype=np.float64)
-    uvs = np.asarray(geometry.visual.uv, dtype=np.float64).copy()
+    uvs = np.asarray(getattr(geometry.visual, "uv", None), dtype=np.float64).copy()
+    if uvs.shape != (len(positions), 2):
+        raise DermisError("the packaged head mesh has no UV per vertex; reinstall dermis")
     uvs[:, 1] = 1.0 - uvs[:, 1]  # back to the file's v-up UVs (module notes)
     curvature = vertex_curvature(positions, normals, triangles)
     albedo = srgb_decode(_image(HEAD_ALBEDO)).astype(np.float32)

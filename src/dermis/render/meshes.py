@@ -69,7 +69,9 @@ class Mesh:
         without either (a missing one is 1: the object's albedo or the material's intensity)."""
         if self.albedo_map is None and self.specular_map is None:
             return None
-        shape = (self.albedo_map if self.albedo_map is not None else self.specular_map).shape[:2]
+        first = self.albedo_map if self.albedo_map is not None else self.specular_map
+        assert first is not None  # one of the two, checked above
+        shape = first.shape[:2]
         if self.albedo_map is not None and self.specular_map is not None and self.specular_map.shape != shape:
             raise DermisError(
                 f"the albedo map ({shape[1]} x {shape[0]}) and the specular map "

@@ -30,7 +30,7 @@ def header_deadline_protocol():
     class HeaderDeadlineProtocol(H11Protocol):
         """Closes the connection when no new request's headers arrive in time."""
 
-        def connection_made(self, transport) -> None:  # type: ignore[override]
+        def connection_made(self, transport) -> None:
             super().connection_made(transport)
             self._arm_header_deadline()
 

@@ -23,3 +23,16 @@ def median_seconds(function, repeats: int = 5) -> float:
         function()
         times.append(time.perf_counter() - start)
     return statistics.median(times)
+
+
+def command_seconds(argv, runs: int) -> float:
+    """Median wall time of the command ``argv`` in seconds over ``runs`` fresh processes (no warm-up:
+    a fresh process is what a user waits for)."""
+    import subprocess
+
+    walls = []
+    for _ in range(runs):
+        started = time.perf_counter()
+        subprocess.run(argv, check=True, capture_output=True)
+        walls.append(time.perf_counter() - started)
+    return statistics.median(walls)

@@ -17,14 +17,13 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import statistics
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
 
+from _timing import command_seconds
 from dermis.render import render_scene
 from dermis.render.context import is_software_renderer, renderer_name
 from dermis.render.pipeline import MODES
@@ -32,15 +31,6 @@ from dermis.render.scene import load_scene
 
 PASSES = ("shadow", "gbuffer", "lighting", "indirect", "sss", "composite")
 DERMIS = Path(sys.executable).with_name("dermis")
-
-
-def command_seconds(argv, runs: int) -> float:
-    walls = []
-    for _ in range(runs):
-        started = time.perf_counter()
-        subprocess.run(argv, check=True, capture_output=True)
-        walls.append(time.perf_counter() - started)
-    return statistics.median(walls)
 
 
 def pass_times(scene, mode: str, size: int, runs: int) -> dict:

@@ -204,7 +204,7 @@ def _cpu_frame(kit: Path, parameters: dict, normals: np.ndarray, suffix: str = "
     centres = d_max * (np.arange(table.shape[0]) + 0.5) / table.shape[0]
     path = np.maximum(-2.0 * radius * n_dot_l, 0.0)
     transmitted = np.stack([np.interp(np.minimum(path, d_max), centres, table[:, c]) for c in range(3)], axis=-1)
-    translucency = transmitted * np.clip(0.3 - n_dot_l, 0.0, 1.0)[:, None]
+    translucency = transmitted * np.clip(-n_dot_l, 0.0, 1.0)[:, None]
 
     # The file holds z_l / z_l(Lambert) (as the shader reads it); zh_lookup takes z_l.
     zonal = zh_lookup(read_texture(kit / f"skin_zh{suffix}") * DATA_LAMBERT_ZH[:, None, None], curvature, kappa_max)

@@ -242,8 +242,8 @@ def _cases(kit):
     def translucency(x):
         d = TRANSLUCENCY_SCALE * x["path"]
         transmitted = sample_bilinear(table, np.clip(d / d_max, 0, 1), np.full_like(d, 0.5))
-        wrap = np.clip(0.3 - np.sum(x["light"] * x["blurred"], -1), 0, 1)
-        return transmitted * wrap[..., None] * RADIANCE
+        cosine = np.clip(-np.sum(x["light"] * x["blurred"], -1), 0, 1)
+        return transmitted * cosine[..., None] * RADIANCE
 
     translucency_uniforms = {"u_transmittance_max": d_max, "u_translucency_scale": TRANSLUCENCY_SCALE}
     return {

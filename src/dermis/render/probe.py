@@ -29,6 +29,7 @@ def probe_sh(scene) -> np.ndarray:
     ``intensity``) and its emitter spheres seen from its position, times the probe's band window.
     """
     from dermis.sh import sh_sphere_light, sh_window
+    from dermis.sh.basis import DATA_SH_BAND
 
     if scene.probe is None:
         raise DermisError(f"scene {scene.name} has no [probe]")
@@ -36,20 +37,22 @@ def probe_sh(scene) -> np.ndarray:
     if scene.probe.sh is not None:
         sh += np.asarray(scene.probe.sh)
     if scene.probe.environment is not None:
-        sh += scene.probe.intensity * _environment_sh(str(scene.probe.environment), scene.probe.rotation)
+        from dermis.sh.rotation import sh_rotate_y
+
+        projected = _environment_sh(str(scene.probe.environment))
+        sh += scene.probe.intensity * sh_rotate_y(projected, scene.probe.rotation)
     for emitter in scene.emitters:
         offset = np.subtract(emitter.position, scene.probe.position)
         sh += sh_sphere_light(offset, emitter.radius, emitter.radiance)
-    band = np.array([0, 1, 1, 1, 2, 2, 2, 2, 2])
-    return sh * sh_window(scene.probe.window)[band][:, None]
+    return sh * sh_window(scene.probe.window)[DATA_SH_BAND][:, None]
 
 
 @lru_cache(maxsize=8)
-def _environment_sh(path: str, rotation: float) -> np.ndarray:
+def _environment_sh(path: str) -> np.ndarray:
+    # Projected once per file: turning the environment only rotates these coefficients.
     from dermis.sh import sh_project
-    from dermis.sh.rotation import sh_rotate_y
 
-    return sh_rotate_y(sh_project(path), rotation)
+    return sh_project(path)
 
 
 def skin_zh_texture(profile_, kappa_max: float) -> np.ndarray:
